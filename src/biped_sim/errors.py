@@ -1,0 +1,17 @@
+"""The package's exceptions; the command line turns each into one line and an exit code."""
+
+
+class BipedSimError(Exception):
+    """Base class of every error this package raises on purpose."""
+
+
+class ConfigError(BipedSimError):
+    """Bad input: a missing or malformed file, an unknown key, a wrong type or range.
+
+    The message names the file, the key and what was expected, on one line.
+    """
+
+    def __init__(self, source: str, key: str | None, expected: str) -> None:
+        where = f"{source}: {key}" if key else source
+        super().__init__(f"{where}: {expected}")
+        self.source, self.key, self.expected = source, key, expected

@@ -1,0 +1,90 @@
+"""Loading the MJCF scenes: the floor's slope, a payload, and the parameters read from the model.
+
+Every mass, length and inertia the package uses comes from the compiled model here; none is typed
+twice.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from biped_sim.settings import MODEL_DIR
+
+G = 9.81  # [m/s^2], the models' default gravity (checked at load)
+
+BODY = {"pendulum": "body", "biped": "torso"}
+"""The segment that carries the external force and the payload in each model."""
+
+
+def slope_quat(slope_deg: float) -> np.ndarray:
+    """MuJoCo (w, x, y, z) rotation of the floor: about +y by -slope, so + rises toward +x."""
+    half = -math.radians(slope_deg) / 2.0
+    return np.array([math.cos(half), 0.0, math.sin(half), 0.0])
+
+
+def load_scene(kind: str, slope_deg: float = 0.0, payload_kg: float = 0.0) -> mujoco.MjModel:
+    """Compile `models/<kind>/scene.xml` with its floor tilted and a payload on the body."""
+    spec = mujoco.MjSpec.from_file(str(MODEL_DIR / kind / "scene.xml"))
+    spec.geom("floor").quat = slope_quat(slope_deg)
+    if payload_kg:
+        spec.body(BODY[kind]).mass += payload_kg
+    model = spec.compile()
+    if not math.isclose(-model.opt.gravity[2], G):
+        raise ValueError(f"{kind}: gravity {model.opt.gravity} differs from {G} m/s^2")
+    return model
+
+
+def home_state(model: mujoco.MjModel, data: mujoco.MjData, kind: str, slope_deg: float) -> None:
+    """Reset to the `home` keyframe, square to the slope (rotated about the world origin)."""
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    rot = slope_quat(slope_deg)
+    if kind == "pendulum":
+        data.qpos[model.joint("foot_pitch").qposadr[0]] = -math.radians(slope_deg)
+    else:
+        adr = model.joint("root").qposadr[0]
+        pos = np.empty(3)
+        mujoco.mju_rotVecQuat(pos, data.qpos[adr : adr + 3].copy(), rot)
+        quat = np.empty(4)
+        mujoco.mju_mulQuat(quat, rot, data.qpos[adr + 3 : adr + 7].copy())
+        data.qpos[adr : adr + 3] = pos
+        data.qpos[adr + 3 : adr + 7] = quat
+    mujoco.mj_forward(model, data)
+
+
+@dataclass(frozen=True)
+class PendulumParams:
+    """The two-link model's parameters (Fig. 2), read from the compiled model."""
+
+    M: float  # [kg] body segment mass
+    L: float  # [m] ankle to the body's CoM
+    I: float  # [kg m^2] body's inertia about the ankle axis
+    l: float  # [m] ankle to each end of the foot
+    m: float  # [kg] foot mass
+
+    @classmethod
+    def from_model(cls, model: mujoco.MjModel) -> PendulumParams:
+        body = model.body("body")
+        ankle = model.joint("ankle")
+        com = body.ipos - ankle.pos  # body frame, sagittal plane is x-z
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, body.iquat)
+        rot = rot.reshape(3, 3)
+        inertia_com = rot @ np.diag(body.inertia) @ rot.T
+        M = float(body.mass[0])
+        heel, toe = model.site("heel").pos, model.site("toe").pos
+        return cls(
+            M=M,
+            L=float(math.hypot(com[0], com[2])),
+            I=float(inertia_com[1, 1] + M * (com[0] ** 2 + com[2] ** 2)),
+            l=float(abs(toe[0] - heel[0]) / 2.0),
+            m=float(model.body("foot").mass[0]),
+        )
+
+    @property
+    def weight(self) -> float:
+        """[N] the whole model's weight, (M + m) g."""
+        return (self.M + self.m) * G

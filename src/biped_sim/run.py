@@ -1,0 +1,129 @@
+"""The run loop: sense, control, step; detect falls and divergence; summarise the run."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import mujoco
+import numpy as np
+from tqdm import tqdm
+
+from biped_sim.balance import PendulumBalance
+from biped_sim.plants import PendulumPlant
+from biped_sim.settings import PendulumController, Scenario
+
+SETTLE_WINDOW_S = 1.0  # [s] the final window in which a settled run must be still
+SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
+
+
+@dataclass
+class RunResult:
+    """A finished (or fallen) run: its outcome, the recorded series and the summary."""
+
+    scenario: str
+    controller: str
+    outcome: str  # "ok", "fell" or "diverged"
+    fell_at_s: float | None
+    series: dict[str, np.ndarray]
+    summary: dict[str, Any] = field(default_factory=dict)
+
+
+def build(scenario: Scenario, controller: Any) -> tuple[PendulumPlant, PendulumBalance]:
+    if scenario.model == "pendulum":
+        if not isinstance(controller, PendulumController):
+            raise TypeError("the pendulum scenario needs a 'pendulum' controller")
+        plant = PendulumPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
+        return plant, PendulumBalance(controller, plant.params)
+    raise NotImplementedError(scenario.model)
+
+
+def simulate(
+    scenario: Scenario, controller: Any, names: tuple[str, str] = ("", ""), progress: bool = False
+) -> RunResult:
+    """Run `scenario` under `controller` settings; a fall or divergence ends the run early."""
+    plant, ctrl = build(scenario, controller)
+    model, data = plant.model, plant.data
+    plant.reset()
+    nsub = max(1, round(1.0 / (controller.rate_hz * model.opt.timestep)))
+    nsteps = math.ceil(scenario.seconds * controller.rate_hz)
+    force = np.array(scenario.force_n, dtype=float)
+    rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
+    outcome, fell_at = "ok", None
+    wall0 = time.perf_counter()
+    bar = tqdm(total=nsteps, desc=scenario_label(names), unit="step", disable=not progress, leave=False)
+    for k in range(nsteps):
+        if data.time >= scenario.force_start_s:
+            data.xfrc_applied[plant.body_id, :3] = force
+        obs = plant.sensors.observe(data)
+        u = ctrl.step(obs)
+        data.ctrl[:] = u
+        rows["time"].append(data.time)
+        rows["ctrl"].append(data.actuator_force.copy() if k else np.asarray(u))
+        rows["load"].append(obs.load.copy())
+        for key, value in plant.truth().items():
+            rows.setdefault(key, []).append(value)
+        mujoco.mj_step(model, data, nsub)
+        if not np.isfinite(data.qpos).all() or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+            outcome, fell_at = "diverged", data.time
+            break
+        if plant.fallen():
+            outcome, fell_at = "fell", data.time
+            break
+        if k % 100 == 0:
+            bar.update(min(100, nsteps - k))
+    bar.close()
+    series = {key: np.asarray(value) for key, value in rows.items()}
+    result = RunResult(names[0], names[1], outcome, fell_at, series)
+    result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
+    return result
+
+
+def scenario_label(names: tuple[str, str]) -> str:
+    return f"{names[0]} / {names[1]}" if any(names) else "run"
+
+
+def summarise(scenario: Scenario, plant: PendulumPlant, result: RunResult, wall_s: float) -> dict[str, Any]:
+    s = result.series
+    t = s["time"]
+    summary: dict[str, Any] = {
+        "scenario": result.scenario,
+        "controller": result.controller,
+        "model_kind": scenario.model,
+        "slope_deg": scenario.slope_deg,
+        "force_n": list(scenario.force_n),
+        "noise_n": scenario.noise_n,
+        "seed": scenario.seed,
+        "sim_s": float(plant.data.time),
+        "wall_s": wall_s,
+        "outcome": result.outcome,
+        "fell_at_s": result.fell_at_s,
+        "model": plant.model_summary(),
+    }
+    if scenario.model == "pendulum":
+        theta = s["theta"]
+        summary["final"] = {
+            "theta_deg": math.degrees(theta[-1]),
+            "ankle_torque_nm": float(s["ankle_torque"][-1]),
+            "cop_mm": 1000.0 * float(s["cop"][-1]),
+        }
+        summary["settling_s"] = settling_time(t, theta, scenario.force_start_s)
+        if result.outcome == "ok" and scenario.success.settle:
+            last = theta[t >= t[-1] - SETTLE_WINDOW_S]
+            if math.degrees(float(np.ptp(last))) > scenario.success.settle_tol_deg:
+                result.outcome = summary["outcome"] = "diverged"
+    return summary
+
+
+def settling_time(t: np.ndarray, theta: np.ndarray, start_s: float) -> float | None:
+    """[s] after `start_s`, when theta last left a band of 5 % of its change around its final value."""
+    after = t >= start_s
+    if not after.any():
+        return None
+    change = abs(theta[-1] - theta[after][0])
+    if change == 0.0:
+        return 0.0
+    outside = np.nonzero(after & (np.abs(theta - theta[-1]) > SETTLING_BAND * change))[0]
+    return float(t[outside[-1]] - start_s) if outside.size else 0.0

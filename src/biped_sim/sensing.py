@@ -1,0 +1,103 @@
+"""What the real robot sensed: encoder angles and velocities and the load cells, and the CoP.
+
+The controller sees an `Observation` and nothing else: never the floor's slope, the base pose or
+the simulator's contacts. Load cells get optional seeded Gaussian noise and a streaming low-pass
+filter before they reach it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from scipy import signal
+
+
+@dataclass(frozen=True)
+class Observation:
+    """One sample of the robot's own sensors."""
+
+    time: float  # [s]
+    q: np.ndarray  # [rad] encoder angles, in the plant's joint order
+    qd: np.ndarray  # [rad/s] encoder velocities
+    load: np.ndarray  # [N] vertical load cells, after noise and filter
+
+
+def cop_1d(f_heel: float, f_toe: float, l: float) -> float:
+    """Eq. (23): P_CoP = (F_T - F_H) / (F_T + F_H) l, from the foot's centre, + toward the toe. [m]"""
+    total = f_heel + f_toe
+    return (f_toe - f_heel) / total * l if total > 0.0 else 0.0
+
+
+def cop(forces: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Centre of pressure of vertical forces `forces` (n,) at `points` (n, 2): sum f p / sum f. [m]
+
+    The same as eq. (23) along each axis; zeros when nothing is loaded.
+    """
+    total = float(forces.sum())
+    return forces @ points / total if total > 0.0 else np.zeros(points.shape[1])
+
+
+class LoadCellNoise:
+    """Seeded zero-mean Gaussian noise on each cell."""
+
+    def __init__(self, std_n: float, n: int, seed: int) -> None:
+        self.std_n, self.n = std_n, n
+        self.rng = np.random.default_rng(seed)
+
+    def __call__(self, forces: np.ndarray) -> np.ndarray:
+        if self.std_n == 0.0:
+            return forces
+        return forces + self.rng.normal(0.0, self.std_n, self.n)
+
+
+class LowPass:
+    """Second-order Butterworth low-pass filter, run sample by sample (scipy.signal, streaming).
+
+    A cut-off of 0 passes the signal through. The state starts at the first sample's steady state.
+    """
+
+    def __init__(self, cutoff_hz: float, rate_hz: float, n: int) -> None:
+        self.sos = signal.butter(2, cutoff_hz, fs=rate_hz, output="sos") if cutoff_hz > 0 else None
+        self.n = n
+        self.zi: np.ndarray | None = None
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        if self.sos is None:
+            return x
+        if self.zi is None:
+            self.zi = signal.sosfilt_zi(self.sos)[:, :, None] * x[None, None, :]
+        y, self.zi = signal.sosfilt(self.sos, x[None, :], axis=0, zi=self.zi)
+        return y[0]
+
+
+class Sensors:
+    """Reads the named encoder and load-cell sensors of a compiled model into `Observation`s."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        joints: Sequence[str],
+        cells: Sequence[str],
+        noise: LoadCellNoise,
+        lowpass: LowPass,
+    ) -> None:
+        def adr(name: str) -> int:
+            return int(model.sensor(name).adr[0])
+
+        self.q_adr = np.array([adr(f"{j}_pos") for j in joints])
+        self.qd_adr = np.array([adr(f"{j}_vel") for j in joints])
+        self.cell_adr = np.array([adr(c) for c in cells])
+        self.noise, self.lowpass = noise, lowpass
+
+    def raw_load(self, data: mujoco.MjData) -> np.ndarray:
+        """[N] the cells as the simulator measures them, before noise and filter."""
+        return data.sensordata[self.cell_adr]
+
+    def observe(self, data: mujoco.MjData) -> Observation:
+        load = self.lowpass(self.noise(self.raw_load(data)))
+        return Observation(
+            data.time, data.sensordata[self.q_adr].copy(), data.sensordata[self.qd_adr].copy(), load
+        )

@@ -1,0 +1,194 @@
+"""Scenario and controller settings: typed, validated at load, read from TOML files.
+
+A scenario says what is simulated (model, slope, external force, sensor noise, duration); a
+controller file says how the robot is controlled (laws, gains, thresholds, filters). One
+controller file serves every slope: the scenario never tunes it.
+"""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+from typing import Annotated, Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
+
+from biped_sim.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENARIO_DIR = ROOT / "scenarios"
+CONTROLLER_DIR = ROOT / "controllers"
+MODEL_DIR = ROOT / "models"
+
+MAX_SLOPE_DEG = 15.0
+
+
+class _Settings(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+
+
+# --- controller settings -------------------------------------------------------------------------
+
+GravityTerm = Literal["model", "cop", "none"]
+"""The gravity-compensation term: `model` is eq. (2)'s M g L sin(theta) from the encoders and the
+model's mass geometry; `cop` is the paper's slope form M g P_CoP from the load cells; `none` is
+eq. (1)."""
+
+
+class Gains(_Settings):
+    """Gains of eqs. (1), (2) and (24): tau = -kd thetadot + kp (theta_d - theta) + kf int(e) dt - G."""
+
+    kp: float = Field(ge=0.0)  # [N m/rad]
+    kd: float = Field(ge=0.0)  # [N m s/rad]
+    kf: float  # [m/s] on F_H - F_T (eqs. 1, 2); [N/s] on P_CoP - P_d (eq. 24)
+    theta_d: float = Field(0.0, ge=-0.5, le=0.5)  # [rad]
+
+
+class Filter(_Settings):
+    """Low-pass filter on the load-cell signals (second-order Butterworth)."""
+
+    cutoff_hz: float = Field(0.0, ge=0.0, le=200.0)  # [Hz]; 0 turns the filter off
+
+
+class PendulumController(_Settings):
+    """The two-link model's ankle law, eq. (1), (2) or (24)."""
+
+    type: Literal["pendulum"]
+    feedback: Literal["force", "cop"] = "force"  # integrand F_H - F_T (eq. 2) or P_CoP - P_d (eq. 24)
+    gravity: GravityTerm = "model"
+    rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz] control rate
+    p_d: float = Field(0.0, ge=-0.08, le=0.08)  # [m] desired CoP for eq. (24)
+    balance: Gains
+    filter: Filter = Filter()
+
+
+class StandController(_Settings):
+    """Full biped standing in double support.
+
+    Sagittal: eq. (24) on both ankle pitches with the whole-robot CoP along the soles' x axis.
+    Elsewhere (ankle rolls, hip motors): a joint-space PD holding the home posture.
+    """
+
+    type: Literal["stand"]
+    gravity: GravityTerm = "model"
+    rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz]
+    p_d: float = Field(0.0, ge=-0.08, le=0.08)  # [m] desired CoP, soles' x, from the soles' centre
+    sagittal: Gains
+    hold_kp: float = Field(ge=0.0)  # [N m/rad] joint PD on the other motors
+    hold_kd: float = Field(ge=0.0)  # [N m s/rad]
+    filter: Filter = Filter()
+
+
+_CONTROLLERS = (PendulumController, StandController)
+ControllerSettings = Annotated[PendulumController | StandController, Field(discriminator="type")]
+CONTROLLER_TYPES = tuple(c.model_fields["type"].annotation.__args__[0] for c in _CONTROLLERS)
+
+
+# --- scenario settings ---------------------------------------------------------------------------
+
+
+class Success(_Settings):
+    """What a run must do to count as a success (exit code 0)."""
+
+    settle: bool = False  # the pendulum must come to rest by the end
+    settle_tol_deg: float = Field(0.2, gt=0.0)  # [deg] final |theta - mean| window for `settle`
+
+
+class Scenario(_Settings):
+    """What is simulated."""
+
+    model: Literal["pendulum", "biped"]
+    controller: str = Field(min_length=1)  # name in controllers/ or a path
+    seconds: float = Field(gt=0.0, le=600.0)  # [s] simulated time
+    slope_deg: float = Field(0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG)  # [deg], + rises toward +x
+    force_n: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3)  # [N] world, at the CoM
+    force_start_s: float = Field(0.0, ge=0.0)  # [s] the force acts from this time on
+    payload_kg: float = Field(0.0, ge=0.0, le=5.0)  # [kg] added to the body/torso, at its CoM
+    initial_theta_deg: float = Field(0.0, ge=-10.0, le=10.0)  # [deg] pendulum's initial ankle angle
+    noise_n: float = Field(0.0, ge=0.0, le=10.0)  # [N] std of Gaussian noise on each load cell
+    seed: int = Field(0, ge=0)
+    success: Success = Success()
+
+
+# --- loading -------------------------------------------------------------------------------------
+
+
+def resolve(name_or_path: str, directory: Path, what: str) -> Path:
+    """Find a settings file by name in `directory`, or as a path."""
+    path = Path(name_or_path)
+    candidates = [path] if path.suffix == ".toml" else [directory / f"{name_or_path}.toml", path]
+    for candidate in candidates:
+        if candidate.is_file():
+            return candidate
+    names = ", ".join(sorted(p.stem for p in directory.glob("*.toml")))
+    raise ConfigError(
+        name_or_path, None, f"no such {what} file (expected a name in {directory.name}/: {names}; or a path)"
+    )
+
+
+def read_toml(path: Path) -> dict[str, Any]:
+    """Parse a TOML file, turning syntax errors into one-line `ConfigError`s."""
+    try:
+        with path.open("rb") as f:
+            return tomllib.load(f)
+    except tomllib.TOMLDecodeError as e:
+        raise ConfigError(str(path), None, f"malformed TOML ({e})") from None
+    except OSError as e:
+        raise ConfigError(str(path), None, f"cannot read ({e.strerror})") from None
+
+
+def validate(kind: Any, data: dict[str, Any], source: str) -> Any:
+    """Validate `data` against `kind`; the first problem becomes a one-line `ConfigError`."""
+    try:
+        return TypeAdapter(kind).validate_python(data)
+    except ValidationError as e:
+        err = e.errors()[0]
+        key = ".".join(str(p) for p in err["loc"] if not _is_union_tag(p)) or None
+        kind_ = err["type"]
+        if kind_ == "extra_forbidden":
+            expected = "unknown key"
+        elif kind_ == "missing":
+            expected = "missing (required)"
+        elif kind_ in ("union_tag_invalid", "union_tag_not_found"):
+            key = f"{key}.type" if key else "type"
+            got = err["input"].get("type") if isinstance(err["input"], dict) else None
+            expected = f"expected one of {', '.join(map(repr, CONTROLLER_TYPES))} (got {got!r})"
+        elif kind_ in ("too_short", "too_long"):
+            expected = f"expected {err['ctx']['min_length']} numbers (got {err['input']!r})"
+        else:
+            msg = err["msg"].removeprefix("Input should be ")
+            expected = f"expected {msg[0].lower()}{msg[1:]} (got {err['input']!r})"
+        raise ConfigError(source, key, expected) from None
+
+
+def _is_union_tag(part: object) -> bool:
+    return part in CONTROLLER_TYPES
+
+
+def apply_overrides(
+    data: dict[str, Any], overrides: dict[str, Any], source: str
+) -> dict[str, Any]:
+    """Set dotted keys (`balance.kf`) in a nested dict; the result is validated by the caller."""
+    out = _deep_copy(data)
+    for dotted, value in overrides.items():
+        node = out
+        *parents, leaf = dotted.split(".")
+        for part in parents:
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise ConfigError(source, dotted, f"'{part}' is not a table")
+            node = child
+        node[leaf] = value
+    return out
+
+
+def _deep_copy(data: dict[str, Any]) -> dict[str, Any]:
+    return {k: _deep_copy(v) if isinstance(v, dict) else v for k, v in data.items()}
+
+
+def parse_set_value(text: str) -> Any:
+    """A `--set` value as TOML (`0.4`, `true`, `"eq1"`, `[1, 2]`); bare words are strings."""
+    try:
+        return tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text
