@@ -176,5 +176,11 @@
     <jointvel name="right_hip_pitch_vel" joint="right_hip_pitch"/>
     <jointvel name="right_ankle_pitch_vel" joint="right_ankle_pitch"/>
     <jointvel name="right_ankle_roll_vel" joint="right_ankle_roll"/>
+
+    <!-- The hip motors' own encoders: the motor angle is the tendon length. -->
+    <tendonpos name="hip_swing_pos" tendon="hip_swing"/>
+    <tendonpos name="hip_sway_pos" tendon="hip_sway"/>
+    <tendonvel name="hip_swing_vel" tendon="hip_swing"/>
+    <tendonvel name="hip_sway_vel" tendon="hip_sway"/>
   </sensor>
 </mujoco>

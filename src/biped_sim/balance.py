@@ -21,6 +21,10 @@ class PendulumBalance:
         self.dt = 1.0 / settings.rate_hz
         self.integral = 0.0  # tau_f of eq. (9), or the integral of eq. (24)
 
+    def probe(self) -> dict[str, float]:
+        """The controller's internal state, for recording."""
+        return {"integral": self.integral}
+
     def step(self, obs: Observation) -> np.ndarray:
         s, p = self.settings, self.params
         f_heel, f_toe = float(obs.load[0]), float(obs.load[1])

@@ -9,7 +9,10 @@ from __future__ import annotations
 import math
 
 import mujoco
-from biped_sim.model import BODY, PendulumParams, home_state, load_scene
+import numpy as np
+
+from biped_sim.kinematics import CELLS, MOTORS
+from biped_sim.model import BODY, G, PendulumParams, home_state, load_scene, slope_quat
 from biped_sim.sensing import LoadCellNoise, LowPass, Sensors, cop_1d
 from biped_sim.settings import Scenario
 
@@ -68,3 +71,53 @@ class PendulumPlant:
         p = self.params
         return {"M_kg": p.M, "L_m": p.L, "I_kgm2": p.I, "l_m": p.l, "m_kg": p.m}
 
+
+
+class BipedPlant:
+    """The six-motor biped on its (possibly tilted) floor."""
+
+    kind = "biped"
+    joints = MOTORS
+    cells = CELLS
+
+    def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
+        self.scenario = scenario
+        self.model = load_scene(self.kind, scenario.slope_deg, scenario.payload_kg)
+        self.data = mujoco.MjData(self.model)
+        self.sensors = Sensors(
+            self.model,
+            self.joints,
+            self.cells,
+            LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed),
+            LowPass(cutoff_hz, rate_hz, len(self.cells)),
+        )
+        self.body_id = self.model.body(BODY[self.kind]).id
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, slope_quat(scenario.slope_deg))
+        self.floor_axes = rot.reshape(3, 3)  # columns: along the slope, lateral, floor normal
+        self.weight = float(self.model.body_subtreemass[self.body_id]) * G
+
+    def reset(self) -> None:
+        home_state(self.model, self.data, self.kind, self.scenario.slope_deg)
+
+    def torso_in_floor(self) -> np.ndarray:
+        """[m] the torso origin along the slope, across it and above it."""
+        return self.data.xpos[self.body_id] @ self.floor_axes
+
+    def tilt(self) -> float:
+        """[rad] the torso's z axis from the world vertical."""
+        return float(math.acos(min(1.0, self.data.xmat[self.body_id][8])))
+
+    def fallen(self) -> bool:
+        return self.tilt() > FALLEN_RAD or self.torso_in_floor()[2] < 0.12
+
+    def truth(self) -> dict[str, object]:
+        return {
+            "torso": self.torso_in_floor(),
+            "tilt": self.tilt(),
+            "load_raw": self.sensors.raw_load(self.data).copy(),
+            "qpos": self.data.qpos.copy(),
+        }
+
+    def model_summary(self) -> dict[str, float]:
+        return {"M_kg": self.weight / G, "weight_n": self.weight}

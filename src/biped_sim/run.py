@@ -11,9 +11,13 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
+from biped_sim.errors import ConfigError
+
 from biped_sim.balance import PendulumBalance
-from biped_sim.plants import PendulumPlant
-from biped_sim.settings import PendulumController, Scenario
+from biped_sim.kinematics import load_robot
+from biped_sim.plants import BipedPlant, PendulumPlant
+from biped_sim.settings import PendulumController, Scenario, StandController
+from biped_sim.stand import StandBalance
 
 SETTLE_WINDOW_S = 1.0  # [s] the final window in which a settled run must be still
 SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
@@ -31,20 +35,29 @@ class RunResult:
     summary: dict[str, Any] = field(default_factory=dict)
 
 
-def build(scenario: Scenario, controller: Any) -> tuple[PendulumPlant, PendulumBalance]:
-    if scenario.model == "pendulum":
-        if not isinstance(controller, PendulumController):
-            raise TypeError("the pendulum scenario needs a 'pendulum' controller")
+Plant = PendulumPlant | BipedPlant
+Controller = PendulumBalance | StandBalance
+FITS = {"pendulum": (PendulumController,), "biped": (StandController,)}
+
+
+def build(scenario: Scenario, controller: Any, source: str = "controller") -> tuple[Plant, Controller]:
+    """The plant of the scenario's model and the controller of the settings' type."""
+    if not isinstance(controller, FITS[scenario.model]):
+        kinds = " or ".join(repr(c.model_fields["type"].annotation.__args__[0]) for c in FITS[scenario.model])
+        raise ConfigError(source, "type", f"expected {kinds} for a {scenario.model} scenario (got {controller.type!r})")
+    plant: Plant
+    if isinstance(controller, PendulumController):
         plant = PendulumPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
         return plant, PendulumBalance(controller, plant.params)
-    raise NotImplementedError(scenario.model)
+    plant = BipedPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
+    return plant, StandBalance(controller, load_robot())
 
 
 def simulate(
     scenario: Scenario, controller: Any, names: tuple[str, str] = ("", ""), progress: bool = False
 ) -> RunResult:
     """Run `scenario` under `controller` settings; a fall or divergence ends the run early."""
-    plant, ctrl = build(scenario, controller)
+    plant, ctrl = build(scenario, controller, names[1] or "controller")
     model, data = plant.model, plant.data
     plant.reset()
     nsub = max(1, round(1.0 / (controller.rate_hz * model.opt.timestep)))
@@ -64,6 +77,8 @@ def simulate(
         rows["ctrl"].append(data.actuator_force.copy() if k else np.asarray(u))
         rows["load"].append(obs.load.copy())
         for key, value in plant.truth().items():
+            rows.setdefault(key, []).append(value)
+        for key, value in ctrl.probe().items():
             rows.setdefault(key, []).append(value)
         mujoco.mj_step(model, data, nsub)
         if not np.isfinite(data.qpos).all() or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
@@ -85,7 +100,7 @@ def scenario_label(names: tuple[str, str]) -> str:
     return f"{names[0]} / {names[1]}" if any(names) else "run"
 
 
-def summarise(scenario: Scenario, plant: PendulumPlant, result: RunResult, wall_s: float) -> dict[str, Any]:
+def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float) -> dict[str, Any]:
     s = result.series
     t = s["time"]
     summary: dict[str, Any] = {
@@ -114,6 +129,21 @@ def summarise(scenario: Scenario, plant: PendulumPlant, result: RunResult, wall_
             last = theta[t >= t[-1] - SETTLE_WINDOW_S]
             if math.degrees(float(np.ptp(last))) > scenario.success.settle_tol_deg:
                 result.outcome = summary["outcome"] = "diverged"
+    else:
+        last = t >= t[-1] - SETTLE_WINDOW_S
+        load_sum = float(s["load_raw"][last].sum(axis=1).mean())
+        weight = summary["model"]["weight_n"]
+        torso = s["torso"]
+        settled = t >= min(5.0, t[-1] / 2)
+        summary |= {
+            "load_sum_n": load_sum,
+            "load_error_pct": 100.0 * (load_sum / weight - 1.0),
+            "torso_drift_mm": 1000.0 * float(np.linalg.norm(torso[-1] - torso[settled][0])),
+            "final": {
+                "tilt_deg": math.degrees(float(s["tilt"][-1])),
+                "cop_mm": (1000.0 * s["cop"][-1]).tolist(),
+            },
+        }
     return summary
 
 

@@ -192,3 +192,30 @@ def parse_set_value(text: str) -> Any:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
+
+
+def load_settings(
+    scenario_name: str, overrides: dict[str, Any], controller_name: str | None = None
+) -> tuple[Scenario, Any, Path, Path]:
+    """Read and validate a scenario and its controller, with dotted-key overrides applied.
+
+    Keys whose first part is a scenario field go to the scenario, the rest to the controller.
+    Returns (scenario, controller settings, scenario path, controller path).
+    """
+    scenario_path = resolve(scenario_name, SCENARIO_DIR, "scenario")
+    ours = {k: v for k, v in overrides.items() if k.split(".")[0] in Scenario.model_fields}
+    theirs = {k: v for k, v in overrides.items() if k not in ours}
+    if controller_name is not None:
+        ours["controller"] = controller_name
+    data = apply_overrides(read_toml(scenario_path), ours, str(scenario_path))
+    scenario: Scenario = validate(Scenario, data, str(scenario_path))
+    controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
+    data = apply_overrides(read_toml(controller_path), theirs, str(controller_path))
+    return scenario, validate(ControllerSettings, data, str(controller_path)), scenario_path, controller_path
+
+
+def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
+    """Read and validate a controller file alone, with dotted-key overrides applied."""
+    path = resolve(name, CONTROLLER_DIR, "controller")
+    data = apply_overrides(read_toml(path), overrides, str(path))
+    return validate(ControllerSettings, data, str(path)), path

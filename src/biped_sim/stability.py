@@ -1,8 +1,10 @@
-"""Stationary posture and stability of the two-link model under eq. (2), eqs. (10)-(22).
+"""Stationary posture and stability of the two-link model, eqs. (10)-(22).
 
 The paper's matrix (16) is misprinted; `linearisation` is the corrected one (see
-../shared/paper-notes.md), whose characteristic polynomial is exactly eqs. (19)-(22).
-External forces follow the paper's names: `fx` horizontal (+x), `fy` vertical (+ up).
+../shared/paper-notes.md), whose characteristic polynomial is exactly eqs. (19)-(22) for eq. (2).
+The same derivation covers eq. (1) (no gravity term: C_g moves from the tau_f row to the
+thetaddot row) and the paper's slope form M g P_CoP. External forces follow the paper's names:
+`fx` horizontal (+x), `fy` vertical (+ up).
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from biped_sim.model import G, PendulumParams
-from biped_sim.settings import Gains
+from biped_sim.settings import Gains, GravityTerm
 
 
 def equilibrium_angle(p: PendulumParams, fx: float, fy: float) -> float:
@@ -27,24 +29,53 @@ def c_terms(p: PendulumParams, fx: float, fy: float) -> tuple[float, float]:
     return fx * p.L * math.sin(th) + fy * p.L * math.cos(th), p.M * G * p.L * math.cos(th)
 
 
-def linearisation(p: PendulumParams, gains: Gains, fx: float, fy: float) -> np.ndarray:
+def cop_gain_scale(p: PendulumParams, fy: float) -> float:
+    """The slope form's effect: with the foot still, P_CoP (F_H + F_T) = -tau, so the term
+    -M g P_CoP feeds tau back with gain M g / (W - F_y): tau = (eq. 1's torque) / (1 - that gain).
+    The form is eq. (1) with every gain multiplied by this factor (quasi-static load sum)."""
+    return 1.0 / (1.0 - p.M * G / (p.weight - fy))
+
+
+def effective_gains(p: PendulumParams, gains: Gains, gravity: GravityTerm, fy: float) -> Gains:
+    """Gains of the equivalent eq. (1) (`cop`) or the gains themselves (`model`, `none`)."""
+    if gravity != "cop":
+        return gains
+    s = cop_gain_scale(p, fy)
+    return Gains(kp=gains.kp * s, kd=gains.kd * s, kf=gains.kf * s, theta_d=gains.theta_d)
+
+
+def linearisation(
+    p: PendulumParams, gains: Gains, fx: float, fy: float, gravity: GravityTerm = "model"
+) -> np.ndarray:
     """Corrected eq. (16): d/dt (theta, thetadot, tau_f) = A (theta, thetadot, tau_f) near theta_f."""
     cf, cg = c_terms(p, fx, fy)
-    kp, kd, kf = gains.kp, gains.kd, gains.kf
+    g = effective_gains(p, gains, gravity, fy)
+    compensated = gravity == "model"
     return np.array(
         [
             [0.0, 1.0, 0.0],
-            [-(cf + kp) / p.I, -kd / p.I, kf / p.I],
-            [-(cg + kp) / p.l, -kd / p.l, kf / p.l],
+            [-(cf + g.kp - (0.0 if compensated else cg)) / p.I, -g.kd / p.I, g.kf / p.I],
+            [-(g.kp + (cg if compensated else 0.0)) / p.l, -g.kd / p.l, g.kf / p.l],
         ]
     )
 
 
-def characteristic(p: PendulumParams, gains: Gains, fx: float, fy: float) -> tuple[float, float, float]:
-    """Eqs. (19)-(22): (p2, p1, p0) of lambda^3 + p2 lambda^2 + p1 lambda + p0."""
+def characteristic(
+    p: PendulumParams, gains: Gains, fx: float, fy: float, gravity: GravityTerm = "model"
+) -> tuple[float, float, float]:
+    """Eqs. (19)-(22): (p2, p1, p0) of lambda^3 + p2 lambda^2 + p1 lambda + p0.
+
+    For eq. (2): p2 = (K_d l - K_f I)/(I l), p1 = (K_p + C_f)/I, p0 = K_f (C_g - C_f)/(I l);
+    eq. (1) has p1 = (K_p + C_f - C_g)/I, the rest alike.
+    """
     cf, cg = c_terms(p, fx, fy)
-    kp, kd, kf = gains.kp, gains.kd, gains.kf
-    return (kd * p.l - kf * p.I) / (p.I * p.l), (kp + cf) / p.I, kf * (cg - cf) / (p.I * p.l)
+    g = effective_gains(p, gains, gravity, fy)
+    c0 = 0.0 if gravity == "model" else cg
+    return (
+        (g.kd * p.l - g.kf * p.I) / (p.I * p.l),
+        (g.kp + cf - c0) / p.I,
+        g.kf * (cg - cf) / (p.I * p.l),
+    )
 
 
 def routh_hurwitz(p2: float, p1: float, p0: float) -> bool:
@@ -52,17 +83,21 @@ def routh_hurwitz(p2: float, p1: float, p0: float) -> bool:
     return p2 > 0 and p1 > 0 and p0 > 0 and p2 * p1 > p0
 
 
-def kf_window(p: PendulumParams, kp: float, kd: float, fx: float, fy: float) -> tuple[float, float]:
+def kf_window(
+    p: PendulumParams, kp: float, kd: float, fx: float, fy: float, gravity: GravityTerm = "model"
+) -> tuple[float, float]:
     """The open interval of `kf` that Routh-Hurwitz admits for given `kp`, `kd` (empty: lo >= hi).
 
-    From eqs. (20)-(22): p0 > 0 gives kf > 0 (when C_g > C_f); p2 > 0 gives kf < kd l / I;
-    p2 p1 > p0 gives kf < kd l (kp + C_f) / (I (kp + C_g)).
+    p0 > 0 gives kf > 0 (when C_g > C_f); p2 > 0 gives kf < kd l / I; p2 p1 > p0 gives
+    kf < kd l (kp + C_f - c0) / (I (kp + C_g - c0)), with c0 = 0 for eq. (2) and C_g otherwise.
     """
     cf, cg = c_terms(p, fx, fy)
-    if kp + cf <= 0 or cg <= cf:
+    g = effective_gains(p, Gains(kp=kp, kd=kd, kf=0.0), gravity, fy)
+    c0 = 0.0 if gravity == "model" else cg
+    if g.kp + cf - c0 <= 0 or cg <= cf:
         return 0.0, 0.0
-    hi = min(kd * p.l / p.I, kd * p.l * (kp + cf) / (p.I * (kp + cg)))
-    return 0.0, hi
+    hi = min(g.kd * p.l / p.I, g.kd * p.l * (g.kp + cf - c0) / (p.I * (g.kp + cg - c0)))
+    return 0.0, hi * kd / g.kd if g.kd else 0.0
 
 
 @dataclass(frozen=True)
@@ -75,21 +110,33 @@ class StabilityReport:
     roots: list[complex]
     stable: bool
     theta_f: float  # [rad]
+    kf_window: tuple[float, float]  # [m/s] stable kf for these kp, kd
 
     def as_dict(self, p: PendulumParams) -> dict[str, object]:
         return {
             "p2": self.p2,
             "p1": self.p1,
             "p0": self.p0,
-            "roots": [{"re": r.real, "im": r.imag} for r in self.roots],
+            "roots": [[r.real, r.imag] for r in self.roots],
             "stable": self.stable,
             "theta_f_deg": math.degrees(self.theta_f),
+            "kf_window": list(self.kf_window),
             "model": {"M_kg": p.M, "L_m": p.L, "I_kgm2": p.I, "l_m": p.l, "m_kg": p.m},
         }
 
 
-def analyse(p: PendulumParams, gains: Gains, fx: float = 0.0, fy: float = 0.0) -> StabilityReport:
+def analyse(
+    p: PendulumParams, gains: Gains, fx: float = 0.0, fy: float = 0.0, gravity: GravityTerm = "model"
+) -> StabilityReport:
     """Equilibrium, characteristic polynomial, its roots and the Routh-Hurwitz verdict."""
-    p2, p1, p0 = characteristic(p, gains, fx, fy)
+    p2, p1, p0 = characteristic(p, gains, fx, fy, gravity)
     roots = sorted(np.roots([1.0, p2, p1, p0]).tolist(), key=lambda r: (-r.real, r.imag))
-    return StabilityReport(p2, p1, p0, roots, routh_hurwitz(p2, p1, p0), equilibrium_angle(p, fx, fy))
+    return StabilityReport(
+        p2,
+        p1,
+        p0,
+        roots,
+        routh_hurwitz(p2, p1, p0),
+        equilibrium_angle(p, fx, fy),
+        kf_window(p, gains.kp, gains.kd, fx, fy, gravity),
+    )
