@@ -19,7 +19,7 @@ from biped_sim.plants import BipedPlant, PendulumPlant
 from biped_sim.settings import PendulumController, Scenario, StandController
 from biped_sim.stand import StandBalance
 
-SETTLE_WINDOW_S = 1.0  # [s] the final window in which a settled run must be still
+SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be still
 SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
 
 

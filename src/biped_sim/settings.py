@@ -91,7 +91,7 @@ class Success(_Settings):
     """What a run must do to count as a success (exit code 0)."""
 
     settle: bool = False  # the pendulum must come to rest by the end
-    settle_tol_deg: float = Field(0.2, gt=0.0)  # [deg] final |theta - mean| window for `settle`
+    settle_tol_deg: float = Field(0.02, gt=0.0)  # [deg] peak-to-peak theta in the final 2 s
 
 
 class Scenario(_Settings):
