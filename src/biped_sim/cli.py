@@ -28,7 +28,9 @@ def _force(text: str) -> list[float]:
     except ValueError:
         values = []
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
-        raise ConfigError("--force", None, f"expected three numbers FX,FY,FZ in newtons (got {text!r})")
+        raise ConfigError(
+            "--force", None, f"expected three numbers FX,FY,FZ in newtons (got {text!r})"
+        )
     return values
 
 
@@ -37,7 +39,9 @@ def _sets(pairs: list[str]) -> dict[str, Any]:
     for pair in pairs:
         key, sep, value = pair.partition("=")
         if not sep or not key:
-            raise ConfigError("--set", pair, "expected KEY=VALUE with a dotted KEY (balance.kf=0.4)")
+            raise ConfigError(
+                "--set", pair, "expected KEY=VALUE with a dotted KEY (balance.kf=0.4)"
+            )
         out[key.strip()] = parse_set_value(value.strip())
     return out
 
@@ -51,7 +55,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     from biped_sim.run import simulate
 
     overrides = _sets(args.set)
-    for flag, key in (("seconds", "seconds"), ("slope", "slope_deg"), ("noise", "noise_n"), ("seed", "seed")):
+    for flag, key in (
+        ("seconds", "seconds"),
+        ("slope", "slope_deg"),
+        ("noise", "noise_n"),
+        ("seed", "seed"),
+    ):
         if getattr(args, flag) is not None:
             overrides[key] = getattr(args, flag)
     if args.force is not None:
@@ -74,8 +83,14 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 def one_line(summary: dict[str, Any]) -> str:
     """A run's outcome in one line for the terminal."""
-    parts = [f"{summary['scenario']} / {summary['controller']}", f"slope {summary['slope_deg']:+.1f} deg"]
-    parts.append(f"{summary['outcome']}" + (f" at {summary['fell_at_s']:.2f} s" if summary["fell_at_s"] else ""))
+    parts = [
+        f"{summary['scenario']} / {summary['controller']}",
+        f"slope {summary['slope_deg']:+.1f} deg",
+    ]
+    parts.append(
+        f"{summary['outcome']}"
+        + (f" at {summary['fell_at_s']:.2f} s" if summary["fell_at_s"] else "")
+    )
     parts.append(f"{summary['sim_s']:.1f} s simulated in {summary['wall_s']:.1f} s")
     f = summary.get("final", {})
     if "theta_deg" in f:
@@ -83,8 +98,13 @@ def one_line(summary: dict[str, Any]) -> str:
             f"theta {f['theta_deg']:+.3f} deg, ankle torque {f['ankle_torque_nm']:+.4f} N m, CoP {f['cop_mm']:+.2f} mm"
         )
     if "tilt_deg" in f:
-        parts.append(f"torso tilt {f['tilt_deg']:.2f} deg, CoP ({f['cop_mm'][0]:+.2f}, {f['cop_mm'][1]:+.2f}) mm")
-    for key, fmt in (("load_error_pct", "load sum error {:+.2f} %"), ("distance_m", "distance {:.2f} m")):
+        parts.append(
+            f"torso tilt {f['tilt_deg']:.2f} deg, CoP ({f['cop_mm'][0]:+.2f}, {f['cop_mm'][1]:+.2f}) mm"
+        )
+    for key, fmt in (
+        ("load_error_pct", "load sum error {:+.2f} %"),
+        ("distance_m", "distance {:.2f} m"),
+    ):
         if summary.get(key) is not None:
             parts.append(fmt.format(summary[key]))
     return ": ".join(parts[:2]) + ", " + ", ".join(parts[2:])
@@ -95,9 +115,13 @@ def cmd_stability(args: argparse.Namespace) -> int:
     from biped_sim.stability import analyse
 
     gains = {k: getattr(args, k) for k in ("kp", "kd", "kf") if getattr(args, k) is not None}
-    controller, path = load_controller(args.controller, {f"balance.{k}": v for k, v in gains.items()})
+    controller, path = load_controller(
+        args.controller, {f"balance.{k}": v for k, v in gains.items()}
+    )
     if not isinstance(controller, PendulumController):
-        raise ConfigError(str(path), "type", f"expected a 'pendulum' controller (got {controller.type!r})")
+        raise ConfigError(
+            str(path), "type", f"expected a 'pendulum' controller (got {controller.type!r})"
+        )
     fx, _, fz = _force(args.force) if args.force else (0.0, 0.0, 0.0)
     params = PendulumParams.from_model(load_scene("pendulum"))
     report = analyse(params, controller.balance, fx, fz, controller.gravity)
@@ -124,21 +148,33 @@ def parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="run a scenario")
     run.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
-    run.add_argument("--controller", help="a name in controllers/ or a path (default: the scenario's)")
+    run.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
+    )
     run.add_argument("--seconds", type=float, help="simulated time [s]")
-    run.add_argument("--slope", type=float, help="floor slope [deg], + rises in the walking direction")
-    run.add_argument("--force", help="constant external force FX,FY,FZ [N], world frame, at the body's CoM")
+    run.add_argument(
+        "--slope", type=float, help="floor slope [deg], + rises in the walking direction"
+    )
+    run.add_argument(
+        "--force", help="constant external force FX,FY,FZ [N], world frame, at the body's CoM"
+    )
     run.add_argument("--noise", type=float, help="load-cell noise std [N]")
     run.add_argument("--seed", type=int, help="noise seed")
-    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting")
+    run.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
+    )
     run.add_argument("--json", metavar="FILE", help="write the run's summary as JSON")
     run.add_argument("--rrd", metavar="FILE", help="write a rerun recording")
     run.add_argument("--plot", metavar="FILE", help="write a PNG of the run's traces")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
 
-    st = sub.add_parser("stability", help="Routh-Hurwitz analysis of the two-link model, eqs. (16)-(22)")
-    st.add_argument("--controller", default="pendulum", help="a pendulum controller (default: pendulum)")
+    st = sub.add_parser(
+        "stability", help="Routh-Hurwitz analysis of the two-link model, eqs. (16)-(22)"
+    )
+    st.add_argument(
+        "--controller", default="pendulum", help="a pendulum controller (default: pendulum)"
+    )
     st.add_argument("--kp", type=float, help="[N m/rad]")
     st.add_argument("--kd", type=float, help="[N m s/rad]")
     st.add_argument("--kf", type=float, help="[m/s]")

@@ -14,11 +14,21 @@ import numpy as np
 
 from biped_sim.settings import MODEL_DIR
 
-MOTORS = ("left_ankle_roll", "left_ankle_pitch", "right_ankle_roll", "right_ankle_pitch", "hip_swing", "hip_sway")
+MOTORS = (
+    "left_ankle_roll",
+    "left_ankle_pitch",
+    "right_ankle_roll",
+    "right_ankle_pitch",
+    "hip_swing",
+    "hip_sway",
+)
 """The six motors, in actuator order; their encoders are the controller's joint angles."""
 
 CELLS = tuple(
-    f"{side}_sole_{end}_{edge}" for side in ("left", "right") for end in ("front", "rear") for edge in ("outer", "inner")
+    f"{side}_sole_{end}_{edge}"
+    for side in ("left", "right")
+    for end in ("front", "rear")
+    for edge in ("outer", "inner")
 )
 """The eight load cells, left foot first."""
 
@@ -61,10 +71,19 @@ class Kinematics:
         self.data = mujoco.MjData(model)
         self.data.qpos[:7] = [0, 0, 0, 1, 0, 0, 0]
         self.hinge_adr = np.array(
-            [model.joint(j).qposadr[0] for j in (
-                "left_hip_roll", "left_hip_pitch", "left_ankle_pitch", "left_ankle_roll",
-                "right_hip_roll", "right_hip_pitch", "right_ankle_pitch", "right_ankle_roll",
-            )]
+            [
+                model.joint(j).qposadr[0]
+                for j in (
+                    "left_hip_roll",
+                    "left_hip_pitch",
+                    "left_ankle_pitch",
+                    "left_ankle_roll",
+                    "right_hip_roll",
+                    "right_hip_pitch",
+                    "right_ankle_pitch",
+                    "right_ankle_roll",
+                )
+            ]
         )
         self.cell_sites = np.array([model.site(c).id for c in CELLS])
         self.sole_sites = {side: model.site(f"{side}_sole").id for side in ("left", "right")}
@@ -80,7 +99,9 @@ class Kinematics:
 
     def sole(self, side: str) -> SoleFrame:
         sid = self.sole_sites[side]
-        return SoleFrame(self.data.site_xpos[sid].copy(), self.data.site_xmat[sid].reshape(3, 3).copy())
+        return SoleFrame(
+            self.data.site_xpos[sid].copy(), self.data.site_xmat[sid].reshape(3, 3).copy()
+        )
 
     def cells(self) -> np.ndarray:
         """(8, 3) load-cell positions in the torso frame."""

@@ -72,7 +72,6 @@ class PendulumPlant:
         return {"M_kg": p.M, "L_m": p.L, "I_kgm2": p.I, "l_m": p.l, "m_kg": p.m}
 
 
-
 class BipedPlant:
     """The six-motor biped on its (possibly tilted) floor."""
 

@@ -31,7 +31,9 @@ def write_rrd(result: RunResult, path: str | Path) -> None:
         values = values.astype(float).reshape(len(t), -1)
         entity = f"series/{name}"
         labels = NAMES.get(name, [str(i) for i in range(values.shape[1])])[: values.shape[1]]
-        rec.log(entity, rr.SeriesLines(names=labels if values.shape[1] > 1 else [name]), static=True)
+        rec.log(
+            entity, rr.SeriesLines(names=labels if values.shape[1] > 1 else [name]), static=True
+        )
         rec.send_columns(entity, indexes=[time_column], columns=rr.Scalars.columns(scalars=values))
         views.append(rrb.TimeSeriesView(origin=entity, name=name))
     if "torso" in result.series:

@@ -11,12 +11,10 @@ import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from biped_sim.errors import ConfigError
-
 from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
 from biped_sim.plants import BipedPlant, PendulumPlant
-from biped_sim.settings import PendulumController, Scenario, StandController
+from biped_sim.settings import PendulumController, Scenario
 from biped_sim.stand import StandBalance
 
 SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be still
@@ -37,14 +35,10 @@ class RunResult:
 
 Plant = PendulumPlant | BipedPlant
 Controller = PendulumBalance | StandBalance
-FITS = {"pendulum": (PendulumController,), "biped": (StandController,)}
 
 
-def build(scenario: Scenario, controller: Any, source: str = "controller") -> tuple[Plant, Controller]:
+def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
     """The plant of the scenario's model and the controller of the settings' type."""
-    if not isinstance(controller, FITS[scenario.model]):
-        kinds = " or ".join(repr(c.model_fields["type"].annotation.__args__[0]) for c in FITS[scenario.model])
-        raise ConfigError(source, "type", f"expected {kinds} for a {scenario.model} scenario (got {controller.type!r})")
     plant: Plant
     if isinstance(controller, PendulumController):
         plant = PendulumPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
@@ -57,7 +51,7 @@ def simulate(
     scenario: Scenario, controller: Any, names: tuple[str, str] = ("", ""), progress: bool = False
 ) -> RunResult:
     """Run `scenario` under `controller` settings; a fall or divergence ends the run early."""
-    plant, ctrl = build(scenario, controller, names[1] or "controller")
+    plant, ctrl = build(scenario, controller)
     model, data = plant.model, plant.data
     plant.reset()
     nsub = max(1, round(1.0 / (controller.rate_hz * model.opt.timestep)))
@@ -66,7 +60,9 @@ def simulate(
     rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
     outcome, fell_at = "ok", None
     wall0 = time.perf_counter()
-    bar = tqdm(total=nsteps, desc=scenario_label(names), unit="step", disable=not progress, leave=False)
+    bar = tqdm(
+        total=nsteps, desc=scenario_label(names), unit="step", disable=not progress, leave=False
+    )
     for k in range(nsteps):
         if data.time >= scenario.force_start_s:
             data.xfrc_applied[plant.body_id, :3] = force
@@ -81,7 +77,10 @@ def simulate(
         for key, value in ctrl.probe().items():
             rows.setdefault(key, []).append(value)
         mujoco.mj_step(model, data, nsub)
-        if not np.isfinite(data.qpos).all() or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number:
+        if (
+            not np.isfinite(data.qpos).all()
+            or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
+        ):
             outcome, fell_at = "diverged", data.time
             break
         if plant.fallen():

@@ -54,7 +54,9 @@ class PendulumController(_Settings):
     """The two-link model's ankle law, eq. (1), (2) or (24)."""
 
     type: Literal["pendulum"]
-    feedback: Literal["force", "cop"] = "force"  # integrand F_H - F_T (eq. 2) or P_CoP - P_d (eq. 24)
+    feedback: Literal["force", "cop"] = (
+        "force"  # integrand F_H - F_T (eq. 2) or P_CoP - P_d (eq. 24)
+    )
     gravity: GravityTerm = "model"
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz] control rate
     p_d: float = Field(0.0, ge=-0.08, le=0.08)  # [m] desired CoP for eq. (24)
@@ -82,6 +84,8 @@ class StandController(_Settings):
 _CONTROLLERS = (PendulumController, StandController)
 ControllerSettings = Annotated[PendulumController | StandController, Field(discriminator="type")]
 CONTROLLER_TYPES = tuple(c.model_fields["type"].annotation.__args__[0] for c in _CONTROLLERS)
+FITS = {"pendulum": ("pendulum",), "biped": ("stand",)}
+"""The controller types each model can run."""
 
 
 # --- scenario settings ---------------------------------------------------------------------------
@@ -101,7 +105,9 @@ class Scenario(_Settings):
     controller: str = Field(min_length=1)  # name in controllers/ or a path
     seconds: float = Field(gt=0.0, le=600.0)  # [s] simulated time
     slope_deg: float = Field(0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG)  # [deg], + rises toward +x
-    force_n: list[float] = Field([0.0, 0.0, 0.0], min_length=3, max_length=3)  # [N] world, at the CoM
+    force_n: list[float] = Field(
+        [0.0, 0.0, 0.0], min_length=3, max_length=3
+    )  # [N] world, at the CoM
     force_start_s: float = Field(0.0, ge=0.0)  # [s] the force acts from this time on
     payload_kg: float = Field(0.0, ge=0.0, le=5.0)  # [kg] added to the body/torso, at its CoM
     initial_theta_deg: float = Field(0.0, ge=-10.0, le=10.0)  # [deg] pendulum's initial ankle angle
@@ -122,7 +128,9 @@ def resolve(name_or_path: str, directory: Path, what: str) -> Path:
             return candidate
     names = ", ".join(sorted(p.stem for p in directory.glob("*.toml")))
     raise ConfigError(
-        name_or_path, None, f"no such {what} file (expected a name in {directory.name}/: {names}; or a path)"
+        name_or_path,
+        None,
+        f"no such {what} file (expected a name in {directory.name}/: {names}; or a path)",
     )
 
 
@@ -165,9 +173,7 @@ def _is_union_tag(part: object) -> bool:
     return part in CONTROLLER_TYPES
 
 
-def apply_overrides(
-    data: dict[str, Any], overrides: dict[str, Any], source: str
-) -> dict[str, Any]:
+def apply_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str) -> dict[str, Any]:
     """Set dotted keys (`balance.kf`) in a nested dict; the result is validated by the caller."""
     out = _deep_copy(data)
     for dotted, value in overrides.items():
@@ -211,7 +217,15 @@ def load_settings(
     scenario: Scenario = validate(Scenario, data, str(scenario_path))
     controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_toml(controller_path), theirs, str(controller_path))
-    return scenario, validate(ControllerSettings, data, str(controller_path)), scenario_path, controller_path
+    controller = validate(ControllerSettings, data, str(controller_path))
+    if controller.type not in FITS[scenario.model]:
+        kinds = " or ".join(map(repr, FITS[scenario.model]))
+        raise ConfigError(
+            str(controller_path),
+            "type",
+            f"expected {kinds} for a {scenario.model} scenario (got {controller.type!r})",
+        )
+    return scenario, controller, scenario_path, controller_path
 
 
 def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:

@@ -126,7 +126,11 @@ class StabilityReport:
 
 
 def analyse(
-    p: PendulumParams, gains: Gains, fx: float = 0.0, fy: float = 0.0, gravity: GravityTerm = "model"
+    p: PendulumParams,
+    gains: Gains,
+    fx: float = 0.0,
+    fy: float = 0.0,
+    gravity: GravityTerm = "model",
 ) -> StabilityReport:
     """Equilibrium, characteristic polynomial, its roots and the Routh-Hurwitz verdict."""
     p2, p1, p0 = characteristic(p, gains, fx, fy, gravity)

@@ -46,7 +46,9 @@ class StandBalance:
         self.integral += cop_error(float(self.cop[0]), s.p_d) * self.dt
         if s.gravity == "model":
             ankle = soles.point((kin.ankle("left") + kin.ankle("right")) / 2.0)
-            gravity = gravity_model(kin.upper_mass, float(soles.point(kin.upper_com())[0] - ankle[0]))
+            gravity = gravity_model(
+                kin.upper_mass, float(soles.point(kin.upper_com())[0] - ankle[0])
+            )
         elif s.gravity == "cop":
             gravity = gravity_cop(kin.upper_mass, float(self.cop[0]))
         else:

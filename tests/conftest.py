@@ -1,0 +1,23 @@
+"""Shared helpers: load a scenario with overrides and run it."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import pytest
+
+from biped_sim.model import PendulumParams, load_scene
+from biped_sim.run import RunResult, simulate
+from biped_sim.settings import load_settings
+
+
+def run_scenario(name: str, controller: str | None = None, **overrides: Any) -> RunResult:
+    """Run a scenario file with dotted-key overrides (`balance__kf` for `balance.kf`)."""
+    sets = {k.replace("__", "."): v for k, v in overrides.items()}
+    scenario, settings, spath, cpath = load_settings(name, sets, controller)
+    return simulate(scenario, settings, (spath.stem, cpath.stem))
+
+
+@pytest.fixture(scope="session")
+def pendulum_params() -> PendulumParams:
+    return PendulumParams.from_model(load_scene("pendulum"))

@@ -1,0 +1,140 @@
+"""The command line: exit codes, JSON summaries and one-line errors for bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from biped_sim.cli import main
+
+
+def cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "biped_sim.cli", *args], capture_output=True, text=True, timeout=300
+    )
+
+
+def test_stability_json_has_the_promised_keys(tmp_path: Path) -> None:
+    out = tmp_path / "s.json"
+    assert (
+        main(
+            [
+                "stability",
+                "--kp",
+                "10",
+                "--kd",
+                "1",
+                "--kf",
+                "0.1",
+                "--force",
+                "3,0,-2",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
+    report = json.loads(out.read_text())
+    assert {"p2", "p1", "p0", "roots", "stable", "theta_f_deg", "model"} <= report.keys()
+    assert {"M_kg", "L_m", "I_kgm2", "l_m"} <= report["model"].keys()
+    assert report["stable"] is True and len(report["roots"]) == 3
+    assert main(["stability", "--kf", "-0.1", "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["stable"] is False
+
+
+def test_run_writes_the_summary_and_exits_0_on_success(tmp_path: Path) -> None:
+    out = tmp_path / "run.json"
+    assert (
+        main(
+            ["run", "pendulum", "--seconds", "8", "--force", "2,0,0", "--quiet", "--json", str(out)]
+        )
+        == 0
+    )
+    s = json.loads(out.read_text())
+    for key in ("scenario", "controller", "slope_deg", "sim_s", "wall_s", "outcome"):
+        assert key in s
+    assert s["outcome"] == "ok" and s["sim_s"] == pytest.approx(8.0, abs=0.01)
+    assert {"theta_deg", "ankle_torque_nm", "cop_mm"} <= s["final"].keys()
+    assert {"M_kg", "L_m"} <= s["model"].keys()
+
+
+def test_run_exits_1_when_it_falls(tmp_path: Path) -> None:
+    out = tmp_path / "run.json"
+    assert main(["run", "pendulum", "--set", "balance.kf=-0.2", "--quiet", "--json", str(out)]) == 1
+    s = json.loads(out.read_text())
+    assert s["outcome"] == "fell" and s["fell_at_s"] > 0
+
+
+def test_flags_and_set_override_the_files(tmp_path: Path) -> None:
+    out = tmp_path / "run.json"
+    main(
+        [
+            "run",
+            "pendulum",
+            "--seconds",
+            "2",
+            "--slope",
+            "3",
+            "--set",
+            "balance.kp=12",
+            "--quiet",
+            "--json",
+            str(out),
+        ]
+    )
+    s = json.loads(out.read_text())
+    assert s["slope_deg"] == 3.0 and s["sim_s"] == pytest.approx(2.0, abs=0.01)
+
+
+BAD_TOML = 'model = "pendulum"\nseconds = [\n'
+
+
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["run", "no_such_scenario"], "no_such_scenario: no such scenario file"),
+        (["run", "{bad}"], "{bad}: malformed TOML"),
+        (
+            ["run", "pendulum", "--set", "balance.kq=1"],
+            "controllers/pendulum.toml: balance.kq: unknown key",
+        ),
+        (
+            ["run", "pendulum", "--set", 'balance.kp="x"'],
+            "controllers/pendulum.toml: balance.kp: expected a valid number",
+        ),
+        (
+            ["run", "pendulum", "--slope", "60"],
+            "scenarios/pendulum.toml: slope_deg: expected less than or equal to 15",
+        ),
+        (
+            ["run", "pendulum", "--set", "payload_kg=-1"],
+            "scenarios/pendulum.toml: payload_kg: expected greater than or equal to 0",
+        ),
+        (["run", "pendulum", "--force", "1,2"], "--force: expected three numbers"),
+        (["run", "pendulum", "--set", "kp"], "--set: kp: expected KEY=VALUE"),
+        (
+            ["run", "stand", "--controller", "pendulum"],
+            "controllers/pendulum.toml: type: expected 'stand'",
+        ),
+        (
+            ["stability", "--controller", "stand"],
+            "controllers/stand.toml: type: expected a 'pendulum' controller",
+        ),
+    ],
+)
+def test_bad_input_gives_one_line_and_exit_2(
+    tmp_path: Path, args: list[str], expected: str
+) -> None:
+    bad = tmp_path / "bad.toml"
+    bad.write_text(BAD_TOML)
+    args = [str(bad) if a == "{bad}" else a for a in args]
+    expected = expected.replace("{bad}", str(bad))
+    proc = cli(*args)
+    assert proc.returncode == 2, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr
+    assert expected in lines[0]

@@ -1,0 +1,86 @@
+"""Eqs. (15)-(22): the corrected linearisation, Routh-Hurwitz, and its agreement with simulation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from conftest import run_scenario
+
+from biped_sim.model import PendulumParams
+from biped_sim.settings import Gains
+from biped_sim.stability import analyse, characteristic, kf_window, linearisation, routh_hurwitz
+
+FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]
+
+
+@pytest.mark.parametrize("gravity", ["model", "none", "cop"])
+@pytest.mark.parametrize("fx, fy", FORCES)
+def test_polynomial_is_the_characteristic_polynomial_of_the_matrix(
+    pendulum_params: PendulumParams, gravity: str, fx: float, fy: float
+) -> None:
+    gains = Gains(kp=10.0, kd=1.0, kf=0.1)
+    a = linearisation(pendulum_params, gains, fx, fy, gravity)
+    p2, p1, p0 = characteristic(pendulum_params, gains, fx, fy, gravity)
+    np.testing.assert_allclose(np.poly(a), [1.0, p2, p1, p0], rtol=1e-9, atol=1e-9)
+
+
+def test_eq2_polynomial_matches_eqs_20_to_22(pendulum_params: PendulumParams) -> None:
+    p, fx, fy = pendulum_params, 3.0, -2.0
+    kp, kd, kf = 12.0, 1.5, 0.2
+    th = math.atan(-fx / (p.M * 9.81 - fy))
+    cf = fx * p.L * math.sin(th) + fy * p.L * math.cos(th)
+    cg = p.M * 9.81 * p.L * math.cos(th)
+    expected = ((kd * p.l - kf * p.I) / (p.I * p.l), (kp + cf) / p.I, kf * (cg - cf) / (p.I * p.l))
+    assert characteristic(p, Gains(kp=kp, kd=kd, kf=kf), fx, fy) == pytest.approx(
+        expected, rel=1e-12
+    )
+
+
+def test_stable_window_is_bounded_on_both_sides(pendulum_params: PendulumParams) -> None:
+    """p0 > 0 needs kf > 0 and p2 > 0 bounds it: a window in gain space, not a half-line."""
+    lo, hi = kf_window(pendulum_params, 10.0, 1.0, 0.0, 0.0)
+    assert lo == 0.0 and 0.0 < hi < 1.0 * pendulum_params.l / pendulum_params.I
+    for kf, stable in [
+        (-0.01 * hi, False),
+        (0.01 * hi, True),
+        (0.99 * hi, True),
+        (1.01 * hi, False),
+    ]:
+        report = analyse(pendulum_params, Gains(kp=10.0, kd=1.0, kf=kf))
+        assert report.stable is stable
+        assert routh_hurwitz(report.p2, report.p1, report.p0) is (
+            max(r.real for r in report.roots) < 0
+        )
+
+
+GRID_PAIRS = [(5.0, 0.5), (10.0, 1.0), (20.0, 2.0), (10.0, 0.5)]
+GRID_FRACTIONS = [-0.6, -0.2, 0.2, 0.4, 0.6, 0.8, 1.2, 1.6]  # of the stable kf window's width
+GRID = [(kp, kd, f) for kp, kd in GRID_PAIRS for f in GRID_FRACTIONS]
+
+
+@pytest.mark.parametrize("kp, kd, fraction", GRID)
+def test_routh_hurwitz_agrees_with_simulation(
+    pendulum_params: PendulumParams, kp: float, kd: float, fraction: float
+) -> None:
+    """32 gain triples, half inside the window and half outside, each >= 20 % of the window's
+    width away from its edges: a stable verdict settles within 0.02 deg in 40 s from a 2 deg
+    lean, an unstable one falls or fails to settle."""
+    lo, hi = kf_window(pendulum_params, kp, kd, 0.0, 0.0)
+    kf = lo + fraction * (hi - lo)
+    verdict = analyse(pendulum_params, Gains(kp=kp, kd=kd, kf=kf)).stable
+    assert verdict is (0.0 < fraction < 1.0)
+    result = run_scenario(
+        "pendulum",
+        seconds=40.0,
+        force_n=[0.0, 0.0, 0.0],
+        initial_theta_deg=2.0,
+        balance__kp=kp,
+        balance__kd=kd,
+        balance__kf=kf,
+    )
+    settled = result.outcome == "ok"
+    assert settled is verdict, (result.outcome, result.fell_at_s)
+    if settled:
+        assert abs(math.degrees(result.series["theta"][-1])) < 0.02
