@@ -1,0 +1,42 @@
+"""The full biped standing: 30 s still on flat ground and 5 degree slopes, one controller file."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import run_scenario
+
+
+@pytest.mark.parametrize("slope_deg", [0.0, 5.0, -5.0])
+def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
+    result = run_scenario("stand", slope_deg=slope_deg)
+    s = result.summary
+    assert result.outcome == "ok" and s["sim_s"] == pytest.approx(30.0, abs=0.01)
+    assert s["controller"] == "stand"
+    # The eight cells add up to the weight within 2 % (the normal load is W cos(slope)).
+    assert abs(s["load_error_pct"]) < 2.0
+    assert s["load_sum_n"] == pytest.approx(s["model"]["weight_n"] * math.cos(math.radians(slope_deg)), rel=0.005)
+    # Still: the torso moved under 1 mm over the last 25 s, and the CoP sits at P_d = 0.
+    assert s["torso_drift_mm"] < 1.0
+    assert np.abs(s["final"]["cop_mm"]).max() < 1.0
+
+
+def test_the_posture_adapts_to_the_slope() -> None:
+    """Eq. (24) finds the slope through the CoP: on +5 deg the body leans uphill relative to the
+    soles, by about the slope, so the torso ends near the vertical (not square to the floor)."""
+    flat = run_scenario("stand", seconds=10.0)
+    up = run_scenario("stand", seconds=10.0, slope_deg=5.0)
+    assert flat.summary["final"]["tilt_deg"] < 0.1
+    assert up.summary["final"]["tilt_deg"] < 2.0  # square to the slope would be 5 deg
+
+
+def test_same_scenario_and_seed_give_the_same_trajectory() -> None:
+    a = run_scenario("stand", seconds=2.0, noise_n=1.0, seed=7)
+    b = run_scenario("stand", seconds=2.0, noise_n=1.0, seed=7)
+    c = run_scenario("stand", seconds=2.0, noise_n=1.0, seed=8)
+    assert np.array_equal(a.series["qpos"], b.series["qpos"])
+    assert np.array_equal(a.series["load"], b.series["load"])
+    assert not np.array_equal(a.series["load"], c.series["load"])
