@@ -14,7 +14,11 @@ from biped_sim.cli import main
 
 def cli(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "biped_sim.cli", *args], check=False, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "biped_sim.cli", *args],
+        check=False,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
 
 

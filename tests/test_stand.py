@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-
 from conftest import run_scenario
 
 
@@ -18,7 +17,9 @@ def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
     assert s["controller"] == "stand"
     # The eight cells add up to the weight within 2 % (the normal load is W cos(slope)).
     assert abs(s["load_error_pct"]) < 2.0
-    assert s["load_sum_n"] == pytest.approx(s["model"]["weight_n"] * math.cos(math.radians(slope_deg)), rel=0.005)
+    assert s["load_sum_n"] == pytest.approx(
+        s["model"]["weight_n"] * math.cos(math.radians(slope_deg)), rel=0.005
+    )
     # Still: the torso moved under 1 mm over the last 25 s, and the CoP sits at P_d = 0.
     assert s["torso_drift_mm"] < 1.0
     assert np.abs(s["final"]["cop_mm"]).max() < 1.0

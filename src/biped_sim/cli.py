@@ -115,9 +115,10 @@ def cmd_stability(args: argparse.Namespace) -> int:
     from biped_sim.stability import analyse
 
     gains = {k: getattr(args, k) for k in ("kp", "kd", "kf") if getattr(args, k) is not None}
-    controller, path = load_controller(
-        args.controller, {f"balance.{k}": v for k, v in gains.items()}
-    )
+    overrides: dict[str, Any] = {f"balance.{k}": v for k, v in gains.items()}
+    if args.gravity:
+        overrides["gravity"] = args.gravity
+    controller, path = load_controller(args.controller, overrides)
     if not isinstance(controller, PendulumController):
         raise ConfigError(
             str(path), "type", f"expected a 'pendulum' controller (got {controller.type!r})"
@@ -178,6 +179,9 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--kp", type=float, help="[N m/rad]")
     st.add_argument("--kd", type=float, help="[N m s/rad]")
     st.add_argument("--kf", type=float, help="[m/s]")
+    st.add_argument(
+        "--gravity", choices=["model", "cop", "none"], help="the gravity term (default: the file's)"
+    )
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     st.set_defaults(func=cmd_stability)
