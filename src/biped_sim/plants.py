@@ -20,6 +20,23 @@ TIPPED_RAD = 0.05  # [rad] the pendulum's foot has tipped over its heel or toe
 FALLEN_RAD = 0.6  # [rad] body (pendulum) or torso (biped) tilt from the floor's normal: fallen
 
 
+def _setup(
+    plant: PendulumPlant | BipedPlant, scenario: Scenario, cutoff_hz: float, rate_hz: float
+) -> None:
+    """What every plant holds: the compiled scene, its data, the sensors and the pushed body."""
+    plant.scenario = scenario
+    plant.model = load_scene(plant.kind, scenario.slope_deg, scenario.payload_kg)
+    plant.data = mujoco.MjData(plant.model)
+    plant.sensors = Sensors(
+        plant.model,
+        plant.joints,
+        plant.cells,
+        LoadCellNoise(scenario.noise_n, len(plant.cells), scenario.seed),
+        LowPass(cutoff_hz, rate_hz, len(plant.cells)),
+    )
+    plant.body_id = plant.model.body(BODY[plant.kind]).id
+
+
 class PendulumPlant:
     """The two-link model of Fig. 2."""
 
@@ -28,18 +45,8 @@ class PendulumPlant:
     cells = ("F_H", "F_T")
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
-        self.scenario = scenario
-        self.model = load_scene(self.kind, scenario.slope_deg, scenario.payload_kg)
-        self.data = mujoco.MjData(self.model)
+        _setup(self, scenario, cutoff_hz, rate_hz)
         self.params = PendulumParams.from_model(self.model)
-        self.sensors = Sensors(
-            self.model,
-            self.joints,
-            self.cells,
-            LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed),
-            LowPass(cutoff_hz, rate_hz, len(self.cells)),
-        )
-        self.body_id = self.model.body(BODY[self.kind]).id
         self.foot_pitch_adr = int(self.model.joint("foot_pitch").qposadr[0])
         self.ankle_adr = int(self.model.joint("ankle").qposadr[0])
         self.slope = math.radians(scenario.slope_deg)
@@ -80,21 +87,15 @@ class BipedPlant:
     cells = CELLS
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
-        self.scenario = scenario
-        self.model = load_scene(self.kind, scenario.slope_deg, scenario.payload_kg)
-        self.data = mujoco.MjData(self.model)
-        self.sensors = Sensors(
-            self.model,
-            self.joints,
-            self.cells,
-            LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed),
-            LowPass(cutoff_hz, rate_hz, len(self.cells)),
-        )
-        self.body_id = self.model.body(BODY[self.kind]).id
+        _setup(self, scenario, cutoff_hz, rate_hz)
         rot = np.empty(9)
         mujoco.mju_quat2Mat(rot, slope_quat(scenario.slope_deg))
         self.floor_axes = rot.reshape(3, 3)  # columns: along the slope, lateral, floor normal
         self.weight = float(self.model.body_subtreemass[self.body_id]) * G
+        self.sole_geoms = np.array(
+            [[self.model.geom(c).id for c in CELLS[:4]], [self.model.geom(c).id for c in CELLS[4:]]]
+        )
+        self.sole_radius = float(self.model.geom_size[self.sole_geoms[0, 0], 0])
 
     def reset(self) -> None:
         home_state(self.model, self.data, self.kind, self.scenario.slope_deg)
@@ -110,11 +111,17 @@ class BipedPlant:
     def fallen(self) -> bool:
         return self.tilt() > FALLEN_RAD or self.torso_in_floor()[2] < 0.12
 
+    def clearance(self) -> np.ndarray:
+        """[m] (left, right): each sole's lowest point above the floor plane."""
+        heights = self.data.geom_xpos[self.sole_geoms] @ self.floor_axes[:, 2]
+        return heights.min(axis=1) - self.sole_radius
+
     def truth(self) -> dict[str, object]:
         return {
             "torso": self.torso_in_floor(),
             "tilt": self.tilt(),
             "load_raw": self.sensors.raw_load(self.data).copy(),
+            "clearance": self.clearance(),
             "qpos": self.data.qpos.copy(),
         }
 

@@ -1,0 +1,72 @@
+"""Walking outcomes from a run's recorded series: distance, drift, steps, clearance, saturation,
+and how the CoP tracked P_d in double support (Fig. 5)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from biped_sim.gait import Phase
+
+LAG_MAX_S = 0.3  # [s] the longest CoP lag searched for
+
+
+def landings(phase: np.ndarray) -> np.ndarray:
+    """Indices where single support ends in double support (the swing foot landed)."""
+    single = (phase == Phase.LEFT_SUPPORT) | (phase == Phase.RIGHT_SUPPORT)
+    return np.nonzero(single[:-1] & (phase[1:] == Phase.DOUBLE_SUPPORT))[0] + 1
+
+
+def swing_clearances(phase: np.ndarray, clearance: np.ndarray) -> list[float]:
+    """[m] for each completed single support, the swing sole's highest lowest point."""
+    out = []
+    edges = np.nonzero(np.diff(phase) != 0)[0] + 1
+    bounds = np.concatenate([[0], edges, [len(phase)]])
+    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
+        p = phase[start]
+        if p not in (Phase.LEFT_SUPPORT, Phase.RIGHT_SUPPORT) or stop == len(phase):
+            continue
+        swing = 1 if p == Phase.LEFT_SUPPORT else 0
+        out.append(float(clearance[start:stop, swing].max()))
+    return out
+
+
+def tracking(
+    t: np.ndarray, phase: np.ndarray, cop_y: np.ndarray, p_d: np.ndarray
+) -> tuple[float, float]:
+    """RMS of P_CoP - P_d in double support [m], and the lag [s] that minimises it."""
+    ds = phase == Phase.DOUBLE_SUPPORT
+    if ds.sum() < 10:
+        return float("nan"), float("nan")
+    rms = float(np.sqrt(np.mean((cop_y[ds] - p_d[ds]) ** 2)))
+    dt = float(np.median(np.diff(t)))
+    best, lag = np.inf, 0
+    for k in range(int(LAG_MAX_S / dt) + 1):
+        both = ds[: len(ds) - k] & ds[k:]
+        if both.sum() < 10:
+            break
+        err = np.mean((cop_y[k:][both] - p_d[: len(p_d) - k][both]) ** 2)
+        if err < best:
+            best, lag = err, k
+    return rms, lag * dt
+
+
+def walk_metrics(
+    series: dict[str, np.ndarray], ctrl_limit: np.ndarray, sim_s: float
+) -> dict[str, Any]:
+    t, phase, torso = series["time"], series["phase"], series["torso"]
+    distance = float(torso[-1, 0] - torso[0, 0])
+    clear = swing_clearances(phase, series["clearance"])
+    saturated = (np.abs(series["ctrl"]) >= 0.999 * ctrl_limit).any(axis=1)
+    rms, lag = tracking(t, phase, series["cop"][:, 1], series["p_d"])
+    return {
+        "steps": int(len(landings(phase))),
+        "distance_m": distance,
+        "lateral_m": float(torso[-1, 1] - torso[0, 1]),
+        "speed_mps": distance / sim_s if sim_s > 0 else 0.0,
+        "min_swing_clearance_mm": 1000.0 * min(clear) if clear else None,
+        "saturation": float(saturated.mean()),
+        "cop_ds_rms_mm": 1000.0 * rms,
+        "cop_ds_lag_ms": 1000.0 * lag,
+    }
