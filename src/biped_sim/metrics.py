@@ -3,6 +3,7 @@ and how the CoP tracked P_d in double support (Fig. 5)."""
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -23,7 +24,7 @@ def swing_clearances(phase: np.ndarray, clearance: np.ndarray) -> list[float]:
     out = []
     edges = np.nonzero(np.diff(phase) != 0)[0] + 1
     bounds = np.concatenate([[0], edges, [len(phase)]])
-    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
+    for start, stop in itertools.pairwise(bounds):
         p = phase[start]
         if p not in (Phase.LEFT_SUPPORT, Phase.RIGHT_SUPPORT) or stop == len(phase):
             continue
@@ -61,7 +62,7 @@ def walk_metrics(
     saturated = (np.abs(series["ctrl"]) >= 0.999 * ctrl_limit).any(axis=1)
     rms, lag = tracking(t, phase, series["cop"][:, 1], series["p_d"])
     return {
-        "steps": int(len(landings(phase))),
+        "steps": len(landings(phase)),
         "distance_m": distance,
         "lateral_m": float(torso[-1, 1] - torso[0, 1]),
         "speed_mps": distance / sim_s if sim_s > 0 else 0.0,
