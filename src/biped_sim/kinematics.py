@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from biped_sim.model import G
 from biped_sim.settings import MODEL_DIR
 
 MOTORS = (
@@ -94,7 +95,11 @@ class Kinematics:
 
     def update(self, motor_q: np.ndarray) -> None:
         """Set the pose from the six motor angles."""
-        self.data.qpos[self.hinge_adr] = joint_angles(motor_q)
+        self.set_joints(joint_angles(motor_q))
+
+    def set_joints(self, q: np.ndarray) -> None:
+        """Set the pose from the eight hinge angles (qpos order, see `joint_angles`)."""
+        self.data.qpos[self.hinge_adr] = q
         mujoco.mj_kinematics(self.model, self.data)
 
     def sole(self, side: str) -> SoleFrame:
@@ -115,3 +120,21 @@ class Kinematics:
         """The CoM of the links above the ankles, in the torso frame."""
         m = self.model.body_mass[self.upper]
         return m @ self.data.xipos[self.upper] / m.sum()
+
+    def com(self, without: tuple[str, ...] = ()) -> np.ndarray:
+        """The CoM of the robot, or of the robot without the named feet, in the torso frame."""
+        m = self.model.body_mass.copy()
+        for side in without:
+            m[self.foot_bodies[side]] = 0.0
+        return m @ self.data.xipos / m.sum()
+
+    def mass_without(self, *sides: str) -> float:
+        """[kg] the robot's mass without the named feet (the mass above a support ankle)."""
+        return self.total_mass - sum(float(self.model.body_mass[self.foot_bodies[s]]) for s in sides)
+
+    def potential(self, side: str) -> float:
+        """[J] the robot's potential energy with gravity taken normal to the `side` sole, from the
+        encoders alone (the floor's slope is unknown to the robot)."""
+        sole = self.sole(side)
+        m = self.model.body_mass
+        return G * float(sole.rot[:, 2] @ (m @ self.data.xipos - m.sum() * sole.origin))

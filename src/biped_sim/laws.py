@@ -20,13 +20,10 @@ from biped_sim.model import G
 from biped_sim.settings import Gains
 
 
-def balance_torque(
-    gains: Gains, theta: float, theta_dot: float, integral: float, gravity: float
-) -> float:
-    """Eqs. (1), (2), (24): the ankle torque [N m] from the encoder state and the force integral."""
-    return (
-        -gains.kd * theta_dot + gains.kp * (gains.theta_d - theta) + gains.kf * integral - gravity
-    )
+def balance_torque(gains: Gains, theta_error: float, theta_dot: float, integral: float, gravity: float) -> float:
+    """Eqs. (1), (2), (24): the ankle torque [N m], with theta_error = theta_d - theta [rad] and
+    theta_dot the velocity (or its error from a reference's) [rad/s]."""
+    return -gains.kd * theta_dot + gains.kp * theta_error + gains.kf * integral - gravity
 
 
 def force_error(f_heel: float, f_toe: float) -> float:

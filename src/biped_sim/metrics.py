@@ -11,6 +11,7 @@ import numpy as np
 from biped_sim.gait import Phase
 
 LAG_MAX_S = 0.3  # [s] the longest CoP lag searched for
+END_WINDOW_S = 2.0  # [s] the torso's final position: its mean over this window
 
 
 def landings(phase: np.ndarray) -> np.ndarray:
@@ -37,7 +38,7 @@ def tracking(
     t: np.ndarray, phase: np.ndarray, cop_y: np.ndarray, p_d: np.ndarray
 ) -> tuple[float, float]:
     """RMS of P_CoP - P_d in double support [m], and the lag [s] that minimises it."""
-    ds = phase == Phase.DOUBLE_SUPPORT
+    ds = (phase == Phase.DOUBLE_SUPPORT) & np.isfinite(cop_y) & np.isfinite(p_d)
     if ds.sum() < 10:
         return float("nan"), float("nan")
     rms = float(np.sqrt(np.mean((cop_y[ds] - p_d[ds]) ** 2)))
@@ -54,17 +55,20 @@ def tracking(
 
 
 def walk_metrics(
-    series: dict[str, np.ndarray], ctrl_limit: np.ndarray, sim_s: float
+    series: dict[str, np.ndarray], ctrl_limit: np.ndarray, sim_s: float, fell: bool
 ) -> dict[str, Any]:
+    """Distance and drift of the torso (its mean over the last 2 s, which averages out the
+    lateral sway of a step; the last sample after a fall), steps, clearance, saturation, CoP."""
     t, phase, torso = series["time"], series["phase"], series["torso"]
-    distance = float(torso[-1, 0] - torso[0, 0])
+    end = torso[-1] if fell else torso[t >= t[-1] - END_WINDOW_S].mean(axis=0)
+    distance = float(end[0] - torso[0, 0])
     clear = swing_clearances(phase, series["clearance"])
     saturated = (np.abs(series["ctrl"]) >= 0.999 * ctrl_limit).any(axis=1)
     rms, lag = tracking(t, phase, series["cop"][:, 1], series["p_d"])
     return {
         "steps": len(landings(phase)),
         "distance_m": distance,
-        "lateral_m": float(torso[-1, 1] - torso[0, 1]),
+        "lateral_m": float(end[1] - torso[0, 1]),
         "speed_mps": distance / sim_s if sim_s > 0 else 0.0,
         "min_swing_clearance_mm": 1000.0 * min(clear) if clear else None,
         "saturation": float(saturated.mean()),

@@ -14,8 +14,10 @@ from tqdm import tqdm
 from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
 from biped_sim.plants import BipedPlant, PendulumPlant
-from biped_sim.settings import PendulumController, Scenario
+from biped_sim.metrics import walk_metrics
+from biped_sim.settings import PendulumController, Scenario, StandController
 from biped_sim.stand import StandBalance
+from biped_sim.walk import WalkBalance
 
 SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be still
 SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
@@ -34,7 +36,7 @@ class RunResult:
 
 
 Plant = PendulumPlant | BipedPlant
-Controller = PendulumBalance | StandBalance
+Controller = PendulumBalance | StandBalance | WalkBalance
 
 
 def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
@@ -44,7 +46,9 @@ def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
         plant = PendulumPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
         return plant, PendulumBalance(controller, plant.params)
     plant = BipedPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
-    return plant, StandBalance(controller, load_robot())
+    if isinstance(controller, StandController):
+        return plant, StandBalance(controller, load_robot())
+    return plant, WalkBalance(controller, load_robot())
 
 
 def simulate(
@@ -143,7 +147,26 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
                 "cop_mm": (1000.0 * s["cop"][-1]).tolist(),
             },
         }
+        if "phase" in s:
+            summary |= walk_metrics(
+                s, plant.model.actuator_ctrlrange[:, 1], summary["sim_s"], result.outcome != "ok"
+            )
+            if result.outcome == "ok" and not meets(summary, scenario):
+                result.outcome = summary["outcome"] = "short"
     return summary
+
+
+def meets(summary: dict[str, Any], scenario: Scenario) -> bool:
+    """Whether a walk that did not fall met its scenario's success criterion."""
+    c = scenario.success
+    distance = summary["distance_m"]
+    clearance = summary["min_swing_clearance_mm"]
+    return (
+        distance >= c.min_distance_m
+        and abs(summary["lateral_m"]) <= c.max_lateral_fraction * max(distance, 1e-9)
+        and (clearance is None or clearance >= c.min_clearance_mm)
+        and summary["saturation"] <= c.max_saturation
+    )
 
 
 def settling_time(t: np.ndarray, theta: np.ndarray, start_s: float) -> float | None:

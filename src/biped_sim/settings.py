@@ -81,10 +81,84 @@ class StandController(_Settings):
     filter: Filter = Filter()
 
 
-_CONTROLLERS = (PendulumController, StandController)
-ControllerSettings = Annotated[PendulumController | StandController, Field(discriminator="type")]
+class DoubleSupport(_Settings):
+    """Eqs. (24)-(26) on the sway coordinate phi, with P_d(t) a quintic to the front foot's centre."""
+
+    balance: Gains  # kp, kd on a CoM posture reference; kf on P_CoP - P_d
+    duration_s: float = Field(gt=0.0, le=5.0)  # [s] of the P_d and CoM quintics
+    switch_m: float = Field(gt=0.0, le=0.1)  # [m] CoP this close (laterally) to the new foot: single
+    switch_cutoff_hz: float = Field(gt=0.0, le=200.0)  # [Hz] first-order low-pass on the switching CoP
+    start_cutoff_hz: float = Field(gt=0.0, le=200.0)  # [Hz] the CoP P_d starts from, low-passed
+    min_dwell_s: float = Field(ge=0.0, le=2.0)  # [s] before lift-off may fire
+    pitch_kp: float = Field(ge=0.0)  # [N m/rad] each sole held square to the torso
+    pitch_kd: float = Field(ge=0.0)  # [N m s/rad]
+
+
+class SingleSupport(_Settings):
+    """Eq. (24) on the support ankle roll with a constant P_d, the slant late in the phase."""
+
+    balance: Gains  # kp, kd on a CoM posture reference; kf on P_CoP - P_d
+    p_d_m: float = Field(ge=0.0, le=0.065)  # [m] P_d from the support foot's centre, inward
+    slant_m: float = Field(ge=0.0, le=0.065)  # [m] more inward P_d late in the phase
+    slant_start_s: float = Field(ge=0.0, le=5.0)  # [s] into single support
+    min_dwell_s: float = Field(ge=0.0, le=2.0)  # [s] before touchdown may fire
+    pitch_kp: float = Field(ge=0.0)  # [N m/rad] support sole square to the torso
+    pitch_kd: float = Field(ge=0.0)
+
+
+class Hips(_Settings):
+    """Single support's hip motors: PD trajectories, no gravity compensation of the swing."""
+
+    swing_rad: float = Field(ge=0.0, le=0.5)  # [rad] hip_swing target, +- by support side
+    swing_s: float = Field(gt=0.0, le=5.0)  # [s] quintic to it
+    swing_kp: float = Field(ge=0.0)  # [N m/rad]
+    swing_kd: float = Field(ge=0.0)
+    sway_kp: float = Field(ge=0.0)  # [N m/rad] on the torso's roll relative to the support sole
+    sway_kd: float = Field(ge=0.0)
+    lift_rad: float = Field(ge=0.0, le=0.5)  # [rad] sin^2 bump of torso roll that lifts the swing foot
+    lift_s: float = Field(gt=0.0, le=5.0)  # [s]
+    sway_feedforward: bool  # hold the swing leg's weight (encoder kinematics)
+
+
+class SwingAnkle(_Settings):
+    """The swing sole held parallel to the support sole, softened late in the swing."""
+
+    kp: float = Field(ge=0.0)  # [N m/rad]
+    kd: float = Field(ge=0.0)
+    soften_after_s: float = Field(ge=0.0, le=5.0)  # [s]
+    soften: float = Field(ge=0.0, le=1.0)  # kp factor after that
+
+
+class Switching(_Settings):
+    """Touchdown and fall thresholds, fractions of the robot's weight W (40.4 N)."""
+
+    touchdown: float = Field(gt=0.0, lt=1.0)  # swing-foot load above this W: touchdown...
+    unloaded: float = Field(gt=0.0, lt=1.0)  # ...once it first fell below this W (hysteresis)
+    fallen: float = Field(gt=0.0, lt=1.0)  # total load below this W...
+    fallen_s: float = Field(gt=0.0, le=5.0)  # ...for this long: FALLEN
+
+
+class WalkController(_Settings):
+    """The phase-switching gait of the paper's "Actual control" and "Switching" sections."""
+
+    type: Literal["walk"]
+    gravity: GravityTerm = "model"
+    gravity_cop_cutoff_hz: float = Field(0.0, ge=0.0, le=200.0)  # [Hz] low-pass on `cop`'s P_CoP; 0 off
+    rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz]
+    double_support: DoubleSupport
+    single_support: SingleSupport
+    hips: Hips
+    swing_ankle: SwingAnkle
+    switching: Switching
+    filter: Filter = Filter()
+
+
+_CONTROLLERS = (PendulumController, StandController, WalkController)
+ControllerSettings = Annotated[
+    PendulumController | StandController | WalkController, Field(discriminator="type")
+]
 CONTROLLER_TYPES = tuple(c.model_fields["type"].annotation.__args__[0] for c in _CONTROLLERS)
-FITS = {"pendulum": ("pendulum",), "biped": ("stand",)}
+FITS = {"pendulum": ("pendulum",), "biped": ("stand", "walk")}
 """The controller types each model can run."""
 
 
@@ -92,9 +166,13 @@ FITS = {"pendulum": ("pendulum",), "biped": ("stand",)}
 
 
 class Success(_Settings):
-    """What a run must do to count as a success (exit code 0)."""
+    """What a run must do to count as a success (exit code 0), besides not falling."""
 
     settle: bool = False  # the pendulum must come to rest by the end
+    min_distance_m: float = Field(0.0, ge=0.0)  # [m] walked forward along the slope
+    max_lateral_fraction: float = Field(1.0, gt=0.0)  # |lateral drift| / distance
+    min_clearance_mm: float = Field(0.0, ge=0.0)  # [mm] every step's swing clearance
+    max_saturation: float = Field(1.0, ge=0.0, le=1.0)  # fraction of control steps at a motor limit
     settle_tol_deg: float = Field(0.02, gt=0.0)  # [deg] peak-to-peak theta in the final 2 s
 
 

@@ -1,0 +1,106 @@
+"""Sweeps over scenarios and settings, run in parallel processes with a progress bar:
+the paper's ablation (slope x gravity term) and Fig. 1's invariance of the CoP across grounds."""
+
+from __future__ import annotations
+
+import os
+import re
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from biped_sim.gait import Phase
+from biped_sim.run import RunResult, simulate
+from biped_sim.settings import load_settings
+
+SLOPES = (-5.0, 0.0, 5.0)
+GRAVITY_TERMS = ("model", "cop", "none")
+CYCLE_SAMPLES = 100  # points per normalised gait cycle
+README_MARKERS = ("<!-- ablation:start -->", "<!-- ablation:end -->")
+
+
+def _run(job: tuple[str, dict[str, Any], str | None]) -> RunResult:
+    scenario_name, overrides, controller = job
+    scenario, settings, spath, cpath = load_settings(scenario_name, overrides, controller)
+    return simulate(scenario, settings, (spath.stem, cpath.stem))
+
+
+def run_many(jobs: list[tuple[str, dict[str, Any], str | None]], workers: int | None = None) -> list[RunResult]:
+    """Run jobs (scenario, overrides, controller) in processes, in order, with a progress bar.
+
+    Settings are validated here first, so bad input fails before any work starts."""
+    for name, overrides, controller in jobs:
+        load_settings(name, overrides, controller)
+    workers = workers or min(len(jobs), os.cpu_count() or 1)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        return list(tqdm(pool.map(_run, jobs), total=len(jobs), desc="runs", unit="run"))
+
+
+def ablation(scenario: str, controller: str | None, seconds: float, workers: int | None = None) -> list[dict[str, Any]]:
+    """Slope x gravity term -> outcome, steps, distance (the paper's "walks on the slope had not
+    succeeded before the gravitational compensation was introduced")."""
+    jobs = [
+        (scenario, {"slope_deg": s, "seconds": seconds, "gravity": g}, controller)
+        for s in SLOPES
+        for g in GRAVITY_TERMS
+    ]
+    rows = []
+    for (_, overrides, _), result in zip(jobs, run_many(jobs, workers), strict=True):
+        s = result.summary
+        rows.append(
+            {
+                "slope_deg": overrides["slope_deg"],
+                "gravity": overrides["gravity"],
+                "outcome": s["outcome"],
+                "fell_at_s": s["fell_at_s"],
+                "steps": s.get("steps"),
+                "distance_m": s.get("distance_m"),
+            }
+        )
+    return rows
+
+
+def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:
+    """The ablation as a Markdown table."""
+    lines = [
+        f"| slope [deg] | gravity term | outcome ({seconds:g} s) | steps | distance [m] |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        outcome = r["outcome"] + (f" at {r['fell_at_s']:.1f} s" if r["fell_at_s"] else "")
+        steps = "" if r["steps"] is None else str(r["steps"])
+        dist = "" if r["distance_m"] is None else f"{r['distance_m']:.2f}"
+        lines.append(f"| {r['slope_deg']:+.0f} | {r['gravity']} | {outcome} | {steps} | {dist} |")
+    return "\n".join(lines)
+
+
+def write_between_markers(path: Path, text: str) -> None:
+    """Replace what stands between the ablation markers in `path` with `text`."""
+    start, end = README_MARKERS
+    body = path.read_text()
+    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.S)
+    if not pattern.search(body):
+        raise ValueError(f"{path}: no {start} ... {end} markers")
+    path.write_text(pattern.sub(lambda _: f"{start}\n{text}\n{end}", body))
+
+
+def cycle_profiles(result: RunResult, names: tuple[str, ...], skip_s: float = 10.0) -> dict[str, np.ndarray]:
+    """Each series averaged over gait cycles (left-support start to left-support start), after
+    `skip_s`, resampled on CYCLE_SAMPLES points of normalised cycle time."""
+    s = result.series
+    t, phase = s["time"], s["phase"]
+    starts = np.nonzero((phase[1:] == Phase.LEFT_SUPPORT) & (phase[:-1] != Phase.LEFT_SUPPORT))[0] + 1
+    starts = starts[t[starts] >= skip_s]
+    out: dict[str, np.ndarray] = {}
+    u = np.linspace(0.0, 1.0, CYCLE_SAMPLES, endpoint=False)
+    for name in names:
+        values = np.asarray(s[name], dtype=float).reshape(len(t), -1)
+        cycles = [
+            np.stack([np.interp(u, np.linspace(0, 1, b - a, endpoint=False), values[a:b, k]) for k in range(values.shape[1])], axis=1)
+            for a, b in zip(starts[:-1], starts[1:], strict=True)
+        ]
+        out[name] = np.mean(cycles, axis=0) if cycles else np.full((CYCLE_SAMPLES, values.shape[1]), np.nan)
+    return out

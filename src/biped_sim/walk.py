@@ -1,0 +1,235 @@
+"""The walking controller: the paper's phase-switching gait ("Actual control", "Switching").
+
+It reads an `Observation` only (six motor encoders, eight load cells, time) and knows the robot's
+own geometry and masses (`Kinematics`); every lateral quantity is in a sole's frame, so nothing
+depends on the floor's slope, which the robot never learns.
+
+- Double support: eq. (24) on the sway coordinate phi (eqs. 25-26), P_d(t) a quintic from the CoP
+  at the phase's start to the centre of the new support foot; the kp, kd terms follow a CoM
+  quintic to the same point; the sagittal hip motor gives zero output.
+- Single support: eq. (24) on the support ankle roll with a constant P_d (more inward late in the
+  phase: the slant that promotes landing); the hip motors follow PD trajectories.
+
+Lateral axes (derived for this model): a leg's lean toward +y on its flat sole is its ankle roll,
+and the ankle-roll torque is the paper's tau in that sense; a still sole gives P_y = -tau / W, so
+eq. (24)'s kf is negative.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+
+from biped_sim.gait import OTHER, Phase, PhaseMachine
+from biped_sim.kinematics import MOTORS, Kinematics, joint_angles
+from biped_sim.laws import balance_torque, gravity_cop
+from biped_sim.model import G
+from biped_sim.references import blend, quintic_from
+from biped_sim.sensing import LowPass, Observation, cop
+from biped_sim.settings import WalkController
+from biped_sim.sway import ROLLS, sway_jacobian, sway_torques
+
+# Indices into the eight hinge angles (see kinematics.joint_angles).
+HIP_ROLL = {"left": 0, "right": 4}
+HIP_PITCH = {"left": 1, "right": 5}
+ANKLE_PITCH = {"left": 2, "right": 6}
+ANKLE_ROLL = {"left": 3, "right": 7}
+ROLL_IDX = [HIP_ROLL["left"], HIP_ROLL["right"], ANKLE_ROLL["left"], ANKLE_ROLL["right"]]
+# Indices into the six motors.
+U_ROLL = {side: MOTORS.index(f"{side}_ankle_roll") for side in ("left", "right")}
+U_PITCH = {side: MOTORS.index(f"{side}_ankle_pitch") for side in ("left", "right")}
+U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
+CELL_SLICE = {"left": slice(0, 4), "right": slice(4, 8)}
+EPS = 1e-4  # [rad] finite-difference step on the encoder kinematics
+assert len(ROLLS) == len(ROLL_IDX)
+
+
+def first_order(previous: float | None, x: float, cutoff_hz: float, dt: float) -> float:
+    """One step of a first-order low-pass, starting at the first sample."""
+    if previous is None:
+        return x
+    a = dt / (dt + 1.0 / (2.0 * math.pi * cutoff_hz))
+    return previous + a * (x - previous)
+
+
+class WalkBalance:
+    """`step(obs) -> ctrl` for the six motors; `probe()` its internal state for recording."""
+
+    def __init__(self, settings: WalkController, robot: mujoco.MjModel) -> None:
+        self.settings = settings
+        self.kin = Kinematics(robot)
+        self.weight = self.kin.total_mass * G
+        self.machine = PhaseMachine(settings, self.weight)
+        self.dt = 1.0 / settings.rate_hz
+        self.cop_filter = LowPass(settings.gravity_cop_cutoff_hz, settings.rate_hz, 1)
+        self.integral = 0.0  # of P_CoP - P_d, eq. (24); reset at every phase change
+        self.frame = "right"  # double support's frame: the sole the CoP leaves
+        self.switch_cop: float | None = None  # low-passed lateral CoP for the switching rule
+        self.support_cop: float | None = None  # low-passed CoP of the support sole
+        self.ds_start: tuple[float, float, float] | None = None  # P_d's start, CoM and its rate
+        self.swing_start = 0.0  # [rad] hip_swing at the start of single support
+        self.record: dict[str, float] = {"cop_y": math.nan, "p_d": math.nan, "tau": 0.0, "grav": 0.0}
+
+    def probe(self) -> dict[str, object]:
+        """What the controller believes, for recording: phase, lateral CoP and P_d [m]."""
+        return {
+            "phase": int(self.machine.phase),
+            "cop": np.array([0.0, self.record["cop_y"]]),
+            "p_d": self.record["p_d"],
+            "tau_balance": self.record["tau"],
+            "gravity_term": self.record["grav"],
+        }
+
+    def step(self, obs: Observation) -> np.ndarray:
+        kin, s = self.kin, self.settings
+        q, qd = joint_angles(obs.q), joint_angles(obs.qd)
+        load = obs.load
+        kin.set_joints(q)
+        frame = kin.sole(self.frame)
+        cop_frame = cop(load, frame.point(kin.cells())[:, :2])
+        target_y = float(frame.point(kin.sole(self.machine.target).origin)[1])
+        self.switch_cop = first_order(
+            self.switch_cop, float(cop_frame[1]), s.double_support.switch_cutoff_hz, self.dt
+        )
+        before = self.machine.phase
+        left, right = float(load[:4].sum()), float(load[4:].sum())
+        if self.machine.update(obs.time, left, right, self.switch_cop, target_y):
+            self.integral = 0.0
+            if self.machine.phase is Phase.DOUBLE_SUPPORT:
+                self.frame = "left" if before is Phase.LEFT_SUPPORT else "right"
+                self.switch_cop, self.ds_start = None, None
+            else:
+                self.swing_start = float(q[HIP_PITCH["left"]])
+        phase = self.machine.phase
+        if phase is Phase.FALLEN:
+            return np.zeros(len(MOTORS))
+        if phase is Phase.DOUBLE_SUPPORT:
+            return self._double_support(obs.time, q, qd, load)
+        return self._single_support(obs.time, q, qd, load, self.machine.support)
+
+    def _gravity(self, model_term: float, p_cop: float, mass: float) -> float:
+        """The selected gravity term: the model's, the paper's M g P_CoP, or none (eq. 1)."""
+        s = self.settings
+        if s.gravity == "model":
+            return model_term
+        if s.gravity == "cop":
+            return gravity_cop(mass, float(self.cop_filter(np.array([p_cop]))[0]))
+        return 0.0
+
+    def _along(self, q: np.ndarray, direction: np.ndarray, f) -> float:
+        """Central difference of f() at the pose q + t direction, t = 0 (encoder kinematics)."""
+        self.kin.set_joints(q + EPS * direction)
+        plus = f()
+        self.kin.set_joints(q - EPS * direction)
+        minus = f()
+        self.kin.set_joints(q)
+        return (plus - minus) / (2.0 * EPS)
+
+    def _double_support(self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -> np.ndarray:
+        s, kin, side = self.settings, self.kin, self.frame
+        ds = s.double_support
+        sole = kin.sole(side)
+        p_cop = float(cop(load, sole.point(kin.cells())[:, :2])[1])
+        ankles_y = (sole.point(kin.ankle("left"))[1] + sole.point(kin.ankle("right"))[1]) / 2.0
+        target_y = float(sole.point(kin.sole(self.machine.target).origin)[1])
+
+        def com_y() -> float:
+            return float(kin.sole(side).point(kin.com())[1])
+
+        com = com_y()
+        j = sway_jacobian(kin)
+        along = np.zeros(8)
+        along[ROLL_IDX] = j
+        phi_dot = float(j @ qd[ROLL_IDX] / (j @ j))
+        dcom = self._along(q, along, com_y)  # [m/rad] CoM per unit phi
+        if self.ds_start is None:
+            if load.sum() < 0.5 * self.weight:  # no valid CoP yet: the run's first instant
+                return np.zeros(len(MOTORS))
+            start = p_cop if self.support_cop is None else self.support_cop
+            self.machine.entered_s = t
+            self.ds_start = (start, com, dcom * phi_dot)
+        elapsed = t - self.machine.entered_s
+        p_d, _ = blend(self.ds_start[0], target_y, ds.duration_s, elapsed)
+        com_d, com_rate_d = quintic_from(self.ds_start[1], self.ds_start[2], target_y, ds.duration_s, elapsed)
+        gravity_model = -self._along(q, along, lambda: kin.potential(side))  # -dV/dphi
+        gravity = self._gravity(gravity_model, p_cop - ankles_y, kin.mass_without("left", "right"))
+        self.integral += (p_cop - p_d) * self.dt
+        tau_phi = balance_torque(
+            ds.balance, (com_d - com) / dcom, phi_dot - com_rate_d / dcom, self.integral, gravity
+        )
+        u = np.zeros(len(MOTORS))
+        tau = sway_torques(j, tau_phi)
+        u[U_SWAY] = tau[0] + tau[1]  # the tendon gives each hip roll half the motor torque
+        u[U_ROLL["left"]], u[U_ROLL["right"]] = tau[2], tau[3]
+        u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
+        for foot in ("left", "right"):
+            u[U_PITCH[foot]] = self._square(ds.pitch_kp, ds.pitch_kd, q, qd, foot)
+        self.record = {"cop_y": p_cop, "p_d": p_d, "tau": tau_phi, "grav": gravity}
+        return u
+
+    @staticmethod
+    def _square(kp: float, kd: float, q: np.ndarray, qd: np.ndarray, foot: str) -> float:
+        """PD holding a sole square to the torso: hip pitch + ankle pitch = 0."""
+        a, h = ANKLE_PITCH[foot], HIP_PITCH[foot]
+        return kp * (-q[h] - q[a]) - kd * (qd[a] + qd[h])
+
+    def _single_support(self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray, support: str) -> np.ndarray:
+        s, kin = self.settings, self.kin
+        ss, hips, sw = s.single_support, s.hips, s.swing_ankle
+        swing = OTHER[support]
+        toward_support = 1.0 if support == "left" else -1.0  # the support foot's side, in y
+        elapsed = t - self.machine.entered_s
+        sole = kin.sole(support)
+        p_cop = float(cop(load[CELL_SLICE[support]], sole.point(kin.cells()[CELL_SLICE[support]])[:, :2])[1])
+        mass_above = kin.mass_without(support)
+
+        def offset() -> float:
+            """[m] the CoM above the support ankle, laterally from it, in the support sole's frame."""
+            f = kin.sole(support)
+            return float(f.point(kin.com(without=(support,)))[1] - f.point(kin.ankle(support))[1])
+
+        y_offset = offset()
+        roll = np.zeros(8)
+        roll[ANKLE_ROLL[support]] = 1.0
+        d_offset = self._along(q, roll, offset)  # [m/rad]
+        inward = -toward_support
+        p_d = inward * (ss.p_d_m + (ss.slant_m if elapsed > ss.slant_start_s else 0.0))
+        self.integral += (p_cop - p_d) * self.dt
+        # The posture target: statically the CoP sits under the whole CoM (the foot's CoM is
+        # under its ankle), so aim the CoM above the ankle at P_d.
+        com_y = mass_above * y_offset / kin.total_mass
+        theta_error = (p_d - com_y) / (d_offset * mass_above / kin.total_mass)
+        self.support_cop = (
+            p_cop if elapsed < self.dt else first_order(self.support_cop, p_cop, s.double_support.start_cutoff_hz, self.dt)
+        )
+        gravity = self._gravity(mass_above * G * y_offset, p_cop, mass_above)
+        u = np.zeros(len(MOTORS))
+        u[U_ROLL[support]] = balance_torque(ss.balance, theta_error, qd[ANKLE_ROLL[support]], self.integral, gravity)
+        u[U_PITCH[support]] = self._square(ss.pitch_kp, ss.pitch_kd, q, qd, support)
+        # Hip swing: a quintic to +-swing_rad, PD without gravity compensation.
+        h_d, h_rate = blend(self.swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed)
+        h = HIP_PITCH["left"]
+        u[U_SWING] = hips.swing_kp * (h_d - q[h]) - hips.swing_kd * (qd[h] - h_rate)
+        # Hip sway: the torso's roll relative to the support sole, with a lift bump.
+        hip_roll = 0.5 * (q[HIP_ROLL["left"]] + q[HIP_ROLL["right"]])
+        hip_roll_rate = 0.5 * (qd[HIP_ROLL["left"]] + qd[HIP_ROLL["right"]])
+        torso_roll = -(q[ANKLE_ROLL[support]] + hip_roll)
+        torso_roll_rate = -(qd[ANKLE_ROLL[support]] + hip_roll_rate)
+        lift = -toward_support * hips.lift_rad * math.sin(math.pi * min(elapsed / hips.lift_s, 1.0)) ** 2
+        feedforward = 0.0
+        if hips.sway_feedforward:
+            sway = np.zeros(8)
+            sway[[HIP_ROLL["left"], HIP_ROLL["right"]]] = 1.0
+            feedforward = self._along(q, sway, lambda: kin.potential(support))
+        u[U_SWAY] = hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + feedforward
+        # Swing ankle: the swing sole parallel to the support sole.
+        k = sw.kp * (sw.soften if elapsed > sw.soften_after_s else 1.0)
+        a_sup, a_sw = ANKLE_ROLL[support], ANKLE_ROLL[swing]
+        u[U_ROLL[swing]] = k * (q[a_sup] - q[a_sw]) - sw.kd * (qd[a_sw] - qd[a_sup])
+        pitch_target = q[HIP_PITCH[support]] + q[ANKLE_PITCH[support]] - q[HIP_PITCH[swing]]
+        pitch_rate = qd[ANKLE_PITCH[swing]] + qd[HIP_PITCH[swing]] - qd[HIP_PITCH[support]] - qd[ANKLE_PITCH[support]]
+        u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - sw.kd * pitch_rate
+        self.record = {"cop_y": p_cop, "p_d": p_d, "tau": float(u[U_ROLL[support]]), "grav": gravity}
+        return u
