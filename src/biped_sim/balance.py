@@ -40,4 +40,10 @@ class PendulumBalance:
             gravity = gravity_cop(p.M, p_cop)
         else:
             gravity = 0.0
-        return np.array([balance_torque(s.balance, s.balance.theta_d - theta, theta_dot, self.integral, gravity)])
+        return np.array(
+            [
+                balance_torque(
+                    s.balance, s.balance.theta_d - theta, theta_dot, self.integral, gravity
+                )
+            ]
+        )

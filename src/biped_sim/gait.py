@@ -40,7 +40,9 @@ class PhaseMachine:
     armed: bool = False  # single support: the swing foot has been seen unloaded
     light_since: float | None = None
 
-    def update(self, t: float, load_left: float, load_right: float, cop_y: float, target_y: float) -> bool:
+    def update(
+        self, t: float, load_left: float, load_right: float, cop_y: float, target_y: float
+    ) -> bool:
         """One transition step from the measured loads [N] and the lateral CoP and new foot's
         centre [m] in double support's frame; returns True when the phase changed."""
         s, w = self.settings, self.weight
@@ -53,13 +55,20 @@ class PhaseMachine:
                 self.light_since = None
         dwell = t - self.entered_s
         if self.phase is Phase.DOUBLE_SUPPORT:
-            if abs(cop_y - target_y) < s.double_support.switch_m and dwell >= s.double_support.min_dwell_s:
+            if (
+                abs(cop_y - target_y) < s.double_support.switch_m
+                and dwell >= s.double_support.min_dwell_s
+            ):
                 self.armed = False
                 return self._enter(SUPPORT[self.target], t)
         elif self.phase in (Phase.LEFT_SUPPORT, Phase.RIGHT_SUPPORT):
             swing = load_right if self.phase is Phase.LEFT_SUPPORT else load_left
             self.armed |= swing < s.switching.unloaded * w
-            if self.armed and swing > s.switching.touchdown * w and dwell >= s.single_support.min_dwell_s:
+            if (
+                self.armed
+                and swing > s.switching.touchdown * w
+                and dwell >= s.single_support.min_dwell_s
+            ):
                 self.target = OTHER[self.support]
                 return self._enter(Phase.DOUBLE_SUPPORT, t)
         return False

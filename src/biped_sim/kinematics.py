@@ -130,7 +130,9 @@ class Kinematics:
 
     def mass_without(self, *sides: str) -> float:
         """[kg] the robot's mass without the named feet (the mass above a support ankle)."""
-        return self.total_mass - sum(float(self.model.body_mass[self.foot_bodies[s]]) for s in sides)
+        return self.total_mass - sum(
+            float(self.model.body_mass[self.foot_bodies[s]]) for s in sides
+        )
 
     def potential(self, side: str) -> float:
         """[J] the robot's potential energy with gravity taken normal to the `side` sole, from the

@@ -20,7 +20,9 @@ from biped_sim.model import G
 from biped_sim.settings import Gains
 
 
-def balance_torque(gains: Gains, theta_error: float, theta_dot: float, integral: float, gravity: float) -> float:
+def balance_torque(
+    gains: Gains, theta_error: float, theta_dot: float, integral: float, gravity: float
+) -> float:
     """Eqs. (1), (2), (24): the ankle torque [N m], with theta_error = theta_d - theta [rad] and
     theta_dot the velocity (or its error from a reference's) [rad/s]."""
     return -gains.kd * theta_dot + gains.kp * theta_error + gains.kf * integral - gravity

@@ -37,18 +37,21 @@ def swing_clearances(phase: np.ndarray, clearance: np.ndarray) -> list[float]:
 def tracking(
     t: np.ndarray, phase: np.ndarray, cop_y: np.ndarray, p_d: np.ndarray
 ) -> tuple[float, float]:
-    """RMS of P_CoP - P_d in double support [m], and the lag [s] that minimises it."""
+    """RMS of P_CoP - P_d in double support [m], and the shift [s] of the CoP that minimises it
+    (positive: the CoP lags P_d; negative: it leads), searched within +-LAG_MAX_S."""
     ds = (phase == Phase.DOUBLE_SUPPORT) & np.isfinite(cop_y) & np.isfinite(p_d)
     if ds.sum() < 10:
         return float("nan"), float("nan")
     rms = float(np.sqrt(np.mean((cop_y[ds] - p_d[ds]) ** 2)))
     dt = float(np.median(np.diff(t)))
+    n, kmax = len(ds), int(LAG_MAX_S / dt)
     best, lag = np.inf, 0
-    for k in range(int(LAG_MAX_S / dt) + 1):
-        both = ds[: len(ds) - k] & ds[k:]
+    for k in range(-kmax, kmax + 1):
+        a, b = max(0, -k), min(n, n - k)  # compare cop[i + k] with p_d[i] for i in [a, b)
+        both = ds[a:b] & ds[a + k : b + k]
         if both.sum() < 10:
-            break
-        err = np.mean((cop_y[k:][both] - p_d[: len(p_d) - k][both]) ** 2)
+            continue
+        err = np.mean((cop_y[a + k : b + k][both] - p_d[a:b][both]) ** 2)
         if err < best:
             best, lag = err, k
     return rms, lag * dt

@@ -13,34 +13,69 @@ import numpy as np
 
 from biped_sim.run import RunResult
 
+DEG, MM = math.degrees(1.0), 1000.0
+
+# Per model: panels of (label, [(series, column or None, scale, legend)]).
 PANELS = {
     "pendulum": [
-        ("theta", "body angle [deg]", math.degrees(1.0)),
-        ("ankle_torque", "ankle torque [N m]", 1.0),
-        ("cop", "CoP [mm]", 1000.0),
-        ("load", "load cells F_H, F_T [N]", 1.0),
+        ("body angle [deg]", [("theta", None, DEG, "theta")]),
+        ("ankle torque [N m]", [("ankle_torque", None, 1.0, "tau")]),
+        ("CoP [mm]", [("cop", None, MM, "P_CoP (eq. 23)")]),
+        ("load cells [N]", [("load", 0, 1.0, "F_H"), ("load", 1, 1.0, "F_T")]),
     ],
     "biped": [
-        ("cop", "CoP in the soles' frame [mm]", 1000.0),
-        ("p_d", "P_d [mm]", 1000.0),
-        ("load", "load cells [N]", 1.0),
-        ("ctrl", "motor torques [N m]", 1.0),
-        ("tilt", "torso tilt [deg]", math.degrees(1.0)),
+        ("lateral CoP [mm]", [("cop", 1, MM, "P_CoP"), ("p_d", None, MM, "P_d")]),
+        ("phase", [("phase", None, 1.0, "0 double, 1 left, 2 right")]),
+        ("foot loads [N]", [("load_left", None, 1.0, "left"), ("load_right", None, 1.0, "right")]),
+        (
+            "motor torques [N m]",
+            [
+                ("ctrl", k, 1.0, n)
+                for k, n in enumerate(("l roll", "l pitch", "r roll", "r pitch", "swing", "sway"))
+            ],
+        ),
+        ("torso tilt [deg]", [("tilt", None, DEG, "tilt")]),
     ],
 }
 
 
-def plot_run(result: RunResult, path: str | Path) -> None:
-    """Stacked time traces of the run's main series, with the outcome in the title."""
-    panels = [p for p in PANELS[result.summary["model_kind"]] if p[0] in result.series]
-    t = result.series["time"]
+def _series(result: RunResult) -> dict[str, np.ndarray]:
+    s = dict(result.series)
+    if "load" in s and s["load"].shape[1] == 8:
+        s["load_left"], s["load_right"] = s["load"][:, :4].sum(axis=1), s["load"][:, 4:].sum(axis=1)
+    return s
+
+
+def plot_run(
+    result: RunResult, path: str | Path, window_s: tuple[float, float] | None = None
+) -> None:
+    """Stacked time traces of the run's main series, with the outcome in the title; double
+    support shaded white and single support grey, as in the paper's Fig. 5."""
+    series = _series(result)
+    t = series["time"]
+    keep = np.ones(len(t), bool) if window_s is None else (t >= window_s[0]) & (t <= window_s[1])
+    panels = [
+        (label, [c for c in curves if c[0] in series])
+        for label, curves in PANELS[result.summary["model_kind"]]
+    ]
+    panels = [p for p in panels if p[1]]
     fig, axes = plt.subplots(
-        len(panels), 1, sharex=True, figsize=(9, 2.0 * len(panels)), squeeze=False
+        len(panels), 1, sharex=True, figsize=(10, 1.9 * len(panels)), squeeze=False
     )
-    for ax, (name, label, scale) in zip(axes[:, 0], panels, strict=True):
-        ax.plot(t, np.asarray(result.series[name], dtype=float) * scale, lw=0.8)
+    single = series["phase"][keep] != 0 if "phase" in series else None
+    for ax, (label, curves) in zip(axes[:, 0], panels, strict=True):
+        for name, col, scale, legend in curves:
+            y = np.asarray(series[name], dtype=float)
+            y = y[:, col] if col is not None else y
+            ax.plot(t[keep], y[keep] * scale, lw=0.8, label=legend)
+        if single is not None:
+            ax.fill_between(
+                t[keep], 0, 1, where=single, transform=ax.get_xaxis_transform(), color="0.85", lw=0
+            )
         ax.set_ylabel(label, fontsize=8)
         ax.grid(alpha=0.3)
+        if len(curves) > 1:
+            ax.legend(fontsize=7, loc="upper right", ncol=len(curves))
     axes[-1, 0].set_xlabel("simulated time [s]")
     s = result.summary
     fig.suptitle(

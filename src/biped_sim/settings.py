@@ -86,8 +86,12 @@ class DoubleSupport(_Settings):
 
     balance: Gains  # kp, kd on a CoM posture reference; kf on P_CoP - P_d
     duration_s: float = Field(gt=0.0, le=5.0)  # [s] of the P_d and CoM quintics
-    switch_m: float = Field(gt=0.0, le=0.1)  # [m] CoP this close (laterally) to the new foot: single
-    switch_cutoff_hz: float = Field(gt=0.0, le=200.0)  # [Hz] first-order low-pass on the switching CoP
+    switch_m: float = Field(
+        gt=0.0, le=0.1
+    )  # [m] CoP this close (laterally) to the new foot: single
+    switch_cutoff_hz: float = Field(
+        gt=0.0, le=200.0
+    )  # [Hz] first-order low-pass on the switching CoP
     start_cutoff_hz: float = Field(gt=0.0, le=200.0)  # [Hz] the CoP P_d starts from, low-passed
     min_dwell_s: float = Field(ge=0.0, le=2.0)  # [s] before lift-off may fire
     pitch_kp: float = Field(ge=0.0)  # [N m/rad] each sole held square to the torso
@@ -115,7 +119,9 @@ class Hips(_Settings):
     swing_kd: float = Field(ge=0.0)
     sway_kp: float = Field(ge=0.0)  # [N m/rad] on the torso's roll relative to the support sole
     sway_kd: float = Field(ge=0.0)
-    lift_rad: float = Field(ge=0.0, le=0.5)  # [rad] sin^2 bump of torso roll that lifts the swing foot
+    lift_rad: float = Field(
+        ge=0.0, le=0.5
+    )  # [rad] sin^2 bump of torso roll that lifts the swing foot
     lift_s: float = Field(gt=0.0, le=5.0)  # [s]
     sway_feedforward: bool  # hold the swing leg's weight (encoder kinematics)
 
@@ -143,7 +149,9 @@ class WalkController(_Settings):
 
     type: Literal["walk"]
     gravity: GravityTerm = "model"
-    gravity_cop_cutoff_hz: float = Field(0.0, ge=0.0, le=200.0)  # [Hz] low-pass on `cop`'s P_CoP; 0 off
+    gravity_cop_cutoff_hz: float = Field(
+        0.0, ge=0.0, le=200.0
+    )  # [Hz] low-pass on `cop`'s P_CoP; 0 off
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz]
     double_support: DoubleSupport
     single_support: SingleSupport

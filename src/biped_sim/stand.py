@@ -53,7 +53,9 @@ class StandBalance:
             gravity = gravity_cop(kin.upper_mass, float(self.cop[0]))
         else:
             gravity = 0.0
-        tau = balance_torque(s.sagittal, s.sagittal.theta_d - theta, theta_dot, self.integral, gravity)
+        tau = balance_torque(
+            s.sagittal, s.sagittal.theta_d - theta, theta_dot, self.integral, gravity
+        )
         ctrl = np.empty(len(MOTORS))
         ctrl[PITCH] = -tau / 2.0  # the joint torque acts on the foot; the body gets -tau_joint
         ctrl[HELD] = -s.hold_kp * obs.q[HELD] - s.hold_kd * obs.qd[HELD]

@@ -28,7 +28,9 @@ def _run(job: tuple[str, dict[str, Any], str | None]) -> RunResult:
     return simulate(scenario, settings, (spath.stem, cpath.stem))
 
 
-def run_many(jobs: list[tuple[str, dict[str, Any], str | None]], workers: int | None = None) -> list[RunResult]:
+def run_many(
+    jobs: list[tuple[str, dict[str, Any], str | None]], workers: int | None = None
+) -> list[RunResult]:
     """Run jobs (scenario, overrides, controller) in processes, in order, with a progress bar.
 
     Settings are validated here first, so bad input fails before any work starts."""
@@ -39,7 +41,9 @@ def run_many(jobs: list[tuple[str, dict[str, Any], str | None]], workers: int | 
         return list(tqdm(pool.map(_run, jobs), total=len(jobs), desc="runs", unit="run"))
 
 
-def ablation(scenario: str, controller: str | None, seconds: float, workers: int | None = None) -> list[dict[str, Any]]:
+def ablation(
+    scenario: str, controller: str | None, seconds: float, workers: int | None = None
+) -> list[dict[str, Any]]:
     """Slope x gravity term -> outcome, steps, distance (the paper's "walks on the slope had not
     succeeded before the gravitational compensation was introduced")."""
     jobs = [
@@ -81,26 +85,38 @@ def write_between_markers(path: Path, text: str) -> None:
     """Replace what stands between the ablation markers in `path` with `text`."""
     start, end = README_MARKERS
     body = path.read_text()
-    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.S)
+    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.DOTALL)
     if not pattern.search(body):
         raise ValueError(f"{path}: no {start} ... {end} markers")
     path.write_text(pattern.sub(lambda _: f"{start}\n{text}\n{end}", body))
 
 
-def cycle_profiles(result: RunResult, names: tuple[str, ...], skip_s: float = 10.0) -> dict[str, np.ndarray]:
+def cycle_profiles(
+    result: RunResult, names: tuple[str, ...], skip_s: float = 10.0
+) -> dict[str, np.ndarray]:
     """Each series averaged over gait cycles (left-support start to left-support start), after
     `skip_s`, resampled on CYCLE_SAMPLES points of normalised cycle time."""
     s = result.series
     t, phase = s["time"], s["phase"]
-    starts = np.nonzero((phase[1:] == Phase.LEFT_SUPPORT) & (phase[:-1] != Phase.LEFT_SUPPORT))[0] + 1
+    starts = (
+        np.nonzero((phase[1:] == Phase.LEFT_SUPPORT) & (phase[:-1] != Phase.LEFT_SUPPORT))[0] + 1
+    )
     starts = starts[t[starts] >= skip_s]
     out: dict[str, np.ndarray] = {}
     u = np.linspace(0.0, 1.0, CYCLE_SAMPLES, endpoint=False)
     for name in names:
         values = np.asarray(s[name], dtype=float).reshape(len(t), -1)
         cycles = [
-            np.stack([np.interp(u, np.linspace(0, 1, b - a, endpoint=False), values[a:b, k]) for k in range(values.shape[1])], axis=1)
+            np.stack(
+                [
+                    np.interp(u, np.linspace(0, 1, b - a, endpoint=False), values[a:b, k])
+                    for k in range(values.shape[1])
+                ],
+                axis=1,
+            )
             for a, b in zip(starts[:-1], starts[1:], strict=True)
         ]
-        out[name] = np.mean(cycles, axis=0) if cycles else np.full((CYCLE_SAMPLES, values.shape[1]), np.nan)
+        out[name] = (
+            np.mean(cycles, axis=0) if cycles else np.full((CYCLE_SAMPLES, values.shape[1]), np.nan)
+        )
     return out

@@ -70,7 +70,12 @@ class WalkBalance:
         self.support_cop: float | None = None  # low-passed CoP of the support sole
         self.ds_start: tuple[float, float, float] | None = None  # P_d's start, CoM and its rate
         self.swing_start = 0.0  # [rad] hip_swing at the start of single support
-        self.record: dict[str, float] = {"cop_y": math.nan, "p_d": math.nan, "tau": 0.0, "grav": 0.0}
+        self.record: dict[str, float] = {
+            "cop_y": math.nan,
+            "p_d": math.nan,
+            "tau": 0.0,
+            "grav": 0.0,
+        }
 
     def probe(self) -> dict[str, object]:
         """What the controller believes, for recording: phase, lateral CoP and P_d [m]."""
@@ -127,7 +132,9 @@ class WalkBalance:
         self.kin.set_joints(q)
         return (plus - minus) / (2.0 * EPS)
 
-    def _double_support(self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -> np.ndarray:
+    def _double_support(
+        self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray
+    ) -> np.ndarray:
         s, kin, side = self.settings, self.kin, self.frame
         ds = s.double_support
         sole = kin.sole(side)
@@ -152,7 +159,9 @@ class WalkBalance:
             self.ds_start = (start, com, dcom * phi_dot)
         elapsed = t - self.machine.entered_s
         p_d, _ = blend(self.ds_start[0], target_y, ds.duration_s, elapsed)
-        com_d, com_rate_d = quintic_from(self.ds_start[1], self.ds_start[2], target_y, ds.duration_s, elapsed)
+        com_d, com_rate_d = quintic_from(
+            self.ds_start[1], self.ds_start[2], target_y, ds.duration_s, elapsed
+        )
         gravity_model = -self._along(q, along, lambda: kin.potential(side))  # -dV/dphi
         gravity = self._gravity(gravity_model, p_cop - ankles_y, kin.mass_without("left", "right"))
         self.integral += (p_cop - p_d) * self.dt
@@ -175,14 +184,18 @@ class WalkBalance:
         a, h = ANKLE_PITCH[foot], HIP_PITCH[foot]
         return kp * (-q[h] - q[a]) - kd * (qd[a] + qd[h])
 
-    def _single_support(self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray, support: str) -> np.ndarray:
+    def _single_support(
+        self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray, support: str
+    ) -> np.ndarray:
         s, kin = self.settings, self.kin
         ss, hips, sw = s.single_support, s.hips, s.swing_ankle
         swing = OTHER[support]
         toward_support = 1.0 if support == "left" else -1.0  # the support foot's side, in y
         elapsed = t - self.machine.entered_s
         sole = kin.sole(support)
-        p_cop = float(cop(load[CELL_SLICE[support]], sole.point(kin.cells()[CELL_SLICE[support]])[:, :2])[1])
+        p_cop = float(
+            cop(load[CELL_SLICE[support]], sole.point(kin.cells()[CELL_SLICE[support]])[:, :2])[1]
+        )
         mass_above = kin.mass_without(support)
 
         def offset() -> float:
@@ -202,14 +215,20 @@ class WalkBalance:
         com_y = mass_above * y_offset / kin.total_mass
         theta_error = (p_d - com_y) / (d_offset * mass_above / kin.total_mass)
         self.support_cop = (
-            p_cop if elapsed < self.dt else first_order(self.support_cop, p_cop, s.double_support.start_cutoff_hz, self.dt)
+            p_cop
+            if elapsed < self.dt
+            else first_order(self.support_cop, p_cop, s.double_support.start_cutoff_hz, self.dt)
         )
         gravity = self._gravity(mass_above * G * y_offset, p_cop, mass_above)
         u = np.zeros(len(MOTORS))
-        u[U_ROLL[support]] = balance_torque(ss.balance, theta_error, qd[ANKLE_ROLL[support]], self.integral, gravity)
+        u[U_ROLL[support]] = balance_torque(
+            ss.balance, theta_error, qd[ANKLE_ROLL[support]], self.integral, gravity
+        )
         u[U_PITCH[support]] = self._square(ss.pitch_kp, ss.pitch_kd, q, qd, support)
         # Hip swing: a quintic to +-swing_rad, PD without gravity compensation.
-        h_d, h_rate = blend(self.swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed)
+        h_d, h_rate = blend(
+            self.swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed
+        )
         h = HIP_PITCH["left"]
         u[U_SWING] = hips.swing_kp * (h_d - q[h]) - hips.swing_kd * (qd[h] - h_rate)
         # Hip sway: the torso's roll relative to the support sole, with a lift bump.
@@ -217,19 +236,35 @@ class WalkBalance:
         hip_roll_rate = 0.5 * (qd[HIP_ROLL["left"]] + qd[HIP_ROLL["right"]])
         torso_roll = -(q[ANKLE_ROLL[support]] + hip_roll)
         torso_roll_rate = -(qd[ANKLE_ROLL[support]] + hip_roll_rate)
-        lift = -toward_support * hips.lift_rad * math.sin(math.pi * min(elapsed / hips.lift_s, 1.0)) ** 2
+        lift = (
+            -toward_support
+            * hips.lift_rad
+            * math.sin(math.pi * min(elapsed / hips.lift_s, 1.0)) ** 2
+        )
         feedforward = 0.0
         if hips.sway_feedforward:
             sway = np.zeros(8)
             sway[[HIP_ROLL["left"], HIP_ROLL["right"]]] = 1.0
             feedforward = self._along(q, sway, lambda: kin.potential(support))
-        u[U_SWAY] = hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + feedforward
+        u[U_SWAY] = (
+            hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + feedforward
+        )
         # Swing ankle: the swing sole parallel to the support sole.
         k = sw.kp * (sw.soften if elapsed > sw.soften_after_s else 1.0)
         a_sup, a_sw = ANKLE_ROLL[support], ANKLE_ROLL[swing]
         u[U_ROLL[swing]] = k * (q[a_sup] - q[a_sw]) - sw.kd * (qd[a_sw] - qd[a_sup])
         pitch_target = q[HIP_PITCH[support]] + q[ANKLE_PITCH[support]] - q[HIP_PITCH[swing]]
-        pitch_rate = qd[ANKLE_PITCH[swing]] + qd[HIP_PITCH[swing]] - qd[HIP_PITCH[support]] - qd[ANKLE_PITCH[support]]
+        pitch_rate = (
+            qd[ANKLE_PITCH[swing]]
+            + qd[HIP_PITCH[swing]]
+            - qd[HIP_PITCH[support]]
+            - qd[ANKLE_PITCH[support]]
+        )
         u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - sw.kd * pitch_rate
-        self.record = {"cop_y": p_cop, "p_d": p_d, "tau": float(u[U_ROLL[support]]), "grav": gravity}
+        self.record = {
+            "cop_y": p_cop,
+            "p_d": p_d,
+            "tau": float(u[U_ROLL[support]]),
+            "grav": gravity,
+        }
         return u
