@@ -143,6 +143,42 @@ def cmd_stability(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_ablation(args: argparse.Namespace) -> int:
+    from biped_sim.sweeps import ablation, ablation_table, write_between_markers
+
+    rows = ablation(args.scenario, args.controller, args.seconds, args.workers)
+    table = ablation_table(rows, args.seconds)
+    if args.json:
+        _write_json(args.json, {"rows": rows})
+    if args.readme:
+        try:
+            write_between_markers(Path(args.readme), table)
+        except (OSError, ValueError) as e:
+            raise ConfigError(args.readme, None, f"cannot update the table ({e})") from None
+    print(table)
+    return 0
+
+
+def cmd_invariance(args: argparse.Namespace) -> int:
+    from biped_sim.sweeps import ground_invariance
+
+    out = ground_invariance(args.controller, args.seconds, args.workers)
+    if args.json:
+        _write_json(args.json, out)
+    if args.plot:
+        from biped_sim.plots import plot_invariance
+
+        plot_invariance(out, args.plot)
+    rng = out["range_flat"]
+    for key in ("rms_vs_flat_-5", "rms_vs_flat_+5"):
+        diffs = ", ".join(
+            f"{name} {value:.2f} {'mm' if name.endswith('mm') else 'deg'} ({100 * value / rng[name]:.0f} % of its range)"
+            for name, value in out[key].items()
+        )
+        print(f"{key}: {diffs}")
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="biped-sim", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -185,6 +221,35 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     st.set_defaults(func=cmd_stability)
+
+    ab = sub.add_parser(
+        "ablation", help="slope (-5, 0, +5) x gravity term -> outcome, steps, distance"
+    )
+    ab.add_argument(
+        "scenario", nargs="?", default="flat", help="the walking scenario (default: flat)"
+    )
+    ab.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
+    )
+    ab.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
+    ab.add_argument("--workers", type=int, help="processes (default: the cores)")
+    ab.add_argument("--json", metavar="FILE", help="write the rows as JSON")
+    ab.add_argument(
+        "--readme", metavar="FILE", help="replace the table between the ablation markers"
+    )
+    ab.set_defaults(func=cmd_ablation)
+
+    iv = sub.add_parser(
+        "invariance", help="Fig. 1: lateral CoP and joint angles over a gait cycle, three grounds"
+    )
+    iv.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
+    )
+    iv.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
+    iv.add_argument("--workers", type=int, help="processes (default: the cores)")
+    iv.add_argument("--json", metavar="FILE", help="write the profiles and RMS differences as JSON")
+    iv.add_argument("--plot", metavar="FILE", help="write a PNG of the profiles")
+    iv.set_defaults(func=cmd_invariance)
     return ap
 
 

@@ -33,6 +33,18 @@ CELLS = tuple(
 )
 """The eight load cells, left foot first."""
 
+HINGES = (
+    "left_hip_roll",
+    "left_hip_pitch",
+    "left_ankle_pitch",
+    "left_ankle_roll",
+    "right_hip_roll",
+    "right_hip_pitch",
+    "right_ankle_pitch",
+    "right_ankle_roll",
+)
+"""The eight hinges in qpos order (after the free joint)."""
+
 UPPER_BODIES = ("torso", "left_leg", "right_leg")
 """The links above the ankles: the inverted pendulum's body segment."""
 
@@ -71,21 +83,7 @@ class Kinematics:
         self.model = model
         self.data = mujoco.MjData(model)
         self.data.qpos[:7] = [0, 0, 0, 1, 0, 0, 0]
-        self.hinge_adr = np.array(
-            [
-                model.joint(j).qposadr[0]
-                for j in (
-                    "left_hip_roll",
-                    "left_hip_pitch",
-                    "left_ankle_pitch",
-                    "left_ankle_roll",
-                    "right_hip_roll",
-                    "right_hip_pitch",
-                    "right_ankle_pitch",
-                    "right_ankle_roll",
-                )
-            ]
-        )
+        self.hinge_adr = np.array([model.joint(j).qposadr[0] for j in HINGES])
         self.cell_sites = np.array([model.site(c).id for c in CELLS])
         self.sole_sites = {side: model.site(f"{side}_sole").id for side in ("left", "right")}
         self.foot_bodies = {side: model.body(f"{side}_foot").id for side in ("left", "right")}

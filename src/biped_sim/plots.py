@@ -85,3 +85,28 @@ def plot_run(
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def plot_invariance(out: dict, path: str | Path) -> None:
+    """Fig. 1: cycle-averaged lateral CoP and joint angles on the three grounds."""
+    profiles = out["profiles"]
+    names = list(next(iter(profiles.values())).keys())
+    fig, axes = plt.subplots(
+        len(names), 1, sharex=True, figsize=(7, 1.8 * len(names)), squeeze=False
+    )
+    for ax, name in zip(axes[:, 0], names, strict=True):
+        for slope, series in profiles.items():
+            ax.plot(
+                np.linspace(0, 100, len(series[name]), endpoint=False),
+                series[name],
+                label=f"{float(slope):+.0f} deg",
+            )
+        ax.set_ylabel(name.replace("_", " "), fontsize=8)
+        ax.grid(alpha=0.3)
+    axes[0, 0].legend(fontsize=7, ncol=3)
+    axes[-1, 0].set_xlabel("gait cycle [%] (from left single support)")
+    fig.suptitle("Fig. 1: the lateral CoP stays, the joint angles change with the slope")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

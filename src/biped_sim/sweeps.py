@@ -3,6 +3,7 @@ the paper's ablation (slope x gravity term) and Fig. 1's invariance of the CoP a
 
 from __future__ import annotations
 
+import itertools
 import os
 import re
 from concurrent.futures import ProcessPoolExecutor
@@ -13,13 +14,22 @@ import numpy as np
 from tqdm import tqdm
 
 from biped_sim.gait import Phase
+from biped_sim.kinematics import HINGES
 from biped_sim.run import RunResult, simulate
 from biped_sim.settings import load_settings
 
 SLOPES = (-5.0, 0.0, 5.0)
-GRAVITY_TERMS = ("model", "cop", "none")
+GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("model", {"gravity": "model"}),
+    ("cop (paper's M g P_CoP)", {"gravity": "cop", "gravity_cop_cutoff_hz": 0.0}),
+    ("cop, 0.5 Hz low-pass", {"gravity": "cop", "gravity_cop_cutoff_hz": 0.5}),
+    ("none (eq. 1)", {"gravity": "none"}),
+)
+GROUNDS = (("downhill_5deg", -5.0), ("flat", 0.0), ("uphill_5deg", 5.0))
 CYCLE_SAMPLES = 100  # points per normalised gait cycle
 README_MARKERS = ("<!-- ablation:start -->", "<!-- ablation:end -->")
+JOINTS = ("left_hip_roll", "left_hip_pitch", "left_ankle_pitch", "left_ankle_roll")
+"""Joint angles compared across grounds (the right side mirrors them through the coupling)."""
 
 
 def _run(job: tuple[str, dict[str, Any], str | None]) -> RunResult:
@@ -44,20 +54,21 @@ def run_many(
 def ablation(
     scenario: str, controller: str | None, seconds: float, workers: int | None = None
 ) -> list[dict[str, Any]]:
-    """Slope x gravity term -> outcome, steps, distance (the paper's "walks on the slope had not
+    """Slope x gravity term -> outcome, steps, distance (the paper: "walks on the slope had not
     succeeded before the gravitational compensation was introduced")."""
     jobs = [
-        (scenario, {"slope_deg": s, "seconds": seconds, "gravity": g}, controller)
-        for s in SLOPES
-        for g in GRAVITY_TERMS
+        (scenario, {"slope_deg": slope, "seconds": seconds} | overrides, controller)
+        for slope in SLOPES
+        for _, overrides in GRAVITY_VARIANTS
     ]
+    labels = [label for _ in SLOPES for label, _ in GRAVITY_VARIANTS]
     rows = []
-    for (_, overrides, _), result in zip(jobs, run_many(jobs, workers), strict=True):
+    for (_, overrides, _), label, result in zip(jobs, labels, run_many(jobs, workers), strict=True):
         s = result.summary
         rows.append(
             {
                 "slope_deg": overrides["slope_deg"],
-                "gravity": overrides["gravity"],
+                "gravity": label,
                 "outcome": s["outcome"],
                 "fell_at_s": s["fell_at_s"],
                 "steps": s.get("steps"),
@@ -114,9 +125,40 @@ def cycle_profiles(
                 ],
                 axis=1,
             )
-            for a, b in zip(starts[:-1], starts[1:], strict=True)
+            for a, b in itertools.pairwise(starts)
         ]
         out[name] = (
             np.mean(cycles, axis=0) if cycles else np.full((CYCLE_SAMPLES, values.shape[1]), np.nan)
         )
+    return out
+
+
+def ground_invariance(
+    controller: str | None, seconds: float, workers: int | None = None
+) -> dict[str, Any]:
+    """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
+    while the joint angles differ. RMS differences of the cycle-averaged profiles from flat
+    ground's, for the CoP [mm] and each compared joint [deg], with each profile's range."""
+    jobs = [(name, {"seconds": seconds}, controller) for name, _ in GROUNDS]
+    results = run_many(jobs, workers)
+    profiles = {}
+    for (name, slope), result in zip(GROUNDS, results, strict=True):
+        if result.outcome != "ok":
+            raise RuntimeError(
+                f"{name}: the walk ended '{result.outcome}', no gait cycle to compare"
+            )
+        p = cycle_profiles(result, ("cop", "qpos"))
+        adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
+        profiles[slope] = {"cop_y_mm": 1000.0 * p["cop"][:, 1]} | {
+            j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
+        }
+    flat = profiles[0.0]
+    out: dict[str, Any] = {
+        "profiles": {k: {n: v.tolist() for n, v in d.items()} for k, d in profiles.items()}
+    }
+    for slope in (-5.0, 5.0):
+        out[f"rms_vs_flat_{slope:+.0f}"] = {
+            n: float(np.sqrt(np.mean((profiles[slope][n] - flat[n]) ** 2))) for n in flat
+        }
+    out["range_flat"] = {n: float(np.ptp(v)) for n, v in flat.items()}
     return out
