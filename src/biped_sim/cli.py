@@ -34,6 +34,18 @@ def _force(text: str) -> list[float]:
     return values
 
 
+def _window(text: str | None) -> tuple[float, float] | None:
+    if text is None:
+        return None
+    try:
+        start, end = (float(v) for v in text.split(","))
+    except ValueError:
+        raise ConfigError(
+            "--plot-window", None, f"expected START,END in seconds (got {text!r})"
+        ) from None
+    return start, end
+
+
 def _sets(pairs: list[str]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for pair in pairs:
@@ -76,38 +88,37 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.plot:
         from biped_sim.plots import plot_run
 
-        plot_run(result, args.plot)
+        plot_run(result, args.plot, _window(args.plot_window))
     print(one_line(result.summary))
-    return 0 if result.outcome == "ok" else 1
+    return 0 if result.summary["success"] else 1
 
 
 def one_line(summary: dict[str, Any]) -> str:
     """A run's outcome in one line for the terminal."""
-    parts = [
-        f"{summary['scenario']} / {summary['controller']}",
-        f"slope {summary['slope_deg']:+.1f} deg",
-    ]
-    parts.append(
-        f"{summary['outcome']}"
-        + (f" at {summary['fell_at_s']:.2f} s" if summary["fell_at_s"] else "")
-    )
-    parts.append(f"{summary['sim_s']:.1f} s simulated in {summary['wall_s']:.1f} s")
-    f = summary.get("final", {})
-    if "theta_deg" in f:
+    s, f = summary, summary.get("final", {})
+    head = f"{s['scenario']} / {s['controller']}: slope {s['slope_deg']:+.1f} deg, {s['outcome']}"
+    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] else ""
+    parts = [f"{s['sim_s']:.1f} s simulated in {s['wall_s']:.1f} s"]
+    if s["outcome"] == "ok" and not s["success"]:
+        parts.append("criterion not met: " + "; ".join(s["unmet"]))
+    if "steps" in s:
+        clearance = s["min_swing_clearance_mm"]
+        parts += [
+            f"{s['steps']} steps, {s['distance_m']:.2f} m, lateral {s['lateral_m']:+.3f} m",
+            f"clearance >= {clearance:.1f} mm" if clearance is not None else "no complete step",
+            f"saturation {100 * s['saturation']:.2f} %",
+            f"double-support CoP error {s['cop_ds_rms_mm']:.1f} mm RMS, lag {s['cop_ds_lag_ms']:+.0f} ms",
+        ]
+    elif "theta_deg" in f:
         parts.append(
             f"theta {f['theta_deg']:+.3f} deg, ankle torque {f['ankle_torque_nm']:+.4f} N m, CoP {f['cop_mm']:+.2f} mm"
         )
-    if "tilt_deg" in f:
+    elif "tilt_deg" in f:
         parts.append(
             f"torso tilt {f['tilt_deg']:.2f} deg, CoP ({f['cop_mm'][0]:+.2f}, {f['cop_mm'][1]:+.2f}) mm"
         )
-    for key, fmt in (
-        ("load_error_pct", "load sum error {:+.2f} %"),
-        ("distance_m", "distance {:.2f} m"),
-    ):
-        if summary.get(key) is not None:
-            parts.append(fmt.format(summary[key]))
-    return ": ".join(parts[:2]) + ", " + ", ".join(parts[2:])
+        parts.append(f"load sum error {s['load_error_pct']:+.2f} %")
+    return head + ": " + ", ".join(parts)
 
 
 def cmd_stability(args: argparse.Namespace) -> int:
@@ -143,20 +154,32 @@ def cmd_stability(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_ablation(args: argparse.Namespace) -> int:
-    from biped_sim.sweeps import ablation, ablation_table, write_between_markers
+def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], table: str) -> int:
+    from biped_sim.sweeps import write_between_markers
 
-    rows = ablation(args.scenario, args.controller, args.seconds, args.workers)
-    table = ablation_table(rows, args.seconds)
     if args.json:
         _write_json(args.json, {"rows": rows})
     if args.readme:
         try:
-            write_between_markers(Path(args.readme), table)
+            write_between_markers(Path(args.readme), name, table)
         except (OSError, ValueError) as e:
-            raise ConfigError(args.readme, None, f"cannot update the table ({e})") from None
+            raise ConfigError(args.readme, None, f"cannot update the {name} table ({e})") from None
     print(table)
     return 0
+
+
+def cmd_ablation(args: argparse.Namespace) -> int:
+    from biped_sim.sweeps import ablation, ablation_table
+
+    rows = ablation(args.scenario, args.controller, args.seconds, args.workers)
+    return _tables(args, "ablation", rows, ablation_table(rows, args.seconds))
+
+
+def cmd_walks(args: argparse.Namespace) -> int:
+    from biped_sim.sweeps import walks, walks_table
+
+    rows = walks(args.controller, args.seconds, args.workers)
+    return _tables(args, "walks", rows, walks_table(rows, args.seconds))
 
 
 def cmd_invariance(args: argparse.Namespace) -> int:
@@ -203,6 +226,11 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--json", metavar="FILE", help="write the run's summary as JSON")
     run.add_argument("--rrd", metavar="FILE", help="write a rerun recording")
     run.add_argument("--plot", metavar="FILE", help="write a PNG of the run's traces")
+    run.add_argument(
+        "--plot-window",
+        metavar="START,END",
+        help="the plot's time window [s] (default: the last 5 s of long runs)",
+    )
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
 
@@ -238,6 +266,18 @@ def parser() -> argparse.ArgumentParser:
         "--readme", metavar="FILE", help="replace the table between the ablation markers"
     )
     ab.set_defaults(func=cmd_ablation)
+
+    wk = sub.add_parser(
+        "walks", help="flat, +5 and -5 degrees without and with load-cell noise and filter"
+    )
+    wk.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
+    )
+    wk.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
+    wk.add_argument("--workers", type=int, help="processes (default: the cores)")
+    wk.add_argument("--json", metavar="FILE", help="write the rows as JSON")
+    wk.add_argument("--readme", metavar="FILE", help="replace the table between the walks markers")
+    wk.set_defaults(func=cmd_walks)
 
     iv = sub.add_parser(
         "invariance", help="Fig. 1: lateral CoP and joint angles over a gait cycle, three grounds"

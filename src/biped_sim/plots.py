@@ -14,6 +14,7 @@ import numpy as np
 from biped_sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
+DEFAULT_WINDOW_S = 5.0  # [s] runs longer than twice this are plotted over their last 5 s
 
 # Per model: panels of (label, [(series, column or None, scale, legend)]).
 PANELS = {
@@ -53,7 +54,11 @@ def plot_run(
     support shaded white and single support grey, as in the paper's Fig. 5."""
     series = _series(result)
     t = series["time"]
-    keep = np.ones(len(t), bool) if window_s is None else (t >= window_s[0]) & (t <= window_s[1])
+    if window_s is None:
+        window_s = (
+            (t[-1] - DEFAULT_WINDOW_S, t[-1]) if t[-1] > 2 * DEFAULT_WINDOW_S else (t[0], t[-1])
+        )
+    keep = (t >= window_s[0]) & (t <= window_s[1])
     panels = [
         (label, [c for c in curves if c[0] in series])
         for label, curves in PANELS[result.summary["model_kind"]]

@@ -14,7 +14,13 @@ from biped_sim.run import RunResult
 SKIP = {"time", "qpos"}
 """Series not sent as scalars: the timeline itself and the raw generalised coordinates."""
 
-NAMES = {"cop": ["x", "y"], "torso": ["along", "across", "up"]}
+NAMES = {"cop": ["x", "y"], "torso": ["along", "across", "up"], "clearance": ["left", "right"]}
+MAIN_VIEWS = (
+    ("CoP against P_d [m]", ("cop", "p_d")),
+    ("load cells [N]", ("load",)),
+    ("phase (0 double, 1 left, 2 right, 3 fallen)", ("phase",)),
+    ("body angle [rad]", ("theta",)),
+)
 
 
 def write_rrd(result: RunResult, path: str | Path) -> None:
@@ -25,6 +31,7 @@ def write_rrd(result: RunResult, path: str | Path) -> None:
     t = result.series["time"]
     time_column = rr.TimeColumn("sim_time", duration=t)
     views: list[rrb.View] = []
+    spatial: list[rrb.View] = []
     for name, values in result.series.items():
         if name in SKIP or values.dtype.kind not in "fiub":
             continue
@@ -44,7 +51,7 @@ def write_rrd(result: RunResult, path: str | Path) -> None:
             indexes=[time_column],
             columns=rr.Points3D.columns(positions=torso).partition(np.ones(len(t), dtype=int)),
         )
-        views.insert(0, rrb.Spatial3DView(origin="world", name="torso (floor frame)"))
+        spatial.append(rrb.Spatial3DView(origin="world", name="torso (floor frame)"))
     rec.log(
         "summary",
         rr.TextDocument(
@@ -52,6 +59,23 @@ def write_rrd(result: RunResult, path: str | Path) -> None:
         ),
         static=True,
     )
-    rec.send_blueprint(rrb.Blueprint(rrb.Grid(*views)))
+    main = [
+        rrb.TimeSeriesView(
+            name=label, contents=[f"/series/{n}" for n in names if n in result.series]
+        )
+        for label, names in MAIN_VIEWS
+    ]
+    main = [
+        v
+        for v, (_, names) in zip(main, MAIN_VIEWS, strict=True)
+        if any(n in result.series for n in names)
+    ]
+    rec.send_blueprint(
+        rrb.Blueprint(
+            rrb.Tabs(
+                rrb.Grid(*views[:1], *main, name="balance"), rrb.Grid(*views, name="all series")
+            )
+        )
+    )
     rec.flush()
     rec.disconnect()

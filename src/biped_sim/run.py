@@ -151,22 +151,27 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
             summary |= walk_metrics(
                 s, plant.model.actuator_ctrlrange[:, 1], summary["sim_s"], result.outcome != "ok"
             )
-            if result.outcome == "ok" and not meets(summary, scenario):
-                result.outcome = summary["outcome"] = "short"
+    summary["unmet"] = unmet(summary, scenario) if result.outcome == "ok" else [result.outcome]
+    summary["success"] = not summary["unmet"]
     return summary
 
 
-def meets(summary: dict[str, Any], scenario: Scenario) -> bool:
-    """Whether a walk that did not fall met its scenario's success criterion."""
-    c = scenario.success
-    distance = summary["distance_m"]
-    clearance = summary["min_swing_clearance_mm"]
-    return (
-        distance >= c.min_distance_m
-        and abs(summary["lateral_m"]) <= c.max_lateral_fraction * max(distance, 1e-9)
-        and (clearance is None or clearance >= c.min_clearance_mm)
-        and summary["saturation"] <= c.max_saturation
-    )
+def unmet(summary: dict[str, Any], scenario: Scenario) -> list[str]:
+    """The parts of the scenario's success criterion a run that did not fall missed."""
+    c, out = scenario.success, []
+    if "distance_m" in summary:
+        distance, clearance = summary["distance_m"], summary["min_swing_clearance_mm"]
+        if distance < c.min_distance_m:
+            out.append(f"distance {distance:.2f} m < {c.min_distance_m} m")
+        if abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0.0):
+            out.append(
+                f"lateral drift {summary['lateral_m']:.3f} m > {c.max_lateral_fraction:.0%} of the distance"
+            )
+        if clearance is None or clearance < c.min_clearance_mm:
+            out.append(f"swing clearance {clearance} mm < {c.min_clearance_mm} mm")
+        if summary["saturation"] > c.max_saturation:
+            out.append(f"saturation {summary['saturation']:.3f} > {c.max_saturation}")
+    return out
 
 
 def settling_time(t: np.ndarray, theta: np.ndarray, start_s: float) -> float | None:

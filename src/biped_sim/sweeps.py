@@ -27,7 +27,11 @@ GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
 )
 GROUNDS = (("downhill_5deg", -5.0), ("flat", 0.0), ("uphill_5deg", 5.0))
 CYCLE_SAMPLES = 100  # points per normalised gait cycle
-README_MARKERS = ("<!-- ablation:start -->", "<!-- ablation:end -->")
+SENSING_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("no noise, 25 Hz filter", {}),
+    ("1 N noise, 25 Hz filter", {"noise_n": 1.0}),
+    ("1 N noise, filter off", {"noise_n": 1.0, "filter.cutoff_hz": 0.0}),
+)
 JOINTS = ("left_hip_roll", "left_hip_pitch", "left_ankle_pitch", "left_ankle_roll")
 """Joint angles compared across grounds (the right side mirrors them through the coupling)."""
 
@@ -92,14 +96,72 @@ def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:
     return "\n".join(lines)
 
 
-def write_between_markers(path: Path, text: str) -> None:
-    """Replace what stands between the ablation markers in `path` with `text`."""
-    start, end = README_MARKERS
+def write_between_markers(path: Path, name: str, text: str) -> None:
+    """Replace what stands between `<!-- name:start -->` and `<!-- name:end -->` in `path`."""
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
     body = path.read_text()
     pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.DOTALL)
     if not pattern.search(body):
-        raise ValueError(f"{path}: no {start} ... {end} markers")
+        raise ValueError(f"no {start} ... {end} markers")
     path.write_text(pattern.sub(lambda _: f"{start}\n{text}\n{end}", body))
+
+
+def walks(
+    controller: str | None, seconds: float, workers: int | None = None
+) -> list[dict[str, Any]]:
+    """The three grounds under each sensing variant: the walking outcomes of issue 3."""
+    jobs = [
+        (name, {"seconds": seconds} | overrides, controller)
+        for name, _ in GROUNDS
+        for _, overrides in SENSING_VARIANTS
+    ]
+    labels = [(slope, label) for _, slope in GROUNDS for label, _ in SENSING_VARIANTS]
+    return [
+        {"slope_deg": slope, "sensing": label} | {k: r.summary.get(k) for k in WALK_KEYS}
+        for (slope, label), r in zip(labels, run_many(jobs, workers), strict=True)
+    ]
+
+
+WALK_KEYS = (
+    "outcome",
+    "fell_at_s",
+    "steps",
+    "distance_m",
+    "lateral_m",
+    "speed_mps",
+    "min_swing_clearance_mm",
+    "saturation",
+    "cop_ds_rms_mm",
+    "cop_ds_lag_ms",
+)
+
+
+def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:
+    """The walking outcomes as a Markdown table."""
+
+    def num(v: Any, fmt: str) -> str:
+        return "" if v is None else format(v, fmt)
+
+    lines = [
+        (
+            f"| slope [deg] | load cells | outcome ({seconds:g} s) | steps | distance [m] | lateral [% of distance] "
+            "| speed [mm/s] | min swing clearance [mm] | saturation [%] | DS CoP error RMS [mm] | DS CoP lag [ms] |"
+        ),
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        outcome = r["outcome"] + (f" at {r['fell_at_s']:.1f} s" if r["fell_at_s"] else "")
+        lateral = (
+            100 * abs(r["lateral_m"]) / r["distance_m"]
+            if r["distance_m"] and r["distance_m"] > 0
+            else None
+        )
+        lines.append(
+            f"| {r['slope_deg']:+.0f} | {r['sensing']} | {outcome} | {r['steps']} | {num(r['distance_m'], '.2f')} "
+            f"| {num(lateral, '.1f')} | {num(1000 * r['speed_mps'], '.0f')} | {num(r['min_swing_clearance_mm'], '.1f')} "
+            f"| {num(100 * r['saturation'], '.2f')} | {num(r['cop_ds_rms_mm'], '.1f')} | {num(r['cop_ds_lag_ms'], '+.0f')} |"
+        )
+    return "\n".join(lines)
 
 
 def cycle_profiles(

@@ -29,21 +29,25 @@ from biped_sim.model import G
 from biped_sim.references import blend, quintic_from
 from biped_sim.sensing import LowPass, Observation, cop
 from biped_sim.settings import WalkController
-from biped_sim.sway import ROLLS, sway_jacobian, sway_torques
+from biped_sim.sway import sway_actuators, sway_jacobian, sway_torques
 
 # Indices into the eight hinge angles (see kinematics.joint_angles).
 HIP_ROLL = {"left": 0, "right": 4}
 HIP_PITCH = {"left": 1, "right": 5}
 ANKLE_PITCH = {"left": 2, "right": 6}
 ANKLE_ROLL = {"left": 3, "right": 7}
-ROLL_IDX = [HIP_ROLL["left"], HIP_ROLL["right"], ANKLE_ROLL["left"], ANKLE_ROLL["right"]]
+ROLL_IDX = [
+    HIP_ROLL["left"],
+    HIP_ROLL["right"],
+    ANKLE_ROLL["left"],
+    ANKLE_ROLL["right"],
+]  # sway.ROLLS
 # Indices into the six motors.
 U_ROLL = {side: MOTORS.index(f"{side}_ankle_roll") for side in ("left", "right")}
 U_PITCH = {side: MOTORS.index(f"{side}_ankle_pitch") for side in ("left", "right")}
 U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
 CELL_SLICE = {"left": slice(0, 4), "right": slice(4, 8)}
 EPS = 1e-4  # [rad] finite-difference step on the encoder kinematics
-assert len(ROLLS) == len(ROLL_IDX)
 
 
 def first_order(previous: float | None, x: float, cutoff_hz: float, dt: float) -> float:
@@ -169,9 +173,8 @@ class WalkBalance:
             ds.balance, (com_d - com) / dcom, phi_dot - com_rate_d / dcom, self.integral, gravity
         )
         u = np.zeros(len(MOTORS))
-        tau = sway_torques(j, tau_phi)
-        u[U_SWAY] = tau[0] + tau[1]  # the tendon gives each hip roll half the motor torque
-        u[U_ROLL["left"]], u[U_ROLL["right"]] = tau[2], tau[3]
+        for motor, torque in sway_actuators(sway_torques(j, tau_phi)).items():
+            u[motor] = torque
         u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
         for foot in ("left", "right"):
             u[U_PITCH[foot]] = self._square(ds.pitch_kp, ds.pitch_kd, q, qd, foot)

@@ -1,0 +1,80 @@
+"""The phase machine switches on ground reaction forces only, with hysteresis and dwell; the
+walking controller reads observations only and its sagittal motor is off in double support."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from biped_sim.gait import Phase, PhaseMachine
+from biped_sim.kinematics import MOTORS, load_robot
+from biped_sim.sensing import Observation
+from biped_sim.settings import CONTROLLER_DIR, ControllerSettings, read_toml, validate
+from biped_sim.walk import WalkBalance
+
+W = 40.0  # [N]
+
+
+@pytest.fixture
+def settings():
+    path = CONTROLLER_DIR / "walk.toml"
+    return validate(ControllerSettings, read_toml(path), str(path))
+
+
+def test_double_to_single_when_the_cop_reaches_the_new_foot(settings) -> None:
+    m = PhaseMachine(settings, W)
+    target = 0.14
+    near = target - 0.5 * settings.double_support.switch_m
+    assert not m.update(0.05, 20, 20, near, target)  # too early: minimum dwell
+    assert not m.update(
+        0.5, 20, 20, target - 2 * settings.double_support.switch_m, target
+    )  # too far
+    assert m.update(0.5, 30, 10, near, target)
+    assert m.phase is Phase.LEFT_SUPPORT
+
+
+def test_touchdown_needs_the_swing_foot_unloaded_first(settings) -> None:
+    m = PhaseMachine(settings, W)
+    m.update(0.5, 30, 10, 0.14, 0.14)
+    assert m.phase is Phase.LEFT_SUPPORT
+    touchdown = settings.switching.touchdown * W
+    # Still loaded from double support: no touchdown, however long.
+    assert not m.update(1.0, W - 1.2 * touchdown, 1.2 * touchdown, 0.0, 0.0)
+    # Unloaded (below `unloaded` W), then loaded above `touchdown` W: double support.
+    assert not m.update(1.1, W, 0.5 * settings.switching.unloaded * W, 0.0, 0.0)
+    assert not m.update(1.2, W - 0.9 * touchdown, 0.9 * touchdown, 0.0, 0.0)  # below threshold
+    assert m.update(1.3, W - 1.1 * touchdown, 1.1 * touchdown, 0.0, 0.0)
+    assert m.phase is Phase.DOUBLE_SUPPORT and m.target == "right"
+
+
+def test_thresholds_scale_with_the_weight(settings) -> None:
+    """A 3 N touchdown on a 40 N robot is 30 N on a 400 N one: fractions, not newtons."""
+    heavy = PhaseMachine(settings, 10 * W)
+    heavy.update(0.5, 300, 100, 0.14, 0.14)
+    heavy.update(1.0, 10 * W, 0.0, 0.0, 0.0)
+    assert not heavy.update(1.3, 10 * W - 4.0, 4.0, 0.0, 0.0)  # 4 N: touchdown on 40 N, not here
+    assert heavy.update(1.4, 10 * W - 40.0, 40.0, 0.0, 0.0)
+
+
+def test_fallen_when_the_load_vanishes(settings) -> None:
+    m = PhaseMachine(settings, W)
+    light = 0.5 * settings.switching.fallen * W
+    assert not m.update(1.0, light, 0.0, 0.0, 0.14)
+    assert m.update(1.0 + 1.1 * settings.switching.fallen_s, light, 0.0, 0.0, 0.14)
+    assert m.phase is Phase.FALLEN
+
+
+def test_controller_needs_only_an_observation(settings) -> None:
+    """Hand-built observation of the home pose, weight on both feet: double support, the
+    sagittal hip motor at zero output, torques finite and within the motors' ranges."""
+    robot = load_robot()
+    assert not any(robot.geom(i).name == "floor" for i in range(robot.ngeom))  # no floor, no slope
+    ctrl = WalkBalance(settings, robot)
+    weight = ctrl.weight
+    obs = Observation(0.0, np.zeros(6), np.zeros(6), np.full(8, weight / 8))
+    u = ctrl.step(obs)
+    assert ctrl.machine.phase is Phase.DOUBLE_SUPPORT
+    assert u[MOTORS.index("hip_swing")] == 0.0
+    assert np.isfinite(u).all()
+    limits = robot.actuator_ctrlrange[:, 1]
+    assert (np.abs(u) <= limits).all()
