@@ -202,6 +202,19 @@ def cmd_invariance(args: argparse.Namespace) -> int:
     return 0
 
 
+def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
+    """A sweep subcommand with the options every sweep takes."""
+    sp = sub.add_parser(name, help=help_)
+    sp.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
+    )
+    sp.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
+    sp.add_argument("--workers", type=int, help="processes (default: the cores)")
+    sp.add_argument("--json", metavar="FILE", help="write the results as JSON")
+    sp.set_defaults(func=func)
+    return sp
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="biped-sim", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
@@ -250,46 +263,29 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     st.set_defaults(func=cmd_stability)
 
-    ab = sub.add_parser(
-        "ablation", help="slope (-5, 0, +5) x gravity term -> outcome, steps, distance"
+    ab = _sweep(
+        sub,
+        "ablation",
+        "slope (-5, 0, +5) x gravity term -> outcome, steps, distance",
+        cmd_ablation,
     )
     ab.add_argument(
         "scenario", nargs="?", default="flat", help="the walking scenario (default: flat)"
     )
     ab.add_argument(
-        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
-    )
-    ab.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
-    ab.add_argument("--workers", type=int, help="processes (default: the cores)")
-    ab.add_argument("--json", metavar="FILE", help="write the rows as JSON")
-    ab.add_argument(
         "--readme", metavar="FILE", help="replace the table between the ablation markers"
     )
-    ab.set_defaults(func=cmd_ablation)
-
-    wk = sub.add_parser(
-        "walks", help="flat, +5 and -5 degrees without and with load-cell noise and filter"
+    wk = _sweep(
+        sub,
+        "walks",
+        "flat, +5 and -5 degrees without and with load-cell noise and filter",
+        cmd_walks,
     )
-    wk.add_argument(
-        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
-    )
-    wk.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
-    wk.add_argument("--workers", type=int, help="processes (default: the cores)")
-    wk.add_argument("--json", metavar="FILE", help="write the rows as JSON")
     wk.add_argument("--readme", metavar="FILE", help="replace the table between the walks markers")
-    wk.set_defaults(func=cmd_walks)
-
-    iv = sub.add_parser(
-        "invariance", help="Fig. 1: lateral CoP and joint angles over a gait cycle, three grounds"
+    iv = _sweep(
+        sub, "invariance", "Fig. 1: lateral CoP and joint angles over a gait cycle", cmd_invariance
     )
-    iv.add_argument(
-        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
-    )
-    iv.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
-    iv.add_argument("--workers", type=int, help="processes (default: the cores)")
-    iv.add_argument("--json", metavar="FILE", help="write the profiles and RMS differences as JSON")
     iv.add_argument("--plot", metavar="FILE", help="write a PNG of the profiles")
-    iv.set_defaults(func=cmd_invariance)
     return ap
 
 
