@@ -65,7 +65,12 @@ def simulate(
     outcome, fell_at = "ok", None
     wall0 = time.perf_counter()
     bar = tqdm(
-        total=nsteps, desc=scenario_label(names), unit="step", disable=not progress, leave=False
+        total=round(scenario.seconds, 1),
+        desc=scenario_label(names),
+        unit="sim s",
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
+        disable=not progress,
+        leave=False,
     )
     for k in range(nsteps):
         if data.time >= scenario.force_start_s:
@@ -91,7 +96,7 @@ def simulate(
             outcome, fell_at = "fell", data.time
             break
         if k % 100 == 0:
-            bar.update(min(100, nsteps - k))
+            bar.update(round(min(100, nsteps - k) / controller.rate_hz, 3))
     bar.close()
     series = {key: np.asarray(value) for key, value in rows.items()}
     result = RunResult(names[0], names[1], outcome, fell_at, series)
