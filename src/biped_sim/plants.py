@@ -96,6 +96,11 @@ class BipedPlant:
             [[self.model.geom(c).id for c in CELLS[:4]], [self.model.geom(c).id for c in CELLS[4:]]]
         )
         self.sole_radius = float(self.model.geom_size[self.sole_geoms[0, 0], 0])
+        m = self.model
+        self.skeleton_bodies = [
+            m.body(f"{side}_{part}").id for side in ("left", "right") for part in ("leg", "foot")
+        ]
+        self.sole_sites = [m.site("left_sole").id, m.site("right_sole").id]
 
     def reset(self) -> None:
         home_state(self.model, self.data, self.kind, self.scenario.slope_deg)
@@ -123,7 +128,18 @@ class BipedPlant:
             "load_raw": self.sensors.raw_load(self.data).copy(),
             "clearance": self.clearance(),
             "qpos": self.data.qpos.copy(),
+            "skeleton": self.skeleton(),
         }
+
+    def skeleton(self) -> np.ndarray:
+        """[m] (6, 3) in the floor frame: left hip, ankle, sole centre, then the right."""
+        d = self.data
+        hips_ankles = d.xpos[self.skeleton_bodies]
+        soles = d.site_xpos[self.sole_sites]
+        points = np.stack(
+            [hips_ankles[0], hips_ankles[1], soles[0], hips_ankles[2], hips_ankles[3], soles[1]]
+        )
+        return points @ self.floor_axes
 
     def model_summary(self) -> dict[str, float]:
         return {"M_kg": self.weight / G, "weight_n": self.weight}

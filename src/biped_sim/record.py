@@ -11,7 +11,7 @@ import rerun.blueprint as rrb
 
 from biped_sim.run import RunResult
 
-SKIP = {"time", "qpos"}
+SKIP = {"time", "qpos", "skeleton"}
 """Series not sent as scalars: the timeline itself and the raw generalised coordinates."""
 
 NAMES = {"cop": ["x", "y"], "torso": ["along", "across", "up"], "clearance": ["left", "right"]}
@@ -51,7 +51,17 @@ def write_rrd(result: RunResult, path: str | Path) -> None:
             indexes=[time_column],
             columns=rr.Points3D.columns(positions=torso).partition(np.ones(len(t), dtype=int)),
         )
-        spatial.append(rrb.Spatial3DView(origin="world", name="torso (floor frame)"))
+        if "skeleton" in result.series:
+            sk = result.series["skeleton"]  # (n, 6, 3): each leg hip -> ankle -> sole, and the hips
+            strips = np.stack(
+                [sk[:, [0, 1, 2]], sk[:, [3, 4, 5]], sk[:, [0, 3, 3]]], axis=1
+            ).reshape(-1, 3, 3)
+            rec.send_columns(
+                "world/robot",
+                indexes=[time_column],
+                columns=rr.LineStrips3D.columns(strips=list(strips)).partition(np.full(len(t), 3)),
+            )
+        spatial.append(rrb.Spatial3DView(origin="world", name="robot (floor frame)"))
     rec.log(
         "summary",
         rr.TextDocument(
