@@ -47,10 +47,11 @@ def test_readme_tables_are_replaced_between_markers(tmp_path: Path) -> None:
             "fell_at_s": 1.3,
             "steps": 1,
             "distance_m": 0.1,
+            "unmet": ["fell"],
         }
     ]
     table = ablation_table(rows, 60.0)
-    assert "| +5 | model | fell at 1.3 s | 1 | 0.10 |" in table
+    assert "| +5 | model | fell at 1.3 s | 1 | 0.10 | not met: fell |" in table
     write_between_markers(readme, "ablation", table)
     text = readme.read_text()
     assert (

@@ -11,6 +11,8 @@ import numpy as np
 import pytest
 from conftest import run_scenario
 
+from biped_sim.kinematics import HINGES
+
 WALKS = ["flat", "uphill_5deg", "downhill_5deg"]
 SUMMARY_KEYS = (
     "steps",
@@ -49,6 +51,24 @@ def test_walks_60_s(scenario: str) -> None:
 def test_walks_60_s_with_load_cell_noise_and_the_filter(scenario: str) -> None:
     result = run_scenario(scenario, noise_n=1.0, seed=1)
     assert_walks(result.summary)
+
+
+@pytest.mark.parametrize("mode, lean_deg", [("square", (3.0, 8.0)), ("cop", (-2.0, 2.0))])
+def test_sagittal_cop_feedback_finds_the_slope(mode: str, lean_deg: tuple[float, float]) -> None:
+    """`square` soles tilt the robot with the floor (the torso leans 3-8 deg downhill); with
+    eq. (24) on the ankle pitches the torso stays within 2 deg of the vertical and the ankle pitch
+    takes the slope (the joint angles differ across grounds, Fig. 1). 30 s runs, mean from 10 s."""
+    pitch = {}
+    for scenario, slope in (("uphill_5deg", 5.0), ("downhill_5deg", -5.0)):
+        result = run_scenario(scenario, seconds=30.0, sagittal__mode=mode)
+        assert result.outcome == "ok"
+        late = result.series["time"] >= 10.0
+        lean = np.degrees(result.series["pitch"][late].mean())
+        assert lean_deg[0] <= -np.sign(slope) * lean <= lean_deg[1], (scenario, lean)
+        ankle = 7 + HINGES.index("left_ankle_pitch")  # the scene's qpos: free joint, then HINGES
+        pitch[slope] = np.degrees(result.series["qpos"][late, ankle].mean())
+    if mode == "cop":
+        assert pitch[-5.0] - pitch[5.0] > 8.0
 
 
 def test_noise_without_the_filter_makes_it_fall() -> None:

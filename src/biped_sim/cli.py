@@ -161,7 +161,7 @@ def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], tab
         _write_json(args.json, {"rows": rows})
     if args.readme:
         try:
-            write_between_markers(Path(args.readme), name, table)
+            write_between_markers(Path(args.readme), args.marker or name, table)
         except (OSError, ValueError) as e:
             raise ConfigError(args.readme, None, f"cannot update the {name} table ({e})") from None
     print(table)
@@ -171,21 +171,21 @@ def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], tab
 def cmd_ablation(args: argparse.Namespace) -> int:
     from biped_sim.sweeps import ablation, ablation_table
 
-    rows = ablation(args.scenario, args.controller, args.seconds, args.workers)
+    rows = ablation(args.scenario, args.controller, args.seconds, args.workers, _sets(args.set))
     return _tables(args, "ablation", rows, ablation_table(rows, args.seconds))
 
 
 def cmd_walks(args: argparse.Namespace) -> int:
     from biped_sim.sweeps import walks, walks_table
 
-    rows = walks(args.controller, args.seconds, args.workers)
+    rows = walks(args.controller, args.seconds, args.workers, _sets(args.set))
     return _tables(args, "walks", rows, walks_table(rows, args.seconds))
 
 
 def cmd_invariance(args: argparse.Namespace) -> int:
     from biped_sim.sweeps import ground_invariance
 
-    out = ground_invariance(args.controller, args.seconds, args.workers)
+    out = ground_invariance(args.controller, args.seconds, args.workers, _sets(args.set))
     if args.json:
         _write_json(args.json, out)
     if args.plot:
@@ -210,6 +210,13 @@ def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParse
     )
     sp.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
     sp.add_argument("--workers", type=int, help="processes (default: the cores)")
+    sp.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a setting in every run",
+    )
     sp.add_argument("--json", metavar="FILE", help="write the results as JSON")
     sp.set_defaults(func=func)
     return sp
@@ -272,16 +279,17 @@ def parser() -> argparse.ArgumentParser:
     ab.add_argument(
         "scenario", nargs="?", default="flat", help="the walking scenario (default: flat)"
     )
-    ab.add_argument(
-        "--readme", metavar="FILE", help="replace the table between the ablation markers"
-    )
     wk = _sweep(
         sub,
         "walks",
         "flat, +5 and -5 degrees without and with load-cell noise and filter",
         cmd_walks,
     )
-    wk.add_argument("--readme", metavar="FILE", help="replace the table between the walks markers")
+    for sp, name in ((ab, "ablation"), (wk, "walks")):
+        sp.add_argument(
+            "--readme", metavar="FILE", help=f"replace the table between the {name} markers"
+        )
+        sp.add_argument("--marker", help=f"the markers' name (default: {name})")
     iv = _sweep(
         sub, "invariance", "Fig. 1: lateral CoP and joint angles over a gait cycle", cmd_invariance
     )

@@ -113,6 +113,11 @@ class BipedPlant:
         """[rad] the torso's z axis from the world vertical."""
         return float(math.acos(min(1.0, self.data.xmat[self.body_id][8])))
 
+    def pitch(self) -> float:
+        """[rad] the torso's lean toward +x from the world vertical (sagittal plane)."""
+        z_axis = self.data.xmat[self.body_id].reshape(3, 3)[:, 2]
+        return float(math.atan2(z_axis[0], z_axis[2]))
+
     def fallen(self) -> bool:
         return self.tilt() > FALLEN_RAD or self.torso_in_floor()[2] < 0.12
 
@@ -125,6 +130,7 @@ class BipedPlant:
         return {
             "torso": self.torso_in_floor(),
             "tilt": self.tilt(),
+            "pitch": self.pitch(),
             "load_raw": self.sensors.raw_load(self.data).copy(),
             "clearance": self.clearance(),
             "qpos": self.data.qpos.copy(),

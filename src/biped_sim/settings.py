@@ -81,6 +81,22 @@ class StandController(_Settings):
     filter: Filter = Filter()
 
 
+class Sagittal(_Settings):
+    """The ankle pitches of the support foot (feet, in double support).
+
+    `square` holds each sole square to the torso (hip pitch + ankle pitch = 0, the phases'
+    `pitch_kp`, `pitch_kd`): the robot tilts with the floor. `cop` is eq. (24) on the sagittal CoP
+    (x in the sole frame) with the selected gravity term, in both phases, its integral carried
+    over phase changes: the posture finds the slope.
+    """
+
+    mode: Literal["square", "cop"]
+    balance: (
+        Gains  # kp, kd on the torso's lean on the soles, -(hip + ankle pitch); kf on P_x - p_d_m
+    )
+    p_d_m: float = Field(ge=-0.06, le=0.06)  # [m] desired CoP x from the sole's centre
+
+
 class DoubleSupport(_Settings):
     """Eqs. (24)-(26) on the sway coordinate phi, with P_d(t) a quintic to the front foot's centre."""
 
@@ -155,6 +171,7 @@ class WalkController(_Settings):
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz]
     double_support: DoubleSupport
     single_support: SingleSupport
+    sagittal: Sagittal
     hips: Hips
     swing_ankle: SwingAnkle
     switching: Switching

@@ -56,12 +56,16 @@ def run_many(
 
 
 def ablation(
-    scenario: str, controller: str | None, seconds: float, workers: int | None = None
+    scenario: str,
+    controller: str | None,
+    seconds: float,
+    workers: int | None = None,
+    sets: dict[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
     """Slope x gravity term -> outcome, steps, distance (the paper: "walks on the slope had not
     succeeded before the gravitational compensation was introduced")."""
     jobs = [
-        (scenario, {"slope_deg": slope, "seconds": seconds} | overrides, controller)
+        (scenario, (sets or {}) | {"slope_deg": slope, "seconds": seconds} | overrides, controller)
         for slope in SLOPES
         for _, overrides in GRAVITY_VARIANTS
     ]
@@ -77,6 +81,7 @@ def ablation(
                 "fell_at_s": s["fell_at_s"],
                 "steps": s.get("steps"),
                 "distance_m": s.get("distance_m"),
+                "unmet": s["unmet"],
             }
         )
     return rows
@@ -85,14 +90,17 @@ def ablation(
 def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:
     """The ablation as a Markdown table."""
     lines = [
-        f"| slope [deg] | gravity term | outcome ({seconds:g} s) | steps | distance [m] |",
-        "|---|---|---|---|---|",
+        f"| slope [deg] | gravity term | outcome ({seconds:g} s) | steps | distance [m] | success criterion |",
+        "|---|---|---|---|---|---|",
     ]
     for r in rows:
         outcome = r["outcome"] + (f" at {r['fell_at_s']:.1f} s" if r["fell_at_s"] else "")
         steps = "" if r["steps"] is None else str(r["steps"])
         dist = "" if r["distance_m"] is None else f"{r['distance_m']:.2f}"
-        lines.append(f"| {r['slope_deg']:+.0f} | {r['gravity']} | {outcome} | {steps} | {dist} |")
+        verdict = "met" if not r["unmet"] else "not met: " + "; ".join(r["unmet"])
+        lines.append(
+            f"| {r['slope_deg']:+.0f} | {r['gravity']} | {outcome} | {steps} | {dist} | {verdict} |"
+        )
     return "\n".join(lines)
 
 
@@ -107,11 +115,14 @@ def write_between_markers(path: Path, name: str, text: str) -> None:
 
 
 def walks(
-    controller: str | None, seconds: float, workers: int | None = None
+    controller: str | None,
+    seconds: float,
+    workers: int | None = None,
+    sets: dict[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
     """The three grounds under each sensing variant: the walking outcomes of issue 3."""
     jobs = [
-        (name, {"seconds": seconds} | overrides, controller)
+        (name, (sets or {}) | {"seconds": seconds} | overrides, controller)
         for name, _ in GROUNDS
         for _, overrides in SENSING_VARIANTS
     ]
@@ -196,12 +207,15 @@ def cycle_profiles(
 
 
 def ground_invariance(
-    controller: str | None, seconds: float, workers: int | None = None
+    controller: str | None,
+    seconds: float,
+    workers: int | None = None,
+    sets: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
     """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
     while the joint angles differ. RMS differences of the cycle-averaged profiles from flat
     ground's, for the CoP [mm] and each compared joint [deg], with each profile's range."""
-    jobs = [(name, {"seconds": seconds}, controller) for name, _ in GROUNDS]
+    jobs = [(name, (sets or {}) | {"seconds": seconds}, controller) for name, _ in GROUNDS]
     results = run_many(jobs, workers)
     profiles = {}
     for (name, slope), result in zip(GROUNDS, results, strict=True):

@@ -68,6 +68,8 @@ class WalkBalance:
         self.machine = PhaseMachine(settings, self.weight)
         self.dt = 1.0 / settings.rate_hz
         self.cop_filter = LowPass(settings.gravity_cop_cutoff_hz, settings.rate_hz, 1)
+        self.cop_x_filter = LowPass(settings.gravity_cop_cutoff_hz, settings.rate_hz, 1)
+        self.sag_integral = 0.0  # of P_CoP,x - P_d,x, eq. (24) on the ankle pitches; never reset
         self.integral = 0.0  # of P_CoP - P_d, eq. (24); reset at every phase change
         self.frame = "right"  # double support's frame: the sole the CoP leaves
         self.switch_cop: float | None = None  # low-passed lateral CoP for the switching rule
@@ -76,6 +78,7 @@ class WalkBalance:
         self.swing_start = 0.0  # [rad] hip_swing at the start of single support
         self.record: dict[str, float] = {
             "cop_y": math.nan,
+            "cop_x": math.nan,
             "p_d": math.nan,
             "tau": 0.0,
             "grav": 0.0,
@@ -85,7 +88,7 @@ class WalkBalance:
         """What the controller believes, for recording: phase, lateral CoP and P_d [m]."""
         return {
             "phase": int(self.machine.phase),
-            "cop": np.array([0.0, self.record["cop_y"]]),
+            "cop": np.array([self.record["cop_x"], self.record["cop_y"]]),
             "p_d": self.record["p_d"],
             "tau_balance": self.record["tau"],
             "gravity_term": self.record["grav"],
@@ -118,14 +121,49 @@ class WalkBalance:
             return self._double_support(obs.time, q, qd, load)
         return self._single_support(obs.time, q, qd, load, self.machine.support)
 
-    def _gravity(self, model_term: float, p_cop: float, mass: float) -> float:
+    def _gravity(
+        self, model_term: float, p_cop: float, mass: float, lowpass: LowPass | None = None
+    ) -> float:
         """The selected gravity term: the model's, the paper's M g P_CoP, or none (eq. 1)."""
         s = self.settings
         if s.gravity == "model":
             return model_term
         if s.gravity == "cop":
-            return gravity_cop(mass, float(self.cop_filter(np.array([p_cop]))[0]))
+            lowpass = self.cop_filter if lowpass is None else lowpass
+            return gravity_cop(mass, float(lowpass(np.array([p_cop]))[0]))
         return 0.0
+
+    def _sagittal(
+        self,
+        q: np.ndarray,
+        qd: np.ndarray,
+        load: np.ndarray,
+        feet: tuple[str, ...],
+        frame: str,
+    ) -> tuple[float, float]:
+        """Eq. (24) on the sagittal CoP of the loaded feet (each cell in its own sole's frame, x),
+        kp/kd on the torso's lean toward +x relative to the soles, -(hip pitch + ankle pitch).
+        Returns (the body torque tau about +y, CoP x); each ankle joint takes -tau / len(feet)."""
+        kin, sg = self.kin, self.settings.sagittal
+        cells = kin.cells()
+        moment, total = 0.0, 0.0
+        for foot in feet:
+            k = CELL_SLICE[foot]
+            moment += float(load[k] @ kin.sole(foot).point(cells[k])[:, 0])
+            total += float(load[k].sum())
+        p_x = moment / total if total > 0.0 else 0.0
+        theta = -float(np.mean([q[HIP_PITCH[f]] + q[ANKLE_PITCH[f]] for f in feet]))
+        theta_dot = -float(np.mean([qd[HIP_PITCH[f]] + qd[ANKLE_PITCH[f]] for f in feet]))
+        sole = kin.sole(frame)
+        ankle_x = float(np.mean([sole.point(kin.ankle(f))[0] for f in feet]))
+        mass = kin.mass_without(*feet)
+        x_offset = float(sole.point(kin.com(without=feet))[0]) - ankle_x
+        self.sag_integral += (p_x - sg.p_d_m) * self.dt
+        gravity = self._gravity(mass * G * x_offset, p_x, mass, self.cop_x_filter)
+        tau = balance_torque(
+            sg.balance, sg.balance.theta_d - theta, theta_dot, self.sag_integral, gravity
+        )
+        return tau, p_x
 
     def _along(self, q: np.ndarray, direction: np.ndarray, f) -> float:
         """Central difference of f() at the pose q + t direction, t = 0 (encoder kinematics)."""
@@ -176,9 +214,15 @@ class WalkBalance:
         for motor, torque in sway_actuators(sway_torques(j, tau_phi)).items():
             u[motor] = torque
         u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
-        for foot in ("left", "right"):
-            u[U_PITCH[foot]] = self._square(ds.pitch_kp, ds.pitch_kd, q, qd, foot)
-        self.record = {"cop_y": p_cop, "p_d": p_d, "tau": tau_phi, "grav": gravity}
+        cop_x = math.nan
+        if s.sagittal.mode == "cop":
+            tau_x, cop_x = self._sagittal(q, qd, load, ("left", "right"), side)
+            for foot in ("left", "right"):
+                u[U_PITCH[foot]] = -tau_x / 2.0  # the body gets minus the joint torque
+        else:
+            for foot in ("left", "right"):
+                u[U_PITCH[foot]] = self._square(ds.pitch_kp, ds.pitch_kd, q, qd, foot)
+        self.record = {"cop_y": p_cop, "cop_x": cop_x, "p_d": p_d, "tau": tau_phi, "grav": gravity}
         return u
 
     @staticmethod
@@ -227,7 +271,12 @@ class WalkBalance:
         u[U_ROLL[support]] = balance_torque(
             ss.balance, theta_error, qd[ANKLE_ROLL[support]], self.integral, gravity
         )
-        u[U_PITCH[support]] = self._square(ss.pitch_kp, ss.pitch_kd, q, qd, support)
+        cop_x = math.nan
+        if s.sagittal.mode == "cop":
+            tau_x, cop_x = self._sagittal(q, qd, load, (support,), support)
+            u[U_PITCH[support]] = -tau_x  # the body gets minus the joint torque
+        else:
+            u[U_PITCH[support]] = self._square(ss.pitch_kp, ss.pitch_kd, q, qd, support)
         # Hip swing: a quintic to +-swing_rad, PD without gravity compensation.
         h_d, h_rate = blend(
             self.swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed
@@ -266,6 +315,7 @@ class WalkBalance:
         u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - sw.kd * pitch_rate
         self.record = {
             "cop_y": p_cop,
+            "cop_x": cop_x,
             "p_d": p_d,
             "tau": float(u[U_ROLL[support]]),
             "grav": gravity,
