@@ -9,6 +9,8 @@ depends on the floor's slope, which the robot never learns.
   quintic to the same point; the sagittal hip motor gives zero output.
 - Single support: eq. (24) on the support ankle roll with a constant P_d (more inward late in the
   phase: the slant that promotes landing); the hip motors follow PD trajectories.
+- Ankle pitches (`sagittal.mode`): held square to the torso, or eq. (24) on the sagittal CoP in
+  both phases, so the posture finds the slope.
 
 Lateral axes (derived for this model): a leg's lean toward +y on its flat sole is its ankle roll,
 and the ankle-roll torque is the paper's tau in that sense; a still sole gives P_y = -tau / W, so
