@@ -70,9 +70,9 @@ class PendulumParams:
         body = model.body("body")
         ankle = model.joint("ankle")
         com = body.ipos - ankle.pos  # body frame, sagittal plane is x-z
-        rot = np.empty(9)
-        mujoco.mju_quat2Mat(rot, body.iquat)
-        rot = rot.reshape(3, 3)
+        flat = np.empty(9)
+        mujoco.mju_quat2Mat(flat, body.iquat)
+        rot = flat.reshape(3, 3)
         inertia_com = rot @ np.diag(body.inertia) @ rot.T
         M = float(body.mass[0])
         heel, toe = model.site("heel").pos, model.site("toe").pos

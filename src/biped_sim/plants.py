@@ -7,6 +7,7 @@ recording and summaries only.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -20,24 +21,41 @@ TIPPED_RAD = 0.05  # [rad] the pendulum's foot has tipped over its heel or toe
 FALLEN_RAD = 0.6  # [rad] body (pendulum) or torso (biped) tilt from the floor's normal: fallen
 
 
-def _setup(
-    plant: PendulumPlant | BipedPlant, scenario: Scenario, cutoff_hz: float, rate_hz: float
-) -> None:
+class Plant:
     """What every plant holds: the compiled scene, its data, the sensors and the pushed body."""
-    plant.scenario = scenario
-    plant.model = load_scene(plant.kind, scenario.slope_deg, scenario.payload_kg)
-    plant.data = mujoco.MjData(plant.model)
-    plant.sensors = Sensors(
-        plant.model,
-        plant.joints,
-        plant.cells,
-        LoadCellNoise(scenario.noise_n, len(plant.cells), scenario.seed),
-        LowPass(cutoff_hz, rate_hz, len(plant.cells)),
-    )
-    plant.body_id = plant.model.body(BODY[plant.kind]).id
+
+    kind: str
+    joints: tuple[str, ...]
+    cells: tuple[str, ...]
+
+    def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
+        self.scenario = scenario
+        self.model = load_scene(self.kind, scenario.slope_deg, scenario.payload_kg)
+        self.data = mujoco.MjData(self.model)
+        self.sensors = Sensors(
+            self.model,
+            self.joints,
+            self.cells,
+            LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed),
+            LowPass(cutoff_hz, rate_hz, len(self.cells)),
+        )
+        self.body_id = self.model.body(BODY[self.kind]).id
+
+    def reset(self) -> None:
+        raise NotImplementedError
+
+    def fallen(self) -> bool:
+        raise NotImplementedError
+
+    def truth(self) -> dict[str, Any]:
+        """The ground truth of this instant, for recording and summaries only."""
+        raise NotImplementedError
+
+    def model_summary(self) -> dict[str, float]:
+        raise NotImplementedError
 
 
-class PendulumPlant:
+class PendulumPlant(Plant):
     """The two-link model of Fig. 2."""
 
     kind = "pendulum"
@@ -45,7 +63,7 @@ class PendulumPlant:
     cells = ("F_H", "F_T")
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
-        _setup(self, scenario, cutoff_hz, rate_hz)
+        super().__init__(scenario, cutoff_hz, rate_hz)
         self.params = PendulumParams.from_model(self.model)
         self.foot_pitch_adr = int(self.model.joint("foot_pitch").qposadr[0])
         self.ankle_adr = int(self.model.joint("ankle").qposadr[0])
@@ -64,7 +82,7 @@ class PendulumPlant:
         tipped = abs(self.data.qpos[self.foot_pitch_adr] + self.slope) > TIPPED_RAD
         return tipped or abs(self.theta()) > FALLEN_RAD
 
-    def truth(self) -> dict[str, float]:
+    def truth(self) -> dict[str, Any]:
         f_heel, f_toe = self.sensors.raw_load(self.data)
         return {
             "theta": self.theta(),
@@ -79,7 +97,7 @@ class PendulumPlant:
         return {"M_kg": p.M, "L_m": p.L, "I_kgm2": p.I, "l_m": p.l, "m_kg": p.m}
 
 
-class BipedPlant:
+class BipedPlant(Plant):
     """The six-motor biped on its (possibly tilted) floor."""
 
     kind = "biped"
@@ -87,7 +105,7 @@ class BipedPlant:
     cells = CELLS
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
-        _setup(self, scenario, cutoff_hz, rate_hz)
+        super().__init__(scenario, cutoff_hz, rate_hz)
         rot = np.empty(9)
         mujoco.mju_quat2Mat(rot, slope_quat(scenario.slope_deg))
         self.floor_axes = rot.reshape(3, 3)  # columns: along the slope, lateral, floor normal
@@ -126,7 +144,7 @@ class BipedPlant:
         heights = self.data.geom_xpos[self.sole_geoms] @ self.floor_axes[:, 2]
         return heights.min(axis=1) - self.sole_radius
 
-    def truth(self) -> dict[str, object]:
+    def truth(self) -> dict[str, Any]:
         return {
             "torso": self.torso_in_floor(),
             "tilt": self.tilt(),

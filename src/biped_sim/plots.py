@@ -17,7 +17,8 @@ DEG, MM = math.degrees(1.0), 1000.0
 DEFAULT_WINDOW_S = 5.0  # [s] runs longer than twice this are plotted over their last 5 s
 
 # Per model: panels of (label, [(series, column or None, scale, legend)]).
-PANELS = {
+Curve = tuple[str, int | None, float, str]
+PANELS: dict[str, list[tuple[str, list[Curve]]]] = {
     "pendulum": [
         ("body angle [deg]", [("theta", None, DEG, "theta")]),
         ("ankle torque [N m]", [("ankle_torque", None, 1.0, "tau")]),

@@ -14,7 +14,7 @@ from tqdm import tqdm
 from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
 from biped_sim.metrics import walk_metrics
-from biped_sim.plants import BipedPlant, PendulumPlant
+from biped_sim.plants import BipedPlant, PendulumPlant, Plant
 from biped_sim.settings import PendulumController, Scenario, StandController
 from biped_sim.stand import StandBalance
 from biped_sim.walk import WalkBalance
@@ -35,7 +35,6 @@ class RunResult:
     summary: dict[str, Any] = field(default_factory=dict)
 
 
-Plant = PendulumPlant | BipedPlant
 Controller = PendulumBalance | StandBalance | WalkBalance
 
 

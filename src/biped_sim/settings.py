@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
@@ -182,7 +182,7 @@ _CONTROLLERS = (PendulumController, StandController, WalkController)
 ControllerSettings = Annotated[
     PendulumController | StandController | WalkController, Field(discriminator="type")
 ]
-CONTROLLER_TYPES = tuple(c.model_fields["type"].annotation.__args__[0] for c in _CONTROLLERS)
+CONTROLLER_TYPES = tuple(get_args(c.model_fields["type"].annotation)[0] for c in _CONTROLLERS)
 FITS = {"pendulum": ("pendulum",), "biped": ("stand", "walk")}
 """The controller types each model can run."""
 
