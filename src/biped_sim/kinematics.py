@@ -45,9 +45,6 @@ HINGES = (
 )
 """The eight hinges in qpos order (after the free joint)."""
 
-UPPER_BODIES = ("torso", "left_leg", "right_leg")
-"""The links above the ankles: the inverted pendulum's body segment."""
-
 
 def load_robot() -> mujoco.MjModel:
     """The robot alone (`models/biped/biped.xml`): no floor, no slope, no payload."""
@@ -87,8 +84,6 @@ class Kinematics:
         self.cell_sites = np.array([model.site(c).id for c in CELLS])
         self.sole_sites = {side: model.site(f"{side}_sole").id for side in ("left", "right")}
         self.foot_bodies = {side: model.body(f"{side}_foot").id for side in ("left", "right")}
-        self.upper = np.array([model.body(b).id for b in UPPER_BODIES])
-        self.upper_mass = float(model.body_mass[self.upper].sum())
         self.total_mass = float(model.body_subtreemass[model.body("torso").id])
 
     def update(self, motor_q: np.ndarray) -> None:
@@ -113,11 +108,6 @@ class Kinematics:
     def ankle(self, side: str) -> np.ndarray:
         """The ankle joint centre (the foot body's origin) in the torso frame."""
         return self.data.xpos[self.foot_bodies[side]]
-
-    def upper_com(self) -> np.ndarray:
-        """The CoM of the links above the ankles, in the torso frame."""
-        m = self.model.body_mass[self.upper]
-        return m @ self.data.xipos[self.upper] / m.sum()
 
     def com(self, without: tuple[str, ...] = ()) -> np.ndarray:
         """The CoM of the robot, or of the robot without the named feet, in the torso frame."""

@@ -17,6 +17,7 @@ from biped_sim.sensing import Observation, cop
 from biped_sim.settings import StandController
 
 PITCH = [MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch")]
+FEET = ("left", "right")  # the mass above the ankles is the robot without its feet
 HELD = [MOTORS.index(m) for m in ("left_ankle_roll", "right_ankle_roll", "hip_swing", "hip_sway")]
 
 
@@ -43,14 +44,15 @@ class StandBalance:
         # The body's lean toward +x relative to the soles: ankle pitch > 0 tilts the leg back.
         theta = -float(obs.q[PITCH].mean())
         theta_dot = -float(obs.qd[PITCH].mean())
+        upper_mass = kin.mass_without(*FEET)
         self.integral += cop_error(float(self.cop[0]), s.p_d) * self.dt
         if s.gravity == "model":
             ankle = soles.point((kin.ankle("left") + kin.ankle("right")) / 2.0)
             gravity = gravity_model(
-                kin.upper_mass, float(soles.point(kin.upper_com())[0] - ankle[0])
+                upper_mass, float(soles.point(kin.com(without=FEET))[0] - ankle[0])
             )
         elif s.gravity == "cop":
-            gravity = gravity_cop(kin.upper_mass, float(self.cop[0]))
+            gravity = gravity_cop(upper_mass, float(self.cop[0]))
         else:
             gravity = 0.0
         tau = balance_torque(
