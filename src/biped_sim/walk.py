@@ -148,12 +148,8 @@ class WalkBalance:
         Returns (the body torque tau about +y, CoP x); each ankle joint takes -tau / len(feet)."""
         kin, sg = self.kin, self.settings.sagittal
         cells = kin.cells()
-        moment, total = 0.0, 0.0
-        for foot in feet:
-            k = CELL_SLICE[foot]
-            moment += float(load[k] @ kin.sole(foot).point(cells[k])[:, 0])
-            total += float(load[k].sum())
-        p_x = moment / total if total > 0.0 else 0.0
+        points = np.vstack([kin.sole(f).point(cells[CELL_SLICE[f]])[:, :1] for f in feet])
+        p_x = float(cop(np.concatenate([load[CELL_SLICE[f]] for f in feet]), points)[0])
         theta = -float(np.mean([q[HIP_PITCH[f]] + q[ANKLE_PITCH[f]] for f in feet]))
         theta_dot = -float(np.mean([qd[HIP_PITCH[f]] + qd[ANKLE_PITCH[f]] for f in feet]))
         sole = kin.sole(frame)
