@@ -1,45 +1,88 @@
-"""Recordings: a run that falls is still written whole, and reads back with rerun 0.41."""
+"""Recordings: read back with rerun 0.41's own reader; a run that falls is still written whole."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+import rerun as rr
 from conftest import run_scenario
 from rerun.chunk import RrdReader
 
 from biped_sim.plots import plot_run
-from biped_sim.record import write_rrd
+from biped_sim.record import LIVE_HZ, Recorder, support_polygon, write_rrd
+from biped_sim.run import simulate
+from biped_sim.settings import load_settings
 
 
-def rows_by_entity(path: Path) -> dict[str, int]:
+def read(path: Path) -> tuple[dict[str, int], dict[str, np.ndarray]]:
+    """Rows per entity (static rows included), and the non-static scalar columns."""
     rows: dict[str, int] = {}
+    scalars: dict[str, list[np.ndarray]] = {}
     for chunk in RrdReader(str(path)).stream():
         rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
-    return rows
+        batch = chunk.to_record_batch()
+        if not chunk.is_static and "Scalars:scalars" in batch.schema.names:
+            scalars.setdefault(chunk.entity_path, []).append(
+                np.array(batch.column("Scalars:scalars").to_pylist(), dtype=float)
+            )
+    return rows, {k: np.concatenate(v) for k, v in scalars.items()}
 
 
 def test_a_fallen_run_is_recorded_whole(tmp_path: Path) -> None:
+    scenario = load_settings("pendulum", {"balance.kf": -0.2})[0]
     result = run_scenario("pendulum", balance__kf=-0.2)
     assert result.outcome == "fell"
     n = len(result.series["time"])
     path = tmp_path / "fell.rrd"
-    write_rrd(result, path)
-    rows = rows_by_entity(path)
+    write_rrd(result, path, scenario)
+    rows, scalars = read(path)
     # Every recorded step of every series, plus the series' static style row.
     for name in ("theta", "ankle_torque", "cop", "load"):
         assert rows[f"/series/{name}"] == n + 1
+    assert rows["/world/robot/body"] == n  # the 3-D scene up to the fall
+    np.testing.assert_allclose(scalars["/series/theta"][-1, 0], result.series["theta"][-1])
     plot_run(result, tmp_path / "fell.png")
     assert (tmp_path / "fell.png").stat().st_size > 10_000
 
 
-def test_a_walk_records_the_robot_and_its_phases(tmp_path: Path) -> None:
-    result = run_scenario("flat", seconds=1.0)
+def test_a_walk_recording_matches_the_run(tmp_path: Path) -> None:
+    scenario = load_settings("flat", {"seconds": 2.0})[0]
+    result = run_scenario("flat", seconds=2.0)
     path = tmp_path / "walk.rrd"
-    write_rrd(result, path)
-    rows = rows_by_entity(path)
+    write_rrd(result, path, scenario)
+    rows, scalars = read(path)
     n = len(result.series["time"])
-    assert (
-        rows["/world/robot"] == n
-        and rows["/series/phase"] == n + 1
-        and rows["/series/p_d"] == n + 1
-    )
+    cop = scalars["/series/cop"]  # the controller's (sagittal, lateral) CoP, one row per step
+    np.testing.assert_array_equal(cop, result.series["cop"])  # NaN where it computes none
+    np.testing.assert_allclose(1000.0 * cop[-1, 1], result.summary["final"]["cop_mm"][1])
+    robot = scalars["/cop/robot"]  # the whole robot's, from the load cells: on the ground once
+    assert robot.shape == (n, 2) and np.isfinite(robot[10:]).all()  # the cells read after 10 ms
+    for entity in ("/series/p_d", "/series/phase", "/series/load", "/joints", "/cop/robot"):
+        assert rows[entity] == n + 1, entity
+    for entity in ("/world/robot/torso", "/world/robot/left_foot", "/world/load_cells"):
+        assert rows[entity] >= n, entity
+    # The whole robot's CoP (floor frame) lies between the soles: within the 270 mm width.
+    assert np.abs(robot[10:, 1]).max() < 0.135
+    assert rows["/phase"] >= 2  # phase changes as text
+    assert rows["/torques/hip_sway"] == n + 1 and rows["/torques/hip_sway/limit"] == 3
+
+
+def test_the_live_viewer_gets_rows_at_its_rate(tmp_path: Path) -> None:
+    scenario, settings, _, _ = load_settings("stand", {"seconds": 1.0})
+    rec = rr.RecordingStream(application_id="biped_sim")
+    rec.save(str(tmp_path / "live.rrd"))
+    viewer = Recorder(rec, scenario)
+    result = simulate(scenario, settings, monitor=(viewer.send, LIVE_HZ))
+    viewer.finish(result.summary)
+    rows, _ = read(tmp_path / "live.rrd")
+    assert abs(rows["/series/load"] - 1 - LIVE_HZ) <= 1  # 1 s at 30 Hz, plus the style row
+    assert rows["/world/robot/torso"] == rows["/series/load"] - 1
+
+
+def test_the_support_polygon_is_the_convex_hull() -> None:
+    axes = np.eye(3)
+    square = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 0]], dtype=float)
+    hull = support_polygon(square, axes)
+    assert len(hull) == 5 and (hull[0] == hull[-1]).all()  # four corners, closed
+    assert not any((p == [0.5, 0.5, 0]).all() for p in hull)

@@ -78,13 +78,26 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.force is not None:
         overrides["force_n"] = _force(args.force)
     scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
-    result = simulate(scenario, controller, (spath.stem, cpath.stem), progress=not args.quiet)
+    viewer = None
+    if args.spawn:
+        from biped_sim.record import LIVE_HZ, live
+
+        viewer = live(scenario)
+    result = simulate(
+        scenario,
+        controller,
+        (spath.stem, cpath.stem),
+        progress=not args.quiet,
+        monitor=None if viewer is None else (viewer.send, LIVE_HZ),
+    )
+    if viewer is not None:
+        viewer.finish(result.summary)
     if args.json:
         _write_json(args.json, result.summary)
     if args.rrd:
         from biped_sim.record import write_rrd
 
-        write_rrd(result, args.rrd)
+        write_rrd(result, args.rrd, scenario)
     if args.plot:
         from biped_sim.plots import plot_run
 
@@ -245,6 +258,9 @@ def parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--json", metavar="FILE", help="write the run's summary as JSON")
     run.add_argument("--rrd", metavar="FILE", help="write a rerun recording")
+    run.add_argument(
+        "--spawn", action="store_true", help="stream the run to a rerun viewer, live (30 Hz)"
+    )
     run.add_argument("--plot", metavar="FILE", help="write a PNG of the run's traces")
     run.add_argument(
         "--plot-window",

@@ -21,6 +21,11 @@ TIPPED_RAD = 0.05  # [rad] the pendulum's foot has tipped over its heel or toe
 FALLEN_RAD = 0.6  # [rad] body (pendulum) or torso (biped) tilt from the floor's normal: fallen
 
 
+def scene_model(scenario: Scenario) -> mujoco.MjModel:
+    """The compiled scene of a scenario: its model on its floor, with its payload."""
+    return load_scene(scenario.model, scenario.slope_deg, scenario.payload_kg)
+
+
 class Plant:
     """What every plant holds: the compiled scene, its data, the sensors and the pushed body."""
 
@@ -30,7 +35,7 @@ class Plant:
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         self.scenario = scenario
-        self.model = load_scene(self.kind, scenario.slope_deg, scenario.payload_kg)
+        self.model = scene_model(scenario)
         self.data = mujoco.MjData(self.model)
         self.sensors = Sensors(
             self.model,
@@ -90,6 +95,7 @@ class PendulumPlant(Plant):
             "cop": cop_1d(float(f_heel), float(f_toe), self.params.l),
             "F_H": float(f_heel),
             "F_T": float(f_toe),
+            "qpos": self.data.qpos.copy(),
         }
 
     def model_summary(self) -> dict[str, float]:
@@ -114,11 +120,6 @@ class BipedPlant(Plant):
             [[self.model.geom(c).id for c in CELLS[:4]], [self.model.geom(c).id for c in CELLS[4:]]]
         )
         self.sole_radius = float(self.model.geom_size[self.sole_geoms[0, 0], 0])
-        m = self.model
-        self.skeleton_bodies = [
-            m.body(f"{side}_{part}").id for side in ("left", "right") for part in ("leg", "foot")
-        ]
-        self.sole_sites = [m.site("left_sole").id, m.site("right_sole").id]
 
     def reset(self) -> None:
         home_state(self.model, self.data, self.kind, self.scenario.slope_deg)
@@ -152,18 +153,10 @@ class BipedPlant(Plant):
             "load_raw": self.sensors.raw_load(self.data).copy(),
             "clearance": self.clearance(),
             "qpos": self.data.qpos.copy(),
-            "skeleton": self.skeleton(),
         }
-
-    def skeleton(self) -> np.ndarray:
-        """[m] (6, 3) in the floor frame: left hip, ankle, sole centre, then the right."""
-        d = self.data
-        hips_ankles = d.xpos[self.skeleton_bodies]
-        soles = d.site_xpos[self.sole_sites]
-        points = np.stack(
-            [hips_ankles[0], hips_ankles[1], soles[0], hips_ankles[2], hips_ankles[3], soles[1]]
-        )
-        return points @ self.floor_axes
 
     def model_summary(self) -> dict[str, float]:
         return {"M_kg": self.weight / G, "weight_n": self.weight}
+
+
+PLANTS: dict[str, type[Plant]] = {"pendulum": PendulumPlant, "biped": BipedPlant}

@@ -1,91 +1,376 @@
-"""Writing a run to a rerun recording (.rrd): time series on a `sim_time` timeline, sent as
-columns in one call per series, the series' styles and the blueprint as static data."""
+"""Writing a run to rerun (a `.rrd` file or a live viewer): time series on a `sim_time` duration
+timeline, sent as columns (one call per series and batch), and a 3-D scene: the robot's geoms as
+meshes posed from the recorded `qpos`, the tilted floor, the support polygon, the CoP on the
+ground and the load cells as arrows. Styles and the blueprint are static data, sent once.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
+import mujoco
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+import trimesh
 
+from biped_sim.gait import Phase
+from biped_sim.plants import PLANTS, scene_model
 from biped_sim.run import RunResult
+from biped_sim.settings import Scenario
 
-SKIP = {"time", "qpos", "skeleton"}
-"""Series not sent as scalars: the timeline itself and the raw generalised coordinates."""
+TIMELINE = "sim_time"
+LIVE_HZ = 30.0  # [Hz] what a live viewer is sent
+ARROW_M_PER_N = 0.004  # [m/N] load-cell arrow length
+LOADED_N = 0.5  # [N] a cell loaded this much is a corner of the support polygon
+FLOOR_HALF_M = (2.0, 0.5)  # [m] the drawn part of an infinite floor plane, along and across
+SKIP = {"time", "qpos", "ctrl", "load"}
+"""Series not sent as they are: the timeline, the raw coordinates, and the ones sent named."""
 
-NAMES = {"cop": ["x", "y"], "torso": ["along", "across", "up"], "clearance": ["left", "right"]}
-MAIN_VIEWS = (
-    ("CoP against P_d [m]", ("cop", "p_d")),
-    ("load cells [N]", ("load",)),
-    ("phase (0 double, 1 left, 2 right, 3 fallen)", ("phase",)),
-    ("body angle [rad]", ("theta",)),
-)
+BLUE, ORANGE, GREY = (31, 119, 180), (255, 127, 14), (128, 128, 128)
+NAMES = {
+    "cop": ["x", "y"],
+    "torso": ["along", "across", "up"],
+    "clearance": ["left", "right"],
+}
 
 
-def write_rrd(result: RunResult, path: str | Path) -> None:
-    """Write every recorded series of `result` to `path`, whole, whatever the run's outcome."""
+def write_rrd(result: RunResult, path: str | Path, scenario: Scenario) -> None:
+    """Write every recorded series of `result` and its 3-D scene to `path`, whole, whatever the
+    run's outcome."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     rec = rr.RecordingStream(application_id="biped_sim")
     rec.save(str(path))
-    t = result.series["time"]
-    time_column = rr.TimeColumn("sim_time", duration=t)
-    views: list[rrb.View] = []
-    spatial: list[rrb.View] = []
-    for name, values in result.series.items():
-        if name in SKIP or values.dtype.kind not in "fiub":
-            continue
-        values = values.astype(float).reshape(len(t), -1)
-        entity = f"series/{name}"
-        labels = NAMES.get(name, [str(i) for i in range(values.shape[1])])[: values.shape[1]]
-        rec.log(
-            entity, rr.SeriesLines(names=labels if values.shape[1] > 1 else [name]), static=True
-        )
-        rec.send_columns(entity, indexes=[time_column], columns=rr.Scalars.columns(scalars=values))
-        views.append(rrb.TimeSeriesView(origin=entity, name=name))
-    if "torso" in result.series:
-        torso = result.series["torso"]
-        rec.log("world/torso_path", rr.LineStrips3D([torso]), static=True)
-        rec.send_columns(
-            "world/torso",
-            indexes=[time_column],
-            columns=rr.Points3D.columns(positions=torso).partition(np.ones(len(t), dtype=int)),
-        )
-        if "skeleton" in result.series:
-            sk = result.series["skeleton"]  # (n, 6, 3): each leg hip -> ankle -> sole, and the hips
-            strips = np.stack(
-                [sk[:, [0, 1, 2]], sk[:, [3, 4, 5]], sk[:, [0, 3, 3]]], axis=1
-            ).reshape(-1, 3, 3)
-            rec.send_columns(
-                "world/robot",
-                indexes=[time_column],
-                columns=rr.LineStrips3D.columns(strips=list(strips)).partition(np.full(len(t), 3)),
+    recorder = Recorder(rec, scenario)
+    recorder.send(result.series)
+    recorder.finish(result.summary)
+
+
+def live(scenario: Scenario) -> Recorder:
+    """A recorder streaming to a spawned rerun viewer (send it rows at `LIVE_HZ`)."""
+    rec = rr.RecordingStream(application_id="biped_sim")
+    rec.spawn()
+    return Recorder(rec, scenario)
+
+
+class Recorder:
+    """Sends batches of a run's series to a recording stream; the static scene on creation."""
+
+    def __init__(self, rec: rr.RecordingStream, scenario: Scenario) -> None:
+        self.rec = rec
+        self.model = scene_model(scenario)
+        self.data = mujoco.MjData(self.model)
+        self.cells = PLANTS[scenario.model].cells
+        m = self.model
+        self.cell_sites = np.array([m.sensor_objid[m.sensor(c).id] for c in self.cells])
+        feet = m.site_bodyid[self.cell_sites]
+        self.feet = {  # each foot's cells and their positions from the sole's centre
+            m.body(b).name: (
+                idx,
+                m.site_pos[self.cell_sites[idx]] - m.site_pos[self.cell_sites[idx]].mean(0),
             )
-        spatial.append(rrb.Spatial3DView(origin="world", name="robot (floor frame)"))
-    rec.log(
-        "summary",
-        rr.TextDocument(
-            "\n".join(f"{k}: {v}" for k, v in result.summary.items()), media_type=rr.MediaType.TEXT
+            for b in dict.fromkeys(feet)
+            for idx in [np.flatnonzero(feet == b)]
+        }
+        self.bodies = _log_geometry(rec, m)
+        floor = m.geom("floor").id
+        self.floor_pos = m.geom_pos[floor].copy()
+        rot = np.empty(9)
+        mujoco.mju_quat2Mat(rot, m.geom_quat[floor])
+        self.floor_axes = rot.reshape(3, 3)  # columns: along, across, normal
+        self.motors = [m.actuator(i).name for i in range(m.nu)]
+        self.limits = m.actuator_ctrlrange[:, 1].copy()
+        self.hinges = [
+            (m.joint(j).name, int(m.jnt_qposadr[j]))
+            for j in range(m.njnt)
+            if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_HINGE
+        ]
+        self.phase: int | None = None
+        self.views: list[str] = []
+        self.styled: set[str] = set()
+
+    # --- time series -----------------------------------------------------------------------
+
+    def _scalars(
+        self,
+        entity: str,
+        t: rr.TimeColumn,
+        values: np.ndarray,
+        names: list[str],
+        colors: Any = None,
+        view: bool = True,
+    ) -> None:
+        if entity not in self.styled:
+            self.styled.add(entity)
+            if view:
+                self.views.append(entity)
+            self.rec.log(entity, rr.SeriesLines(names=names, colors=colors), static=True)
+        self.rec.send_columns(entity, indexes=[t], columns=rr.Scalars.columns(scalars=values))
+
+    def send(self, series: dict[str, np.ndarray]) -> None:
+        """Send rows (one per recorded control step) of a run's series."""
+        times = series["time"]
+        n = len(times)
+        if n == 0:
+            return
+        t = rr.TimeColumn(TIMELINE, duration=times)
+        for name, values in series.items():
+            if name in SKIP or values.dtype.kind not in "fiub":
+                continue
+            values = values.astype(float).reshape(n, -1)
+            labels = NAMES.get(name, [str(i) for i in range(values.shape[1])])[: values.shape[1]]
+            self._scalars(f"series/{name}", t, values, labels if values.shape[1] > 1 else [name])
+        load = series["load"]
+        self._scalars("series/load", t, load, list(self.cells), _cell_colors(len(self.cells)))
+        for foot, (idx, local) in self.feet.items():
+            self._scalars(f"cop/{foot}", t, _weighted(load[:, idx], local[:, :2]), ["x", "y"])
+        if "ctrl" in series:
+            for i, motor in enumerate(self.motors):
+                self._scalars(f"torques/{motor}", t, series["ctrl"][:, [i]], [motor], [BLUE])
+                if f"torques/{motor}/limit" not in self.styled:  # two rows draw the limits
+                    ends = rr.TimeColumn(TIMELINE, duration=[times[0], times[0] + 600.0])
+                    limit = np.array([[1.0, -1.0]] * 2) * self.limits[i]
+                    self._scalars(
+                        f"torques/{motor}/limit",
+                        ends,
+                        limit,
+                        ["+limit", "-limit"],
+                        [GREY] * 2,
+                        False,
+                    )
+        if "phase" in series:
+            self._phase_text(times, series["phase"])
+        if "qpos" in series:
+            self._joints(t, series["qpos"])
+            self._scene(t, series["qpos"], load)
+
+    def _phase_text(self, times: np.ndarray, phase: np.ndarray) -> None:
+        changes = [i for i in range(len(phase)) if (phase[i - 1] if i else self.phase) != phase[i]]
+        self.phase = int(phase[-1])
+        if changes:
+            self.rec.send_columns(
+                "phase",
+                indexes=[rr.TimeColumn(TIMELINE, duration=times[changes])],
+                columns=rr.TextLog.columns(
+                    text=[Phase(int(phase[i])).name.lower().replace("_", " ") for i in changes]
+                ),
+            )
+
+    def _joints(self, t: rr.TimeColumn, qpos: np.ndarray) -> None:
+        angles = qpos[:, [adr for _, adr in self.hinges]]
+        self._scalars("joints", t, angles, [name for name, _ in self.hinges])
+        rolls = [i for i, (name, _) in enumerate(self.hinges) if name.endswith("ankle_roll")]
+        if len(rolls) == 2:  # sway.py: phi is the legs' mean lean on their soles
+            self._scalars("series/phi", t, angles[:, rolls].mean(axis=1, keepdims=True), ["phi"])
+
+    # --- the 3-D scene ---------------------------------------------------------------------
+
+    def _scene(self, t: rr.TimeColumn, qpos: np.ndarray, load: np.ndarray) -> None:
+        n = len(qpos)
+        m, d = self.model, self.data
+        xpos = np.empty((n, m.nbody, 3))
+        xquat = np.empty((n, m.nbody, 4))
+        cells = np.empty((n, len(self.cells), 3))
+        for i, row in enumerate(qpos):
+            d.qpos[:] = row
+            mujoco.mj_kinematics(m, d)
+            xpos[i], xquat[i], cells[i] = d.xpos, d.xquat, d.site_xpos[self.cell_sites]
+        for body, path in self.bodies.items():
+            self.rec.send_columns(
+                path,
+                indexes=[t],
+                columns=rr.Transform3D.columns(
+                    translation=xpos[:, body], quaternion=xquat[:, body][:, [1, 2, 3, 0]]
+                ),
+            )
+        normal = self.floor_axes[:, 2]
+        k = len(self.cells)
+        self.rec.send_columns(
+            "world/load_cells",
+            indexes=[t],
+            columns=rr.Arrows3D.columns(
+                origins=cells.reshape(-1, 3),
+                vectors=(load[:, :, None] * ARROW_M_PER_N * normal).reshape(-1, 3),
+            ).partition(np.full(n, k)),
+        )
+        cop = _weighted(load, cells)
+        on_ground = np.isfinite(cop[:, 0])
+        self.rec.send_columns(
+            "world/cop",
+            indexes=[t],
+            columns=rr.Points3D.columns(positions=self._on_floor(cop[on_ground])).partition(
+                on_ground.astype(int)
+            ),
+        )
+        along = (cop - self.floor_pos) @ self.floor_axes[:, :2]
+        self._scalars("cop/robot", t, along, ["along", "across"])
+        hulls = [self._on_floor(cells[i][load[i] > LOADED_N]) for i in range(n)]
+        hulls = [support_polygon(h, self.floor_axes) for h in hulls]
+        self.rec.send_columns(
+            "world/support_polygon",
+            indexes=[t],
+            columns=rr.LineStrips3D.columns(strips=[h for h in hulls if len(h)]).partition(
+                [int(len(h) > 0) for h in hulls]
+            ),
+        )
+
+    def _on_floor(self, points: np.ndarray) -> np.ndarray:
+        """Project world points onto the floor's surface (1 mm above it, to stay visible)."""
+        normal = self.floor_axes[:, 2]
+        height = (points - self.floor_pos) @ normal
+        return points - (height - 0.001)[:, None] * normal
+
+    # --- end -------------------------------------------------------------------------------
+
+    def finish(self, summary: dict[str, Any]) -> None:
+        """The summary as a text document, the blueprint, and the stream flushed and closed."""
+        self.rec.log(
+            "summary",
+            rr.TextDocument(
+                "\n".join(f"{k}: {v}" for k, v in summary.items()), media_type=rr.MediaType.TEXT
+            ),
+            static=True,
+        )
+        self.rec.send_blueprint(blueprint(self.views))
+        self.rec.flush()
+        self.rec.disconnect()
+
+
+def blueprint(series: list[str]) -> rrb.Blueprint:
+    """The 3-D view beside the CoP against P_d, the load cells and the phase; every series in a
+    second tab."""
+    have = set(series)
+    cop = [f"/series/{n}" for n in ("cop", "p_d") if f"series/{n}" in have]
+    balance = [
+        rrb.TimeSeriesView(name="CoP against P_d [m]", contents=cop),
+        rrb.TimeSeriesView(name="load cells [N]", contents=["/series/load"]),
+    ]
+    if "series/phase" in have:
+        balance.append(
+            rrb.TimeSeriesView(name="phase (0 double, 1 left, 2 right)", contents=["/series/phase"])
+        )
+    return rrb.Blueprint(
+        rrb.Tabs(
+            rrb.Horizontal(
+                rrb.Spatial3DView(origin="world", name="robot"),
+                rrb.Vertical(*balance),
+                column_shares=[3, 2],
+                name="balance",
+            ),
+            rrb.Grid(
+                *[rrb.TimeSeriesView(origin=f"/{e}", name=e.split("/")[-1]) for e in series],
+                name="all series",
+            ),
         ),
+        collapse_panels=True,
+    )
+
+
+def support_polygon(points: np.ndarray, floor_axes: np.ndarray) -> np.ndarray:
+    """The convex hull (Andrew's monotone chain) of points on the floor, closed, in 3-D."""
+    if len(points) < 2:
+        return points
+    uv = points @ floor_axes[:, :2]
+    order = sorted(range(len(points)), key=lambda i: (uv[i, 0], uv[i, 1]))
+
+    def cross(o: int, a: int, b: int) -> float:
+        return float(
+            (uv[a, 0] - uv[o, 0]) * (uv[b, 1] - uv[o, 1])
+            - (uv[a, 1] - uv[o, 1]) * (uv[b, 0] - uv[o, 0])
+        )
+
+    def half(indices: list[int]) -> list[int]:
+        chain: list[int] = []
+        for i in indices:
+            while len(chain) >= 2 and cross(chain[-2], chain[-1], i) <= 0.0:
+                chain.pop()
+            chain.append(i)
+        return chain[:-1]
+
+    hull = half(order) + half(order[::-1])
+    return points[hull + hull[:1]]
+
+
+def _weighted(load: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """The CoP: the load-weighted mean of the cells' points (n, k, d) or (k, d); NaN unloaded."""
+    total = load.sum(axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        moment = load @ points if points.ndim == 2 else np.einsum("nk,nkj->nj", load, points)
+        cop = moment / total
+    cop[total[:, 0] <= LOADED_N] = np.nan
+    return cop
+
+
+def _cell_colors(n: int) -> list[tuple[int, int, int]]:
+    """The first foot's cells in blues, the second's in reds."""
+    blues = [(31, 119, 180), (70, 150, 210), (110, 180, 230), (150, 205, 245)]
+    reds = [(214, 39, 40), (230, 90, 80), (240, 130, 120), (250, 170, 160)]
+    return (blues[: n // 2] + reds[: n - n // 2]) if n > 2 else [BLUE, ORANGE][:n]
+
+
+def geom_mesh(model: mujoco.MjModel, geom: int) -> trimesh.Trimesh | None:
+    """A triangle mesh of one geom in its own frame, or None for a type not drawn."""
+    size = model.geom_size[geom]
+    kind = model.geom_type[geom]
+    g = mujoco.mjtGeom
+    if kind == g.mjGEOM_BOX:
+        return trimesh.creation.box(extents=2.0 * size)
+    if kind == g.mjGEOM_SPHERE:
+        return trimesh.creation.icosphere(subdivisions=2, radius=size[0])
+    if kind == g.mjGEOM_ELLIPSOID:
+        mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
+        mesh.apply_scale(size)
+        return mesh
+    if kind == g.mjGEOM_CAPSULE:
+        return trimesh.creation.capsule(height=2.0 * size[1], radius=size[0])
+    if kind == g.mjGEOM_CYLINDER:
+        return trimesh.creation.cylinder(radius=size[0], height=2.0 * size[1])
+    if kind == g.mjGEOM_PLANE:
+        half = [size[0] or FLOOR_HALF_M[0], size[1] or FLOOR_HALF_M[1], 0.001]
+        return trimesh.creation.box(extents=2.0 * np.array(half))
+    if kind == g.mjGEOM_MESH:
+        mesh_id = model.geom_dataid[geom]
+        v0, nv = model.mesh_vertadr[mesh_id], model.mesh_vertnum[mesh_id]
+        f0, nf = model.mesh_faceadr[mesh_id], model.mesh_facenum[mesh_id]
+        return trimesh.Trimesh(model.mesh_vert[v0 : v0 + nv], model.mesh_face[f0 : f0 + nf])
+    return None
+
+
+def _log_geometry(rec: rr.RecordingStream, model: mujoco.MjModel) -> dict[int, str]:
+    """Log the geoms MuJoCo's viewer shows by default (groups 0-2) as static meshes under
+    their bodies; returns the moving bodies' entity paths by body id."""
+    bodies: dict[int, str] = {}
+    for geom in range(model.ngeom):
+        mesh = geom_mesh(model, geom)
+        if model.geom_group[geom] > 2 or mesh is None:
+            continue
+        body = int(model.geom_bodyid[geom])
+        parent = f"world/robot/{model.body(body).name}" if body else "world"
+        if body:
+            bodies[body] = parent
+        mat = model.geom_matid[geom]
+        rgba = model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[geom]
+        path = f"{parent}/{model.geom(geom).name or f'geom_{geom}'}"
+        q = model.geom_quat[geom]
+        rec.log(
+            path,
+            rr.Transform3D(
+                translation=model.geom_pos[geom], quaternion=rr.Quaternion(xyzw=q[[1, 2, 3, 0]])
+            ),
+            rr.Mesh3D(
+                vertex_positions=mesh.vertices,
+                triangle_indices=mesh.faces,
+                vertex_normals=mesh.vertex_normals,
+                albedo_factor=(np.asarray(rgba) * 255).astype(np.uint8),
+            ),
+            static=True,
+        )
+    rec.log("world/cop", rr.Points3D.from_fields(radii=0.008, colors=[ORANGE]), static=True)
+    rec.log("world/load_cells", rr.Arrows3D.from_fields(colors=[BLUE], radii=0.002), static=True)
+    rec.log(
+        "world/support_polygon",
+        rr.LineStrips3D.from_fields(colors=[BLUE], radii=0.0015),
         static=True,
     )
-    main = [
-        rrb.TimeSeriesView(
-            name=label, contents=[f"/series/{n}" for n in names if n in result.series]
-        )
-        for label, names in MAIN_VIEWS
-    ]
-    main = [
-        v
-        for v, (_, names) in zip(main, MAIN_VIEWS, strict=True)
-        if any(n in result.series for n in names)
-    ]
-    rec.send_blueprint(
-        rrb.Blueprint(
-            rrb.Tabs(
-                rrb.Grid(*views[:1], *main, name="balance"), rrb.Grid(*views, name="all series")
-            )
-        )
-    )
-    rec.flush()
-    rec.disconnect()
+    return bodies

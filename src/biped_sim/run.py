@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -50,10 +51,20 @@ def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
     return plant, WalkBalance(controller, load_robot())
 
 
+Monitor = Callable[[dict[str, np.ndarray]], None]
+"""Receives the latest recorded row of every series (a live viewer)."""
+
+
 def simulate(
-    scenario: Scenario, controller: Any, names: tuple[str, str] = ("", ""), progress: bool = False
+    scenario: Scenario,
+    controller: Any,
+    names: tuple[str, str] = ("", ""),
+    progress: bool = False,
+    monitor: tuple[Monitor, float] | None = None,
 ) -> RunResult:
-    """Run `scenario` under `controller` settings; a fall or divergence ends the run early."""
+    """Run `scenario` under `controller` settings; a fall or divergence ends the run early.
+
+    `monitor` (callback, rate [Hz]) is sent the latest row at that rate while the run goes."""
     plant, ctrl = build(scenario, controller)
     model, data = plant.model, plant.data
     plant.reset()
@@ -62,6 +73,9 @@ def simulate(
     force = np.array(scenario.force_n, dtype=float)
     rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
     outcome, fell_at = "ok", None
+    watch, every = (
+        (None, 0) if monitor is None else (monitor[0], round(controller.rate_hz / monitor[1]))
+    )
     wall0 = time.perf_counter()
     bar = tqdm(
         total=round(scenario.seconds, 1),
@@ -84,6 +98,8 @@ def simulate(
             rows.setdefault(key, []).append(value)
         for key, value in ctrl.probe().items():
             rows.setdefault(key, []).append(value)
+        if watch is not None and k % every == 0:
+            watch({key: np.asarray(value[-1:]) for key, value in rows.items()})
         mujoco.mj_step(model, data, nsub)
         if (
             not np.isfinite(data.qpos).all()
