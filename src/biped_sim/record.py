@@ -24,7 +24,10 @@ TIMELINE = "sim_time"
 LIVE_HZ = 30.0  # [Hz] what a live viewer is sent
 ARROW_M_PER_N = 0.004  # [m/N] load-cell arrow length
 LOADED_N = 0.5  # [N] a cell loaded this much is a corner of the support polygon
-FLOOR_HALF_M = (2.0, 0.5)  # [m] the drawn part of an infinite floor plane, along and across
+FLOOR_HALF_M = (4.0, 0.6)  # [m] the drawn part of the floor plane at most, along and across
+FLOOR_RGBA = (0.35, 0.35, 0.38, 1.0)
+EYE_M = (-0.9, -1.2, 0.55)  # [m] the 3-D view's camera, following the tracked body
+TRACKED = "/world/robot/torso"
 SKIP = {"time", "qpos", "ctrl", "load"}
 """Series not sent as they are: the timeline, the raw coordinates, and the ones sent named."""
 
@@ -242,18 +245,36 @@ def blueprint(series: list[str]) -> rrb.Blueprint:
     second tab."""
     have = set(series)
     cop = [f"/series/{n}" for n in ("cop", "p_d") if f"series/{n}" in have]
-    balance = [
-        rrb.TimeSeriesView(name="CoP against P_d [m]", contents=cop),
-        rrb.TimeSeriesView(name="load cells [N]", contents=["/series/load"]),
+    window = rrb.VisibleTimeRange(  # 3 s either side of the time cursor
+        TIMELINE,
+        start=rrb.TimeRangeBoundary.cursor_relative(seconds=-3.0),
+        end=rrb.TimeRangeBoundary.cursor_relative(seconds=3.0),
+    )
+    views = [
+        ("CoP against P_d [m]", cop),
+        ("load cells [N] (left blue, right red)", ["/series/load"]),
     ]
     if "series/phase" in have:
-        balance.append(
-            rrb.TimeSeriesView(name="phase (0 double, 1 left, 2 right)", contents=["/series/phase"])
+        views.append(("phase (0 double, 1 left, 2 right)", ["/series/phase"]))
+    balance = [
+        rrb.TimeSeriesView(
+            name=name,
+            contents=contents,
+            time_ranges=window,
+            plot_legend=rrb.PlotLegend(rrb.Corner2D.LeftTop),
         )
+        for name, contents in views
+    ]
     return rrb.Blueprint(
         rrb.Tabs(
             rrb.Horizontal(
-                rrb.Spatial3DView(origin="world", name="robot"),
+                rrb.Spatial3DView(
+                    origin="world",
+                    name="robot",
+                    eye_controls=rrb.EyeControls3D(
+                        position=EYE_M, look_target=(0.0, 0.0, 0.1), tracking_entity=TRACKED
+                    ),
+                ),
                 rrb.Vertical(*balance),
                 column_shares=[3, 2],
                 name="balance",
@@ -327,7 +348,11 @@ def geom_mesh(model: mujoco.MjModel, geom: int) -> trimesh.Trimesh | None:
     if kind == g.mjGEOM_CYLINDER:
         return trimesh.creation.cylinder(radius=size[0], height=2.0 * size[1])
     if kind == g.mjGEOM_PLANE:
-        half = [size[0] or FLOOR_HALF_M[0], size[1] or FLOOR_HALF_M[1], 0.001]
+        half = [
+            min(size[0] or np.inf, FLOOR_HALF_M[0]),
+            min(size[1] or np.inf, FLOOR_HALF_M[1]),
+            0.001,
+        ]
         return trimesh.creation.box(extents=2.0 * np.array(half))
     if kind == g.mjGEOM_MESH:
         mesh_id = model.geom_dataid[geom]
@@ -351,6 +376,8 @@ def _log_geometry(rec: rr.RecordingStream, model: mujoco.MjModel) -> dict[int, s
             bodies[body] = parent
         mat = model.geom_matid[geom]
         rgba = model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[geom]
+        if not body:
+            rgba = FLOOR_RGBA
         path = f"{parent}/{model.geom(geom).name or f'geom_{geom}'}"
         q = model.geom_quat[geom]
         rec.log(
