@@ -10,7 +10,15 @@ from conftest import run_scenario
 
 from biped_sim.model import PendulumParams
 from biped_sim.settings import Gains
-from biped_sim.stability import analyse, characteristic, kf_window, linearisation, routh_hurwitz
+from biped_sim.stability import (
+    analyse,
+    characteristic,
+    equilibrium_angle,
+    external_force,
+    kf_window,
+    linearisation,
+    routh_hurwitz,
+)
 
 FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]
 
@@ -84,3 +92,32 @@ def test_routh_hurwitz_agrees_with_simulation(
     assert settled is verdict, (result.outcome, result.fell_at_s)
     if settled:
         assert abs(math.degrees(result.series["theta"][-1])) < 0.02
+
+
+def test_eq15_read_backwards_recovers_the_force(pendulum_params: PendulumParams) -> None:
+    """The tuner's estimate: from the settled posture and load sum, the applied force to 1 %."""
+    result = run_scenario("pendulum", force_n=[3.0, 0.0, -10.0])
+    s = result.series
+    fx, fy = external_force(
+        pendulum_params, float(s["theta"][-1]), float(s["F_H"][-1] + s["F_T"][-1])
+    )
+    assert fx == pytest.approx(3.0, rel=0.01) and fy == pytest.approx(-10.0, rel=0.01)
+
+
+@pytest.mark.parametrize("fz", [-30.0, -60.0])
+def test_online_tuning_keeps_eq2_stable_under_a_load_that_fixed_gains_fall_under(
+    pendulum_params: PendulumParams, fz: float
+) -> None:
+    """Pressing down by 30 N shrinks eq. (2)'s kf window below the file's kf 0.14 (to 0.097 m/s;
+    at 60 N p1 < 0 and no kf helps): fixed gains fall, tuned ones settle at eq. (15)'s angle,
+    inside the window that the true force gives."""
+    force = [3.0, 0.0, fz]
+    fixed = run_scenario("pendulum", seconds=30.0, force_n=force)
+    assert fixed.outcome == "fell"
+    assert not analyse(pendulum_params, Gains(kp=10.0, kd=1.0, kf=0.14), 3.0, fz).stable
+    tuned = run_scenario("pendulum", seconds=30.0, force_n=force, tuning__enabled=True)
+    assert tuned.outcome == "ok", tuned.fell_at_s
+    theta_f = equilibrium_angle(pendulum_params, 3.0, fz)
+    assert math.degrees(abs(tuned.series["theta"][-1] - theta_f)) < 0.02
+    kp, kf = float(tuned.series["kp"][-1]), float(tuned.series["kf"][-1])
+    assert analyse(pendulum_params, Gains(kp=kp, kd=1.0, kf=kf), 3.0, fz).stable

@@ -6,44 +6,51 @@ import numpy as np
 
 from biped_sim.laws import balance_torque, cop_error, force_error, gravity_cop, gravity_pendulum
 from biped_sim.model import PendulumParams
-from biped_sim.sensing import Observation, cop_1d
-from biped_sim.settings import PendulumController
+from biped_sim.sensing import Observation, cop_1d, first_order
+from biped_sim.settings import Gains, PendulumController
+from biped_sim.stability import external_force, tuned_gains
 
 
 class PendulumBalance:
     """`step(obs) -> ctrl`: the ankle torque of eqs. (1), (2) or (24) from the encoder and F_H, F_T.
 
-    Knows the robot's own model (M, L, l), never the floor or the external force.
+    Knows the robot's own model (M, L, I, l), never the floor or the external force; with
+    `tuning` on it estimates the force from its own sensing and keeps its gains stable there.
     """
 
     def __init__(self, settings: PendulumController, params: PendulumParams) -> None:
         self.settings, self.params = settings, params
         self.dt = 1.0 / settings.rate_hz
-        self.integral = 0.0  # tau_f of eq. (9), or the integral of eq. (24)
+        self.tau_f = 0.0  # eq. (9): the integral term, kf times the integrand, accumulated
+        self.gains: Gains = settings.balance
+        self.theta_f: float | None = None  # [rad] the estimated equilibrium (tuning)
+        self.load_sum: float | None = None  # [N]
 
     def probe(self) -> dict[str, float]:
         """The controller's internal state, for recording."""
-        return {"integral": self.integral}
+        return {"tau_f": self.tau_f, "kp": self.gains.kp, "kf": self.gains.kf}
 
     def step(self, obs: Observation) -> np.ndarray:
         s, p = self.settings, self.params
         f_heel, f_toe = float(obs.load[0]), float(obs.load[1])
         theta, theta_dot = float(obs.q[0]), float(obs.qd[0])
+        if s.tuning.enabled:
+            cut = s.tuning.cutoff_hz
+            self.theta_f = first_order(self.theta_f, theta, cut, self.dt)
+            self.load_sum = first_order(self.load_sum, f_heel + f_toe, cut, self.dt)
+            fx, fy = external_force(p, self.theta_f, self.load_sum)
+            self.gains = tuned_gains(p, s.balance, fx, fy, s.gravity, s.tuning.margin)
         p_cop = cop_1d(f_heel, f_toe, p.l)
         if s.feedback == "force":
-            self.integral += force_error(f_heel, f_toe) * self.dt
+            error = force_error(f_heel, f_toe)
         else:
-            self.integral += cop_error(p_cop, s.p_d) * self.dt
+            error = cop_error(p_cop, s.p_d)
+        self.tau_f += self.gains.kf * error * self.dt
         if s.gravity == "model":
             gravity = gravity_pendulum(p.M, p.L, theta)
         elif s.gravity == "cop":
             gravity = gravity_cop(p.M, p_cop)
         else:
             gravity = 0.0
-        return np.array(
-            [
-                balance_torque(
-                    s.balance, s.balance.theta_d - theta, theta_dot, self.integral, gravity
-                )
-            ]
-        )
+        torque = balance_torque(self.gains, self.gains.theta_d - theta, theta_dot, 0.0, gravity)
+        return np.array([torque + self.tau_f])

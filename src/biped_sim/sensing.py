@@ -7,6 +7,7 @@ filter before they reach it.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -101,3 +102,11 @@ class Sensors:
         return Observation(
             data.time, data.sensordata[self.q_adr].copy(), data.sensordata[self.qd_adr].copy(), load
         )
+
+
+def first_order(previous: float | None, x: float, cutoff_hz: float, dt: float) -> float:
+    """One step of a first-order low-pass, starting at the first sample."""
+    if previous is None:
+        return x
+    a = dt / (dt + 1.0 / (2.0 * math.pi * cutoff_hz))
+    return previous + a * (x - previous)

@@ -50,6 +50,16 @@ class Filter(_Settings):
     cutoff_hz: float = Field(0.0, ge=0.0, le=200.0)  # [Hz]; 0 turns the filter off
 
 
+class GainTuning(_Settings):
+    """Online gain tuning (the paper's future work): estimate the equilibrium theta_f and the
+    external force from the encoder and the load sum (eq. 15 read backwards), and keep kp, kf
+    inside the Routh-Hurwitz conditions there (stability.tuned_gains)."""
+
+    enabled: bool = False
+    cutoff_hz: float = Field(0.5, gt=0.0, le=50.0)  # [Hz] first-order low-pass on the estimates
+    margin: float = Field(0.5, gt=0.0, lt=1.0)  # kf within [margin/2, 1 - margin/2] of its window
+
+
 class PendulumController(_Settings):
     """The two-link model's ankle law, eq. (1), (2) or (24)."""
 
@@ -61,6 +71,7 @@ class PendulumController(_Settings):
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz] control rate
     p_d: float = Field(0.0, ge=-0.08, le=0.08)  # [m] desired CoP for eq. (24)
     balance: Gains
+    tuning: GainTuning = GainTuning()
     filter: Filter = Filter()
 
 

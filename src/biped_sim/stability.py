@@ -100,6 +100,35 @@ def kf_window(
     return 0.0, hi * kd / g.kd if g.kd else 0.0
 
 
+def external_force(p: PendulumParams, theta_f: float, load_sum: float) -> tuple[float, float]:
+    """Eq. (15) read backwards: the constant force (F_x, F_y) [N] that holds the measured still
+    posture theta_f [rad] with the measured load sum F_H + F_T = W - F_y [N]."""
+    fy = p.weight - load_sum
+    return -(p.M * G - fy) * math.tan(theta_f), fy
+
+
+def tuned_gains(
+    p: PendulumParams,
+    gains: Gains,
+    fx: float,
+    fy: float,
+    gravity: GravityTerm = "model",
+    margin: float = 0.5,
+) -> Gains:
+    """Gains kept inside the Routh-Hurwitz conditions at the equilibrium of (fx, fy): kp raised
+    so that p1's numerator kp + C_f - c0 is at least `margin` kp, then kf clamped into the
+    middle of its window, [margin/2, 1 - margin/2] of its width. Unchanged when already there."""
+    cf, cg = c_terms(p, fx, fy)
+    c0 = 0.0 if gravity == "model" else cg
+    kp = max(gains.kp, (c0 - cf) / (1.0 - margin))
+    lo, hi = kf_window(p, kp, gains.kd, fx, fy, gravity)
+    if hi <= lo:  # C_g <= C_f: no gain holds this equilibrium
+        return gains
+    width = hi - lo
+    kf = min(max(gains.kf, lo + margin / 2 * width), hi - margin / 2 * width)
+    return gains.model_copy(update={"kp": kp, "kf": kf})
+
+
 @dataclass(frozen=True)
 class StabilityReport:
     """The verdict of the stability analysis for one gain triple and external force."""

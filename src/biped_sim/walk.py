@@ -29,7 +29,7 @@ from biped_sim.kinematics import MOTORS, Kinematics, joint_angles
 from biped_sim.laws import balance_torque, gravity_cop
 from biped_sim.model import G
 from biped_sim.references import blend, quintic_from
-from biped_sim.sensing import LowPass, Observation, cop
+from biped_sim.sensing import LowPass, Observation, cop, first_order
 from biped_sim.settings import WalkController
 from biped_sim.sway import sway_actuators, sway_jacobian, sway_torques
 
@@ -50,14 +50,6 @@ U_PITCH = {side: MOTORS.index(f"{side}_ankle_pitch") for side in ("left", "right
 U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
 CELL_SLICE = {"left": slice(0, 4), "right": slice(4, 8)}
 EPS = 1e-4  # [rad] finite-difference step on the encoder kinematics
-
-
-def first_order(previous: float | None, x: float, cutoff_hz: float, dt: float) -> float:
-    """One step of a first-order low-pass, starting at the first sample."""
-    if previous is None:
-        return x
-    a = dt / (dt + 1.0 / (2.0 * math.pi * cutoff_hz))
-    return previous + a * (x - previous)
 
 
 class WalkBalance:
