@@ -7,15 +7,13 @@ from typing import Any
 import pytest
 
 from biped_sim.model import PendulumParams, load_scene
-from biped_sim.run import RunResult, simulate
-from biped_sim.settings import load_settings
+from biped_sim.run import RunResult
+from biped_sim.sweeps import run_job
 
 
 def run_scenario(name: str, controller: str | None = None, **overrides: Any) -> RunResult:
     """Run a scenario file with dotted-key overrides (`balance__kf` for `balance.kf`)."""
-    sets = {k.replace("__", "."): v for k, v in overrides.items()}
-    scenario, settings, spath, cpath = load_settings(name, sets, controller)
-    return simulate(scenario, settings, (spath.stem, cpath.stem))
+    return run_job((name, {k.replace("__", "."): v for k, v in overrides.items()}, controller))
 
 
 @pytest.fixture(scope="session")

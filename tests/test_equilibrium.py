@@ -8,6 +8,7 @@ import pytest
 from conftest import run_scenario
 
 from biped_sim.model import G, PendulumParams
+from biped_sim.sweeps import posture_job, posture_row, run_job
 
 # (F_x, F_z) [N]: horizontal and vertical parts both varied.
 FORCES = [(3.0, 0.0), (-4.0, 0.0), (2.0, -10.0), (-3.0, 8.0), (5.0, 5.0), (-1.5, -15.0)]
@@ -16,16 +17,14 @@ FORCES = [(3.0, 0.0), (-4.0, 0.0), (2.0, -10.0), (-3.0, 8.0), (5.0, 5.0), (-1.5,
 @pytest.mark.parametrize("fx, fz", FORCES)
 def test_stationary_posture_of_eq15(pendulum_params: PendulumParams, fx: float, fz: float) -> None:
     """theta_f = atan(-F_x / (M g - F_z)) within 0.3 deg, ankle torque within 2 % of M g L of
-    zero, the CoP within 2 mm of the foot's centre."""
+    zero, the CoP within 2 mm of the foot's centre (20 s runs, the force from 1 s)."""
     p = pendulum_params
-    result = run_scenario("pendulum", seconds=20.0, force_n=[fx, 0.0, fz])
-    assert result.outcome == "ok"
-    final = result.summary["final"]
-    assert final["theta_deg"] == pytest.approx(
-        math.degrees(math.atan(-fx / (p.M * G - fz))), abs=0.3
-    )
-    assert abs(final["ankle_torque_nm"]) < 0.02 * p.M * G * p.L
-    assert abs(final["cop_mm"]) < 2.0
+    row = posture_row(p, fx, fz, run_job(posture_job(fx, fz)))
+    assert row["outcome"] == "ok"
+    assert row["theta_deg"] == pytest.approx(math.degrees(math.atan(-fx / (p.M * G - fz))), abs=0.3)
+    assert row["predicted_deg"] == pytest.approx(row["theta_deg"], abs=0.3)
+    assert abs(row["ankle_torque_nm"]) < 0.02 * p.M * G * p.L
+    assert abs(row["cop_mm"]) < 2.0
 
 
 def test_eq2_settles_faster_than_eq1_after_a_force_step() -> None:

@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 import pytest
-from conftest import run_scenario
 
 from biped_sim.model import PendulumParams
 from biped_sim.settings import Gains
 from biped_sim.stability import analyse, characteristic, kf_window, linearisation, routh_hurwitz
+from biped_sim.sweeps import RH_FRACTIONS, rh_job, rh_point, rh_row, run_job
 
 FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]
 
@@ -56,8 +56,7 @@ def test_stable_window_is_bounded_on_both_sides(pendulum_params: PendulumParams)
 
 
 GRID_PAIRS = [(5.0, 0.5), (10.0, 1.0), (20.0, 2.0), (10.0, 0.5)]
-GRID_FRACTIONS = [-0.6, -0.2, 0.2, 0.4, 0.6, 0.8, 1.2, 1.6]  # of the stable kf window's width
-GRID = [(kp, kd, f) for kp, kd in GRID_PAIRS for f in GRID_FRACTIONS]
+GRID = [(kp, kd, f) for kp, kd in GRID_PAIRS for f in RH_FRACTIONS]
 
 
 @pytest.mark.parametrize("kp, kd, fraction", GRID)
@@ -67,20 +66,9 @@ def test_routh_hurwitz_agrees_with_simulation(
     """32 gain triples, half inside the window and half outside, each >= 20 % of the window's
     width away from its edges: a stable verdict settles within 0.02 deg in 40 s from a 2 deg
     lean, an unstable one falls or fails to settle."""
-    lo, hi = kf_window(pendulum_params, kp, kd, 0.0, 0.0)
-    kf = lo + fraction * (hi - lo)
-    verdict = analyse(pendulum_params, Gains(kp=kp, kd=kd, kf=kf)).stable
-    assert verdict is (0.0 < fraction < 1.0)
-    result = run_scenario(
-        "pendulum",
-        seconds=40.0,
-        force_n=[0.0, 0.0, 0.0],
-        initial_theta_deg=2.0,
-        balance__kp=kp,
-        balance__kd=kd,
-        balance__kf=kf,
-    )
-    settled = result.outcome == "ok"
-    assert settled is verdict, (result.outcome, result.fell_at_s)
-    if settled:
-        assert abs(math.degrees(result.series["theta"][-1])) < 0.02
+    point = rh_point(pendulum_params, kp, kd, fraction)
+    assert point["predicted"] is (0.0 < fraction < 1.0)
+    row = rh_row(point, run_job(rh_job(point)))
+    assert row["settled"] is point["predicted"], (row["outcome"], row["fell_at_s"])
+    if row["settled"]:
+        assert abs(row["final_theta_deg"]) < 0.02

@@ -1,9 +1,14 @@
 """Sweeps over scenarios and settings, run in parallel processes with a progress bar:
-the paper's ablation (slope x gravity term) and Fig. 1's invariance of the CoP across grounds."""
+the paper's ablation (slope x gravity term), Fig. 1's invariance of the CoP across grounds, and
+on the two-link model eq. (15)'s posture over forces and the Routh-Hurwitz grid of gains.
+
+Each sweep is built from jobs (scenario, overrides, controller) and rows made from their results,
+so that a caller can run several sweeps' jobs in one pool (`biped_sim.report`)."""
 
 from __future__ import annotations
 
 import itertools
+import math
 import os
 import re
 from concurrent.futures import ProcessPoolExecutor
@@ -15,8 +20,13 @@ from tqdm import tqdm
 
 from biped_sim.gait import Phase
 from biped_sim.kinematics import HINGES
+from biped_sim.model import PendulumParams
 from biped_sim.run import RunResult, simulate
-from biped_sim.settings import load_settings
+from biped_sim.settings import Gains, load_settings
+from biped_sim.stability import analyse, equilibrium_angle, kf_window
+
+Job = tuple[str, dict[str, Any], str | None]
+"""A run: scenario name or path, dotted-key overrides, controller (None: the scenario's)."""
 
 SLOPES = (-5.0, 0.0, 5.0)
 GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -36,23 +46,62 @@ JOINTS = ("left_hip_roll", "left_hip_pitch", "left_ankle_pitch", "left_ankle_rol
 """Joint angles compared across grounds (the right side mirrors them through the coupling)."""
 
 
-def _run(job: tuple[str, dict[str, Any], str | None]) -> RunResult:
+def run_job(job: Job) -> RunResult:
+    """Run one job in this process."""
     scenario_name, overrides, controller = job
     scenario, settings, spath, cpath = load_settings(scenario_name, overrides, controller)
     return simulate(scenario, settings, (spath.stem, cpath.stem))
 
 
-def run_many(
-    jobs: list[tuple[str, dict[str, Any], str | None]], workers: int | None = None
-) -> list[RunResult]:
+def pool_size(jobs: list[Job], workers: int | None) -> int:
+    """The processes `run_many` starts: `workers`, or one per core, no more than the jobs."""
+    return workers or min(len(jobs), os.cpu_count() or 1)
+
+
+def run_many(jobs: list[Job], workers: int | None = None) -> list[RunResult]:
     """Run jobs (scenario, overrides, controller) in processes, in order, with a progress bar.
 
     Settings are validated here first, so bad input fails before any work starts."""
     for name, overrides, controller in jobs:
         load_settings(name, overrides, controller)
-    workers = workers or min(len(jobs), os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(tqdm(pool.map(_run, jobs), total=len(jobs), desc="runs", unit="run"))
+    with ProcessPoolExecutor(max_workers=pool_size(jobs, workers)) as pool:
+        return list(tqdm(pool.map(run_job, jobs), total=len(jobs), desc="runs", unit="run"))
+
+
+def ablation_jobs(
+    scenario: str,
+    controller: str | None,
+    seconds: float,
+    sets: dict[str, Any] | None = None,
+    variants: tuple[tuple[str, dict[str, Any]], ...] = GRAVITY_VARIANTS,
+) -> list[tuple[str, Job]]:
+    """The ablation's runs, each with its gravity variant's label: every slope x variant."""
+    return [
+        (
+            label,
+            (
+                scenario,
+                (sets or {}) | {"slope_deg": slope, "seconds": seconds} | overrides,
+                controller,
+            ),
+        )
+        for slope in SLOPES
+        for label, overrides in variants
+    ]
+
+
+def ablation_row(label: str, job: Job, result: RunResult) -> dict[str, Any]:
+    """One ablation run's slope, gravity variant, outcome, steps, distance and unmet criteria."""
+    s = result.summary
+    return {
+        "slope_deg": job[1]["slope_deg"],
+        "gravity": label,
+        "outcome": s["outcome"],
+        "fell_at_s": s["fell_at_s"],
+        "steps": s.get("steps"),
+        "distance_m": s.get("distance_m"),
+        "unmet": s["unmet"],
+    }
 
 
 def ablation(
@@ -64,27 +113,12 @@ def ablation(
 ) -> list[dict[str, Any]]:
     """Slope x gravity term -> outcome, steps, distance (the paper: "walks on the slope had not
     succeeded before the gravitational compensation was introduced")."""
-    jobs = [
-        (scenario, (sets or {}) | {"slope_deg": slope, "seconds": seconds} | overrides, controller)
-        for slope in SLOPES
-        for _, overrides in GRAVITY_VARIANTS
+    labelled = ablation_jobs(scenario, controller, seconds, sets)
+    results = run_many([job for _, job in labelled], workers)
+    return [
+        ablation_row(label, job, result)
+        for (label, job), result in zip(labelled, results, strict=True)
     ]
-    labels = [label for _ in SLOPES for label, _ in GRAVITY_VARIANTS]
-    rows = []
-    for (_, overrides, _), label, result in zip(jobs, labels, run_many(jobs, workers), strict=True):
-        s = result.summary
-        rows.append(
-            {
-                "slope_deg": overrides["slope_deg"],
-                "gravity": label,
-                "outcome": s["outcome"],
-                "fell_at_s": s["fell_at_s"],
-                "steps": s.get("steps"),
-                "distance_m": s.get("distance_m"),
-                "unmet": s["unmet"],
-            }
-        )
-    return rows
 
 
 def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:
@@ -128,9 +162,16 @@ def walks(
     ]
     labels = [(slope, label) for _, slope in GROUNDS for label, _ in SENSING_VARIANTS]
     return [
-        {"slope_deg": slope, "sensing": label} | {k: r.summary.get(k) for k in WALK_KEYS}
+        walk_row(slope, label, r)
         for (slope, label), r in zip(labels, run_many(jobs, workers), strict=True)
     ]
+
+
+def walk_row(slope_deg: float, sensing: str, result: RunResult) -> dict[str, Any]:
+    """One walk's ground, sensing variant and WALK_KEYS outcomes, a row of `walks_table`."""
+    return {"slope_deg": slope_deg, "sensing": sensing} | {
+        k: result.summary.get(k) for k in WALK_KEYS
+    }
 
 
 WALK_KEYS = (
@@ -212,18 +253,25 @@ def ground_invariance(
     workers: int | None = None,
     sets: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
-    while the joint angles differ. RMS differences of the cycle-averaged profiles from flat
-    ground's, for the CoP [mm] and each compared joint [deg], with each profile's range."""
+    """Fig. 1's claim on the three grounds' walks: see `invariance`."""
     jobs = [(name, (sets or {}) | {"seconds": seconds}, controller) for name, _ in GROUNDS]
     results = run_many(jobs, workers)
+    return invariance(dict(zip((slope for _, slope in GROUNDS), results, strict=True)))
+
+
+def invariance(walks_by_slope: dict[float, RunResult], skip_s: float = 10.0) -> dict[str, Any]:
+    """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
+    while the joint angles differ. RMS differences of the cycle-averaged profiles (cycles after
+    `skip_s`) from flat ground's, for the CoP [mm] and each compared joint [deg], with each
+    profile's range. `walks_by_slope` holds a walk at -5, 0 and +5 degrees."""
     profiles = {}
-    for (name, slope), result in zip(GROUNDS, results, strict=True):
+    for slope, result in walks_by_slope.items():
         if result.outcome != "ok":
             raise RuntimeError(
-                f"{name}: the walk ended '{result.outcome}', no gait cycle to compare"
+                f"{result.scenario} at {slope:+g} deg: the walk ended '{result.outcome}', "
+                "no gait cycle to compare"
             )
-        p = cycle_profiles(result, ("cop", "qpos"))
+        p = cycle_profiles(result, ("cop", "qpos"), skip_s)
         adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
         profiles[slope] = {"cop_y_mm": 1000.0 * p["cop"][:, 1]} | {
             j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
@@ -238,3 +286,67 @@ def ground_invariance(
         }
     out["range_flat"] = {n: float(np.ptp(v)) for n, v in flat.items()}
     return out
+
+
+# --- the two-link model: eq. (15) over forces, Routh-Hurwitz over gains --------------------------
+
+POSTURE_S = 20.0  # [s] long enough to settle after the force's step at 1 s
+RH_S = 40.0  # [s] long enough for the slowest stable triple to settle within 0.02 deg
+RH_LEAN_DEG = 2.0  # [deg] the initial lean the gains must recover from
+RH_FRACTIONS = (-0.6, -0.2, 0.2, 0.4, 0.6, 0.8, 1.2, 1.6)
+"""kf as fractions of the stable window's width: half inside, half outside, each >= 20 % of the
+width away from its edges."""
+
+
+def posture_job(fx: float, fz: float, seconds: float = POSTURE_S) -> Job:
+    """The `pendulum` scenario (eq. 2) under a constant force (F_x, 0, F_z) [N] from 1 s."""
+    return ("pendulum", {"seconds": seconds, "force_n": [fx, 0.0, fz]}, None)
+
+
+def posture_row(p: PendulumParams, fx: float, fz: float, result: RunResult) -> dict[str, Any]:
+    """Eq. (15)'s predicted angle beside the run's final angle, ankle torque and CoP."""
+    final = result.summary["final"]
+    return {
+        "fx_n": fx,
+        "fz_n": fz,
+        "predicted_deg": math.degrees(equilibrium_angle(p, fx, fz)),
+        "theta_deg": final["theta_deg"],
+        "ankle_torque_nm": final["ankle_torque_nm"],
+        "cop_mm": final["cop_mm"],
+        "outcome": result.outcome,
+    }
+
+
+def rh_point(p: PendulumParams, kp: float, kd: float, fraction: float) -> dict[str, Any]:
+    """The gain triple with kf at `fraction` of the stable window's width for (kp, kd), with the
+    Routh-Hurwitz verdict of eqs. (19)-(22) (no external force)."""
+    lo, hi = kf_window(p, kp, kd, 0.0, 0.0)
+    kf = lo + fraction * (hi - lo)
+    return {
+        "kp": kp,
+        "kd": kd,
+        "kf": kf,
+        "fraction": fraction,
+        "predicted": analyse(p, Gains(kp=kp, kd=kd, kf=kf)).stable,
+    }
+
+
+def rh_job(point: dict[str, Any], seconds: float = RH_S) -> Job:
+    """The `pendulum` scenario with the point's gains, no force, from a RH_LEAN_DEG lean; its
+    success criterion (at rest in the final 2 s) is the simulated verdict."""
+    gains = {f"balance.{k}": point[k] for k in ("kp", "kd", "kf")}
+    return (
+        "pendulum",
+        {"seconds": seconds, "force_n": [0.0, 0.0, 0.0], "initial_theta_deg": RH_LEAN_DEG} | gains,
+        None,
+    )
+
+
+def rh_row(point: dict[str, Any], result: RunResult) -> dict[str, Any]:
+    """The point with its simulated outcome: settled (`ok`), fell, or diverged (still moving)."""
+    return point | {
+        "outcome": result.outcome,
+        "fell_at_s": result.fell_at_s,
+        "settled": result.outcome == "ok",
+        "final_theta_deg": math.degrees(float(result.series["theta"][-1])),
+    }
