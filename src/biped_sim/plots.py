@@ -9,6 +9,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+import matplotlib.ticker
 import numpy as np
 
 from biped_sim.run import RunResult
@@ -116,3 +117,131 @@ def plot_invariance(out: dict, path: str | Path) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _save(fig: plt.Figure, path: str | Path) -> None:
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_cop_tracking(result: RunResult, path: str | Path, window_s: tuple[float, float]) -> None:
+    """Fig. 5: the lateral CoP against P_d over `window_s`, single support shaded grey and double
+    support white, the run's double-support RMS error and lag (metrics.tracking) in the title."""
+    s = result.series
+    t = s["time"]
+    keep = (t >= window_s[0]) & (t <= window_s[1])
+    fig, ax = plt.subplots(figsize=(10, 3.4))
+    ax.plot(t[keep], MM * s["cop"][keep, 1], lw=1.0, label="P_CoP (measured, eq. 23)")
+    ax.plot(t[keep], MM * s["p_d"][keep], lw=1.0, label="P_d (quintic reference)")
+    ax.fill_between(
+        t[keep],
+        0,
+        1,
+        where=s["phase"][keep] != 0,
+        transform=ax.get_xaxis_transform(),
+        color="0.85",
+        lw=0,
+        label="single support",
+    )
+    ax.set_xlabel("simulated time [s]")
+    ax.set_ylabel("lateral CoP, sole frame [mm]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper right", ncol=3)
+    m = result.summary
+    ax.set_title(
+        f"Fig. 5, {m['scenario']} at {m['slope_deg']:+.0f} deg: in double support (white) the CoP "
+        f"follows P_d with RMS error {m['cop_ds_rms_mm']:.1f} mm, lag {m['cop_ds_lag_ms']:+.0f} ms "
+        f"(over {m['sim_s']:.0f} s; negative: the CoP leads)",
+        fontsize=9,
+    )
+    _save(fig, path)
+
+
+def plot_posture(rows: list[dict], path: str | Path) -> None:
+    """Eq. (15): the simulated stationary angle against the predicted one over a sweep of
+    forces (line y = x), and the difference."""
+    pred = np.array([r["predicted_deg"] for r in rows])
+    sim = np.array([r["theta_deg"] for r in rows])
+    fz = np.array([r["fz_n"] for r in rows])
+    fig, (ax, res) = plt.subplots(1, 2, figsize=(10, 4.2), gridspec_kw={"width_ratios": [3, 2]})
+    span = np.array([pred.min(), pred.max()]) + np.array([-1.0, 1.0])
+    ax.plot(span, span, color="0.5", lw=0.8, label="y = x")
+    for value in np.unique(fz):
+        on = fz == value
+        ax.plot(pred[on], sim[on], "o", ms=5, label=f"F_z {value:+.0f} N")
+        res.plot(pred[on], 1000.0 * (sim[on] - pred[on]), "o", ms=5)
+    ax.set_xlabel("predicted theta_f = atan(-F_x / (M g - F_z)) [deg]")
+    ax.set_ylabel("simulated theta at the end [deg]")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    res.axhline(0.0, color="0.5", lw=0.8)
+    res.set_xlabel("predicted [deg]")
+    res.set_ylabel("simulated - predicted [mdeg]")
+    res.grid(alpha=0.3)
+    fig.suptitle(
+        f"Eq. (15): stationary posture under constant forces, eq. (2), {len(rows)} runs; "
+        f"largest difference {np.abs(sim - pred).max():.2g} deg",
+        fontsize=10,
+    )
+    _save(fig, path)
+
+
+def plot_rh_window(
+    kp: np.ndarray,
+    kf_lo: np.ndarray,
+    kf_hi: np.ndarray,
+    rows: list[dict],
+    path: str | Path,
+    kd: float,
+    gains: tuple[float, float] | None = None,
+) -> None:
+    """The Routh-Hurwitz window kf_lo(kp) < kf < kf_hi(kp) at fixed kd, shaded, with the
+    simulated outcomes of `rows` (kp, kf, settled, predicted) marked; `gains` (kp, kf) starred."""
+    fig, ax = plt.subplots(figsize=(8, 5))
+    ax.fill_between(kp, kf_lo, kf_hi, color="tab:green", alpha=0.18, lw=0, label="stable (RH)")
+    ax.plot(kp, kf_lo, kp, kf_hi, color="tab:green", lw=1.0)
+    for settled, marker, color, label in (
+        (True, "o", "tab:green", "simulated: settled"),
+        (False, "x", "tab:red", "simulated: fell / did not settle"),
+    ):
+        pts = [r for r in rows if r["settled"] is settled]
+        ax.plot(
+            [r["kp"] for r in pts],
+            [r["kf"] for r in pts],
+            ls="none",
+            marker=marker,
+            color=color,
+            ms=7,
+            label=label,
+        )
+    wrong = [r for r in rows if r["settled"] is not r["predicted"]]
+    if wrong:
+        ax.plot(
+            [r["kp"] for r in wrong],
+            [r["kf"] for r in wrong],
+            ls="none",
+            marker="o",
+            ms=13,
+            mfc="none",
+            color="k",
+            label="disagrees with RH",
+        )
+    if gains is not None:
+        ax.plot(*gains, marker="*", ms=14, color="tab:blue", ls="none", label="controller file")
+    ax.set_xscale("log")
+    ax.set_xticks(sorted({r["kp"] for r in rows}), minor=False)
+    ax.xaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
+    ax.set_xlabel("K_p [N m/rad]")
+    ax.set_ylabel("K_f [m/s]")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=8, loc="upper left")
+    agree = len(rows) - len(wrong)
+    ax.set_title(
+        f"Routh-Hurwitz window of eq. (2), eqs. (19)-(22), K_d = {kd:g} N m s/rad: "
+        f"{agree} of {len(rows)} simulations agree",
+        fontsize=10,
+    )
+    _save(fig, path)
