@@ -202,6 +202,14 @@ def cmd_invariance(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_report(args: argparse.Namespace) -> int:
+    from biped_sim.report import write_report
+
+    n = write_report(Path(args.out), workers=args.workers)
+    print(f"wrote {Path(args.out) / 'report.md'}: {n['runs']} runs in {n['wall_s']:.0f} s wall")
+    return 0
+
+
 def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
     """A sweep subcommand with the options every sweep takes."""
     sp = sub.add_parser(name, help=help_)
@@ -294,6 +302,12 @@ def parser() -> argparse.ArgumentParser:
         sub, "invariance", "Fig. 1: lateral CoP and joint angles over a gait cycle", cmd_invariance
     )
     iv.add_argument("--plot", metavar="FILE", help="write a PNG of the profiles")
+    rp = sub.add_parser(
+        "report", help="the paper's figures from fresh runs, and DIR/report.md with the numbers"
+    )
+    rp.add_argument("--out", default="report", metavar="DIR", help="(default: report/)")
+    rp.add_argument("--workers", type=int, help="processes (default: the cores)")
+    rp.set_defaults(func=cmd_report)
     return ap
 
 

@@ -1,0 +1,284 @@
+"""`biped-sim report`: the paper's figures redrawn from fresh runs, with a Markdown summary.
+
+Every run of the report (the walks and their gravity ablation, eq. (15)'s posture over forces,
+the Routh-Hurwitz grid) goes to one process pool, the longest first; the figures and `report.md`
+are drawn from the results. A `Plan` says what runs: its defaults (about 100 CPU-s on an idle core)
+fit five minutes on two cores shared with other work, and a test shrinks them.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from biped_sim import plots
+from biped_sim.model import PendulumParams, load_scene
+from biped_sim.run import RunResult
+from biped_sim.settings import load_settings
+from biped_sim.stability import kf_window
+from biped_sim.sweeps import (
+    GRAVITY_VARIANTS,
+    POSTURE_S,
+    RH_FRACTIONS,
+    RH_LEAN_DEG,
+    SENSING_VARIANTS,
+    ablation_jobs,
+    ablation_row,
+    ablation_table,
+    invariance,
+    pool_size,
+    posture_job,
+    posture_row,
+    rh_job,
+    rh_point,
+    rh_row,
+    run_many,
+    walk_row,
+    walks_table,
+)
+
+FIGURES = {
+    "fig5": "fig5.png",
+    "fig1": "fig1_invariance.png",
+    "posture": "eq15_posture.png",
+    "rh": "rh_window.png",
+}
+WALKING = "flat"  # the walking scenario; the ablation sets its slope
+PENDULUM = "pendulum"  # the two-link scenario (eq. 2) of the posture sweep and the RH grid
+
+
+@dataclass(frozen=True)
+class Plan:
+    """What the report runs."""
+
+    walk_s: float = 20.0  # [s] each walk: every slope x gravity variant of the ablation
+    gravity: tuple[str, ...] = tuple(label for label, _ in GRAVITY_VARIANTS)  # ablation labels
+    fig5_window_s: tuple[float, float] = (8.0, 12.0)  # [s] of the flat walk drawn in Fig. 5
+    cycle_skip_s: float = 5.0  # [s] Fig. 1 averages the gait cycles after this
+    posture_fx: tuple[float, ...] = (-6.0, -3.0, 0.0, 3.0, 6.0)  # [N]
+    posture_fz: tuple[float, ...] = (-10.0, 0.0, 10.0)  # [N], every F_x with every F_z
+    posture_s: float = POSTURE_S  # [s] each posture run, the force from 1 s
+    rh_kp: tuple[float, ...] = (5.0, 10.0, 20.0, 40.0)  # [N m/rad], kd from the controller file
+    rh_fractions: tuple[float, ...] = RH_FRACTIONS  # kf as fractions of the window's width
+    rh_s: float = 15.0  # [s] each RH run (kp >= 5: the slowest stable triple settles by then)
+
+
+def write_report(out: Path, plan: Plan = Plan(), workers: int | None = None) -> dict[str, Any]:
+    """Run the plan, write the figures and `out/report.md`; return the numbers reported."""
+    start = time.perf_counter()
+    variants = tuple(v for v in GRAVITY_VARIANTS if v[0] in plan.gravity)
+    if not any(overrides == {"gravity": "model"} for _, overrides in variants):
+        raise ValueError("the plan's gravity variants must include 'model': the walks")
+    params = PendulumParams.from_model(load_scene("pendulum"))
+    gains = load_settings(PENDULUM, {})[1].balance
+    walk_jobs = ablation_jobs(WALKING, None, plan.walk_s, distance_criterion(plan), variants)
+    forces = [(fx, fz) for fz in plan.posture_fz for fx in plan.posture_fx]
+    points = [rh_point(params, kp, gains.kd, f) for kp in plan.rh_kp for f in plan.rh_fractions]
+    jobs = (
+        [job for _, job in walk_jobs]
+        + [posture_job(fx, fz, plan.posture_s) for fx, fz in forces]
+        + [rh_job(point, plan.rh_s) for point in points]
+    )
+    results = iter(run_many(jobs, workers))
+    walked = [(label, job, next(results)) for label, job in walk_jobs]
+    posture = [posture_row(params, fx, fz, next(results)) for fx, fz in forces]
+    rh = [rh_row(point, next(results)) for point in points]
+
+    models = {job[1]["slope_deg"]: r for _, job, r in walked if job[1]["gravity"] == "model"}
+    out.mkdir(parents=True, exist_ok=True)
+    plots.plot_cop_tracking(models[0.0], out / FIGURES["fig5"], plan.fig5_window_s)
+    fallen = {slope: r for slope, r in models.items() if r.outcome != "ok"}
+    profiles = None if fallen else invariance(models, plan.cycle_skip_s)
+    if profiles is not None:
+        plots.plot_invariance(profiles, out / FIGURES["fig1"])
+    plots.plot_posture(posture, out / FIGURES["posture"])
+    kp = np.geomspace(min(plan.rh_kp) / 2, max(plan.rh_kp) * 2, 200)
+    window = np.array([kf_window(params, k, gains.kd, 0.0, 0.0) for k in kp])
+    plots.plot_rh_window(
+        kp, window[:, 0], window[:, 1], rh, out / FIGURES["rh"], gains.kd, (gains.kp, gains.kf)
+    )
+    numbers: dict[str, Any] = {
+        "walks": [walk_row(slope, SENSING_VARIANTS[0][0], r) for slope, r in models.items()],
+        "ablation": [ablation_row(label, job, r) for label, job, r in walked],
+        "invariance": profiles and {k: v for k, v in profiles.items() if k != "profiles"},
+        "posture": posture,
+        "rh": rh,
+        "rh_window_at_gains": kf_window(params, gains.kp, gains.kd, 0.0, 0.0),
+        "workers": pool_size(jobs, workers),
+        "runs": len(jobs),
+    }
+    numbers["wall_s"] = time.perf_counter() - start
+    (out / "report.md").write_text(markdown(plan, numbers, gains.model_dump(), fallen))
+    return numbers
+
+
+def distance_criterion(plan: Plan) -> dict[str, float]:
+    """The walking scenario's minimum distance scaled to the plan's walk length (same speed)."""
+    scenario = load_settings(WALKING, {})[0]
+    key = "success.min_distance_m"
+    return {key: scenario.success.min_distance_m * plan.walk_s / scenario.seconds}
+
+
+def markdown(
+    plan: Plan, n: dict[str, Any], gains: dict[str, float], fallen: dict[float, RunResult]
+) -> str:
+    """The summary: what ran, then each figure with its numbers."""
+    rh, posture = n["rh"], n["posture"]
+    agree = sum(r["settled"] is r["predicted"] for r in rh)
+    err = max(abs(r["theta_deg"] - r["predicted_deg"]) for r in posture)
+    walks = {r["slope_deg"]: r for r in n["walks"]}
+    flat = walks[0.0]
+    lo, hi = n["rh_window_at_gains"]
+    lines = [
+        "# biped_sim report",
+        "",
+        (
+            f"Written by `biped-sim report`: {n['runs']} runs from scratch in {n['wall_s']:.0f} s wall "
+            f"on {n['workers']} worker processes ({os.cpu_count()} cores, shared with other work: "
+            "the time is provisional)."
+        ),
+        "",
+        "## What ran",
+        "",
+        "| figure / table | runs |",
+        "|---|---|",
+        (
+            f"| walks, ablation | `{WALKING}` at {_list(sorted(walks), '+.0f')} deg x "
+            f"{len(plan.gravity)} gravity term(s), {plan.walk_s:g} s each, `controllers/walk.toml`; "
+            "the walks are the ablation's `model` runs; the success criterion's distance scaled "
+            f"to the walk: {distance_criterion(plan)['success.min_distance_m']:.2f} m |"
+        ),
+        (
+            f"| Fig. 5 | the flat walk, drawn over {plan.fig5_window_s[0]:g}-{plan.fig5_window_s[1]:g} s; "
+            f"RMS and lag over the whole {plan.walk_s:g} s |"
+        ),
+        f"| Fig. 1 | the three `model` walks, gait cycles after {plan.cycle_skip_s:g} s averaged |",
+        (
+            f"| eq. (15) | `{PENDULUM}` (eq. 2), {plan.posture_s:g} s each, a force from 1 s: "
+            f"F_x in {_list(plan.posture_fx, '+g')} N x F_z in {_list(plan.posture_fz, '+g')} N |"
+        ),
+        (
+            f"| Routh-Hurwitz | `{PENDULUM}`, {plan.rh_s:g} s each, no force, from a {RH_LEAN_DEG:g} deg "
+            f"lean: K_d {gains['kd']:g} (the controller file's), K_p in {_list(plan.rh_kp, 'g')}, "
+            f"K_f at {_list(plan.rh_fractions, 'g')} of the stable window's width; settled: at rest "
+            "within 0.02 deg over the last 2 s |"
+        ),
+        "",
+        f"## Walking: flat, +5 and -5 degrees ({plan.walk_s:g} s)",
+        "",
+        walks_table(n["walks"], plan.walk_s),
+        "",
+        "## Fig. 5: the CoP follows P_d in double support",
+        "",
+        f"![Fig. 5]({FIGURES['fig5']})",
+        "",
+        f"Flat ground: double-support CoP error {flat['cop_ds_rms_mm']:.1f} mm RMS, lag "
+        f"{flat['cop_ds_lag_ms']:+.0f} ms (negative: the CoP leads P_d); on the slopes "
+        + ", ".join(
+            f"{s:+.0f} deg {w['cop_ds_rms_mm']:.1f} mm, {w['cop_ds_lag_ms']:+.0f} ms"
+            for s, w in walks.items()
+            if s != 0.0
+        )
+        + ".",
+        "",
+        "## Fig. 1: the lateral CoP over a gait cycle on three grounds",
+        "",
+        *_invariance(n["invariance"], fallen),
+        "",
+        f"## The ablation: which gravity term walks ({plan.walk_s:g} s)",
+        "",
+        ablation_table(n["ablation"], plan.walk_s),
+        "",
+        "## Eq. (15): the stationary posture",
+        "",
+        f"![Eq. (15)]({FIGURES['posture']})",
+        "",
+        f"{len(posture)} runs; the largest |simulated - predicted| is {err:.2g} deg.",
+        "",
+        (
+            "| F_x [N] | F_z [N] | predicted [deg] | simulated [deg] | ankle torque [N m] | CoP [mm] "
+            "| outcome |"
+        ),
+        "|---|---|---|---|---|---|---|",
+        *(
+            f"| {r['fx_n']:+.1f} | {r['fz_n']:+.1f} | {r['predicted_deg']:+.3f} "
+            f"| {r['theta_deg']:+.3f} | {r['ankle_torque_nm']:+.1e} | {r['cop_mm']:+.3f} "
+            f"| {r['outcome']} |"
+            for r in posture
+        ),
+        "",
+        "## The Routh-Hurwitz window",
+        "",
+        f"![Routh-Hurwitz window]({FIGURES['rh']})",
+        "",
+        (
+            f"{agree} of {len(rh)} simulations agree with the Routh-Hurwitz verdict. The controller "
+            f"file's gains (K_p {gains['kp']:g}, K_d {gains['kd']:g}, K_f {gains['kf']:g}) sit in the "
+            f"window {lo:.3f} < K_f < {hi:.3f} m/s. Diverged: not fallen, but not at rest at the "
+            "end (a slow lean or a growing oscillation)."
+        ),
+        "",
+        *_rh_table(rh),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _list(values: Any, fmt: str) -> str:
+    return ", ".join(format(v, fmt) for v in values)
+
+
+def _invariance(inv: dict[str, Any] | None, fallen: dict[float, RunResult]) -> list[str]:
+    if inv is None:
+        return [
+            "Not drawn: "
+            + ", ".join(
+                f"the {s:+.0f} deg walk {r.outcome} at {r.fell_at_s:.1f} s"
+                for s, r in fallen.items()
+            )
+            + "."
+        ]
+    names = list(inv["range_flat"])
+    unit = {n: "mm" if n.endswith("_mm") else "deg" for n in names}
+    head = " | ".join(n.removesuffix("_mm").replace("_", " ") for n in names)
+    rows = [
+        f"| {slope} deg | "
+        + " | ".join(
+            f"{inv[key][n]:.2f} {unit[n]} ({100 * inv[key][n] / inv['range_flat'][n]:.0f} %)"
+            for n in names
+        )
+        + " |"
+        for slope, key in (("-5", "rms_vs_flat_-5"), ("+5", "rms_vs_flat_+5"))
+    ]
+    return [
+        f"![Fig. 1]({FIGURES['fig1']})",
+        "",
+        "RMS difference of the cycle-averaged profiles from flat ground's (in % of its range):",
+        "",
+        f"| ground | {head} |",
+        "|---" * (len(names) + 1) + "|",
+        *rows,
+    ]
+
+
+def _rh_table(rh: list[dict[str, Any]]) -> list[str]:
+    """Outcomes by K_p (rows) and K_f's fraction of the window (columns)."""
+    fractions = sorted({r["fraction"] for r in rh})
+    kps = sorted({r["kp"] for r in rh})
+    cell = {(r["kp"], r["fraction"]): r for r in rh}
+
+    def text(r: dict[str, Any]) -> str:
+        said = "settled" if r["settled"] else r["outcome"]
+        said += f" {r['fell_at_s']:.1f} s" if r["fell_at_s"] else ""
+        return said if r["settled"] is r["predicted"] else f"**{said}** (RH: the opposite)"
+
+    return [
+        "| K_p \\ K_f / window | " + " | ".join(f"{f:g}" for f in fractions) + " |",
+        "|---" * (len(fractions) + 1) + "|",
+        *(f"| {kp:g} | " + " | ".join(text(cell[kp, f]) for f in fractions) + " |" for kp in kps),
+    ]
