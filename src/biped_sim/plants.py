@@ -90,6 +90,7 @@ class PendulumPlant(Plant):
             "cop": cop_1d(float(f_heel), float(f_toe), self.params.l),
             "F_H": float(f_heel),
             "F_T": float(f_toe),
+            "qpos": self.data.qpos.copy(),
         }
 
     def model_summary(self) -> dict[str, float]:

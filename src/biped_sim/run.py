@@ -15,6 +15,7 @@ from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
 from biped_sim.metrics import walk_metrics
 from biped_sim.plants import BipedPlant, PendulumPlant, Plant
+from biped_sim.sensing import Observation
 from biped_sim.settings import PendulumController, Scenario, StandController
 from biped_sim.stand import StandBalance
 from biped_sim.walk import WalkBalance
@@ -50,6 +51,19 @@ def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
     return plant, WalkBalance(controller, load_robot())
 
 
+def substeps(plant: Plant, rate_hz: float) -> int:
+    """Physics steps per control period."""
+    return max(1, round(1.0 / (rate_hz * plant.model.opt.timestep)))
+
+
+def control(plant: Plant, ctrl: Controller) -> tuple[Observation, np.ndarray]:
+    """Sense and command: the controller's motor torques from what the robot senses now."""
+    obs = plant.sensors.observe(plant.data)
+    u = ctrl.step(obs)
+    plant.data.ctrl[:] = u
+    return obs, u
+
+
 def simulate(
     scenario: Scenario, controller: Any, names: tuple[str, str] = ("", ""), progress: bool = False
 ) -> RunResult:
@@ -57,7 +71,7 @@ def simulate(
     plant, ctrl = build(scenario, controller)
     model, data = plant.model, plant.data
     plant.reset()
-    nsub = max(1, round(1.0 / (controller.rate_hz * model.opt.timestep)))
+    nsub = substeps(plant, controller.rate_hz)
     nsteps = math.ceil(scenario.seconds * controller.rate_hz)
     force = np.array(scenario.force_n, dtype=float)
     rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
@@ -74,9 +88,7 @@ def simulate(
     for k in range(nsteps):
         if data.time >= scenario.force_start_s:
             data.xfrc_applied[plant.body_id, :3] = force
-        obs = plant.sensors.observe(data)
-        u = ctrl.step(obs)
-        data.ctrl[:] = u
+        obs, u = control(plant, ctrl)
         rows["time"].append(data.time)
         rows["ctrl"].append(data.actuator_force.copy() if k else np.asarray(u))
         rows["load"].append(obs.load.copy())
