@@ -15,3 +15,8 @@ class ConfigError(BipedSimError):
         where = f"{source}: {key}" if key else source
         super().__init__(f"{where}: {expected}")
         self.source, self.key, self.expected = source, key, expected
+
+
+class DisplayError(BipedSimError):
+    """The machine cannot draw: no OpenGL library for the offscreen renderer, or no display for
+    the interactive viewer. The message says what to install or set, on one line."""
