@@ -5,7 +5,7 @@
 
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
-    <global azimuth="140" elevation="-20"/>
+    <global azimuth="110" elevation="-10"/>
   </visual>
 
   <asset>

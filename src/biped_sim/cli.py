@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import sys
+import time
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +79,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.force is not None:
         overrides["force_n"] = _force(args.force)
     scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
+    if args.video:
+        from biped_sim.video import VideoSettings, check_video
+
+        video = VideoSettings.from_flags(args.fps, args.size)
+        check_video(args.video, video, scenario)
     result = simulate(scenario, controller, (spath.stem, cpath.stem), progress=not args.quiet)
     if args.json:
         _write_json(args.json, result.summary)
@@ -89,6 +95,15 @@ def cmd_run(args: argparse.Namespace) -> int:
         from biped_sim.plots import plot_run
 
         plot_run(result, args.plot, _window(args.plot_window))
+    if args.video:
+        from biped_sim.video import write_video
+
+        wall0 = time.perf_counter()
+        frames = write_video(result, scenario, args.video, video, progress=not args.quiet)
+        wall_s = time.perf_counter() - wall0
+        print(
+            f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame"
+        )
     print(one_line(result.summary))
     return 0 if result.summary["success"] else 1
 
@@ -251,6 +266,11 @@ def parser() -> argparse.ArgumentParser:
         metavar="START,END",
         help="the plot's time window [s] (default: the last 5 s of long runs)",
     )
+    run.add_argument(
+        "--video", metavar="FILE", help="render the run to a .gif or .mp4 (MuJoCo's renderer)"
+    )
+    run.add_argument("--fps", type=float, default=25.0, help="the video's frames per second")
+    run.add_argument("--size", default="320x240", metavar="WxH", help="the video's frame size [px]")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
 
