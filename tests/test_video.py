@@ -1,9 +1,10 @@
-"""Videos of a run: frames per period, the robot in every frame and moving, and one-line errors
-where the machine cannot draw."""
+"""Videos of a run and the interactive viewer: frames per period, the robot in every frame and
+moving, and one-line errors where the machine cannot draw."""
 
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -123,3 +124,44 @@ def test_bad_video_flags_are_one_line(capsys: pytest.CaptureFixture[str]) -> Non
     assert capsys.readouterr().err == (
         "biped-sim: error: --fps: expected a frame rate in (0, 100] (got 0)\n"
     )
+
+
+def test_view_without_a_display_says_so_in_one_line(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["view", "flat"]) == 2
+    assert capsys.readouterr().err == (
+        "biped-sim: error: view: no display (DISPLAY and WAYLAND_DISPLAY are unset): run it on a "
+        "desktop or under xvfb-run, or render a video instead with biped-sim run SCENARIO "
+        "--video FILE\n"
+    )
+
+
+@pytest.mark.skipif(
+    shutil.which("Xvfb") is None, reason="Xvfb is not installed (apt-get install xvfb)"
+)
+def test_view_runs_the_walking_controller_under_xvfb() -> None:
+    xvfb = subprocess.Popen(
+        ["Xvfb", "-displayfd", "1", "-screen", "0", "640x480x24", "-nolisten", "tcp"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        assert xvfb.stdout is not None
+        display = f":{xvfb.stdout.readline().strip()}"
+        out = subprocess.run(
+            [sys.executable, "-m", "biped_sim.cli", "view", "flat", "--seconds", "1"],
+            env=_env(DISPLAY=display, MUJOCO_GL="glfw", WAYLAND_DISPLAY=None),
+            capture_output=True,
+            text=True,
+            timeout=120,
+            check=False,
+        )
+    finally:
+        xvfb.terminate()
+        xvfb.wait(timeout=10)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.startswith("flat / walk: 1.0 s simulated in the viewer in ")

@@ -108,6 +108,20 @@ def cmd_run(args: argparse.Namespace) -> int:
     return 0 if result.summary["success"] else 1
 
 
+def cmd_view(args: argparse.Namespace) -> int:
+    from biped_sim.view import view
+
+    scenario, controller, spath, cpath = load_settings(
+        args.scenario, _sets(args.set), args.controller
+    )
+    v = view(scenario, controller, args.seconds)
+    fell = f", fell at {v.fell_at_s:.2f} s" if v.fell_at_s is not None else ""
+    print(
+        f"{spath.stem} / {cpath.stem}: {v.sim_s:.1f} s simulated in the viewer in {v.wall_s:.1f} s{fell}"
+    )
+    return 0
+
+
 def one_line(summary: dict[str, Any]) -> str:
     """A run's outcome in one line for the terminal."""
     s, f = summary, summary.get("final", {})
@@ -273,6 +287,23 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--size", default="320x240", metavar="WxH", help="the video's frame size [px]")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
     run.set_defaults(func=cmd_run)
+
+    vw = sub.add_parser(
+        "view", help="MuJoCo's interactive viewer, the controller running in real time"
+    )
+    vw.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
+    vw.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
+    )
+    vw.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
+    )
+    vw.add_argument(
+        "--seconds",
+        type=float,
+        help="close after this simulated time [s] (default: run until closed)",
+    )
+    vw.set_defaults(func=cmd_view)
 
     st = sub.add_parser(
         "stability", help="Routh-Hurwitz analysis of the two-link model, eqs. (16)-(22)"

@@ -1,0 +1,81 @@
+"""The interactive viewer: MuJoCo's passive viewer with the controller running in real time, so that
+the robot can be pushed with the mouse and seen to recover.
+
+Push: double-click a body to select it, then Ctrl + right-drag to pull it (Ctrl + left-drag to
+twist it). The viewer applies the push through `xfrc_applied` at each sync, which clears it first;
+the scenario's own constant force is added back after each sync.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+import warnings
+from dataclasses import dataclass
+from typing import Any
+
+import glfw
+import mujoco
+import mujoco.viewer
+import numpy as np
+
+from biped_sim.display import glfw_reason, has_display
+from biped_sim.errors import DisplayError
+from biped_sim.run import build, control, substeps
+from biped_sim.settings import Scenario
+
+SYNC_HZ = 60.0  # [1/s] how often the viewer takes the state and the mouse's push
+
+
+@dataclass(frozen=True)
+class Viewed:
+    """What a viewer session ran."""
+
+    sim_s: float  # [s] simulated
+    wall_s: float  # [s] on the clock, from the window's opening (more than sim_s if it lagged)
+    fell_at_s: float | None  # [s] when the robot first fell, None if it did not
+
+
+def view(scenario: Scenario, controller: Any, seconds: float | None = None) -> Viewed:
+    """Run `scenario` under `controller` settings in the viewer, in real time (or as fast as the
+    machine allows), until the window closes or `seconds` of simulated time have passed."""
+    if not has_display(os.environ):
+        raise DisplayError(
+            "view: no display (DISPLAY and WAYLAND_DISPLAY are unset): run it on a desktop or "
+            "under xvfb-run, or render a video instead with biped-sim run SCENARIO --video FILE"
+        )
+    plant, ctrl = build(scenario, controller)
+    model, data = plant.model, plant.data
+    plant.reset()
+    nsub = substeps(plant, controller.rate_hz)
+    steps_per_sync = max(1, round(controller.rate_hz / SYNC_HZ))
+    force = np.array(scenario.force_n, dtype=float)
+    with warnings.catch_warnings(record=True) as caught:  # GLFW warns why it cannot start
+        warnings.simplefilter("always")
+        if not glfw.init():
+            raise DisplayError(
+                f"view: cannot open a window ({glfw_reason(caught) or 'GLFW failed'})"
+            )
+    before = set(threading.enumerate())
+    handle = mujoco.viewer.launch_passive(model, data)
+    ui_threads = set(threading.enumerate()) - before
+    fell_at = None
+    with handle as viewer:
+        with viewer.lock():
+            viewer.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+            viewer.cam.trackbodyid = plant.body_id
+        wall0, sim0 = time.perf_counter(), data.time
+        while viewer.is_running() and (seconds is None or data.time - sim0 < seconds):
+            viewer.sync()
+            if data.time >= scenario.force_start_s:
+                data.xfrc_applied[plant.body_id, :3] += force
+            for _ in range(steps_per_sync):
+                control(plant, ctrl)
+                mujoco.mj_step(model, data, nsub)
+            if fell_at is None and plant.fallen():
+                fell_at = data.time
+            time.sleep(max(0.0, data.time - sim0 - (time.perf_counter() - wall0)))
+    for thread in ui_threads:  # let the window close before the interpreter exits
+        thread.join(timeout=10.0)
+    return Viewed(data.time - sim0, time.perf_counter() - wall0, fell_at)
