@@ -15,21 +15,25 @@ from typing import Any
 
 from biped_sim.errors import BipedSimError, ConfigError
 from biped_sim.settings import (
+    RUN_FLAGS,
+    VECTOR_FLAGS,
     PendulumController,
     load_controller,
     load_settings,
     parse_set_value,
 )
 
+VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
 
-def _force(text: str) -> list[float]:
+
+def _force(text: str, flag: str = "force") -> list[float]:
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:
         values = []
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise ConfigError(
-            "--force", None, f"expected three numbers FX,FY,FZ in newtons (got {text!r})"
+            f"--{flag}", None, f"expected three numbers {VECTORS[flag]} (got {text!r})"
         )
     return values
 
@@ -67,16 +71,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     from biped_sim.run import simulate
 
     overrides = _sets(args.set)
-    for flag, key in (
-        ("seconds", "seconds"),
-        ("slope", "slope_deg"),
-        ("noise", "noise_n"),
-        ("seed", "seed"),
-    ):
+    for flag, key in RUN_FLAGS.items():
         if getattr(args, flag) is not None:
             overrides[key] = getattr(args, flag)
-    if args.force is not None:
-        overrides["force_n"] = _force(args.force)
+    for flag, key in VECTOR_FLAGS.items():
+        if getattr(args, flag) is not None:
+            overrides[key] = _force(getattr(args, flag), flag)
     scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
     result = simulate(scenario, controller, (spath.stem, cpath.stem), progress=not args.quiet)
     if args.json:
@@ -97,8 +97,10 @@ def one_line(summary: dict[str, Any]) -> str:
     """A run's outcome in one line for the terminal."""
     s, f = summary, summary.get("final", {})
     head = f"{s['scenario']} / {s['controller']}: slope {s['slope_deg']:+.1f} deg, {s['outcome']}"
-    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] else ""
+    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] is not None else ""
     parts = [f"{s['sim_s']:.1f} s simulated in {s['wall_s']:.1f} s"]
+    if s.get("warning"):
+        parts.insert(0, f"MuJoCo {s['warning']['kind']}: {s['warning']['text']}")
     if s["outcome"] == "ok" and not s["success"]:
         parts.append("criterion not met: " + "; ".join(s["unmet"]))
     if "steps" in s:
@@ -238,8 +240,20 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--force", help="constant external force FX,FY,FZ [N], world frame, at the body's CoM"
     )
+    run.add_argument(
+        "--cross-slope",
+        type=float,
+        help="floor roll about the walking direction [deg], + rises to the left",
+    )
+    run.add_argument(
+        "--push",
+        help="impulse IX,IY,IZ [N s], world frame, at the body's CoM, over push.duration_s "
+        "(0.1 s) from push.start_s (1 s)",
+    )
+    run.add_argument("--payload", type=float, help="mass added to the body/torso [kg]")
+    run.add_argument("--friction", type=float, help="floor sliding friction coefficient")
     run.add_argument("--noise", type=float, help="load-cell noise std [N]")
-    run.add_argument("--seed", type=int, help="noise seed")
+    run.add_argument("--seed", type=int, help="noise (and spike fault) seed")
     run.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
     )

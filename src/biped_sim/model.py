@@ -20,16 +20,35 @@ BODY = {"pendulum": "body", "biped": "torso"}
 """The segment that carries the external force and the payload in each model."""
 
 
-def slope_quat(slope_deg: float) -> np.ndarray:
-    """MuJoCo (w, x, y, z) rotation of the floor: about +y by -slope, so + rises toward +x."""
-    half = -math.radians(slope_deg) / 2.0
-    return np.array([math.cos(half), 0.0, math.sin(half), 0.0])
+def slope_quat(slope_deg: float, cross_slope_deg: float = 0.0) -> np.ndarray:
+    """MuJoCo (w, x, y, z) rotation of the floor: about +y by -slope, so + rises toward +x, then
+    about the slope's own x axis (the walking direction) by the cross-slope, + rises toward +y."""
+    pitch, roll = -math.radians(slope_deg) / 2.0, math.radians(cross_slope_deg) / 2.0
+    quat = np.empty(4)
+    mujoco.mju_mulQuat(
+        quat,
+        np.array([math.cos(pitch), 0.0, math.sin(pitch), 0.0]),
+        np.array([math.cos(roll), math.sin(roll), 0.0, 0.0]),
+    )
+    return quat
 
 
-def load_scene(kind: str, slope_deg: float = 0.0, payload_kg: float = 0.0) -> mujoco.MjModel:
-    """Compile `models/<kind>/scene.xml` with its floor tilted and a payload on the body."""
+def load_scene(
+    kind: str,
+    slope_deg: float = 0.0,
+    payload_kg: float = 0.0,
+    cross_slope_deg: float = 0.0,
+    friction: float | None = None,
+) -> mujoco.MjModel:
+    """Compile `models/<kind>/scene.xml` with its floor tilted, a payload on the body and, if
+    given, the floor's sliding friction (the floor then takes priority in every contact, so its
+    coefficient is the contact's; the other contact parameters are the same on both sides)."""
     spec = mujoco.MjSpec.from_file(str(MODEL_DIR / kind / "scene.xml"))
-    spec.geom("floor").quat = slope_quat(slope_deg)
+    floor = spec.geom("floor")
+    floor.quat = slope_quat(slope_deg, cross_slope_deg)
+    if friction is not None:
+        floor.friction[0] = friction
+        floor.priority = 1
     if payload_kg:
         spec.body(BODY[kind]).mass += payload_kg
     model = spec.compile()
@@ -38,10 +57,16 @@ def load_scene(kind: str, slope_deg: float = 0.0, payload_kg: float = 0.0) -> mu
     return model
 
 
-def home_state(model: mujoco.MjModel, data: mujoco.MjData, kind: str, slope_deg: float) -> None:
-    """Reset to the `home` keyframe, square to the slope (rotated about the world origin)."""
+def home_state(
+    model: mujoco.MjModel,
+    data: mujoco.MjData,
+    kind: str,
+    slope_deg: float,
+    cross_slope_deg: float = 0.0,
+) -> None:
+    """Reset to the `home` keyframe, square to the floor (rotated about the world origin)."""
     mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    rot = slope_quat(slope_deg)
+    rot = slope_quat(slope_deg, cross_slope_deg)
     if kind == "pendulum":
         data.qpos[model.joint("foot_pitch").qposadr[0]] = -math.radians(slope_deg)
     else:

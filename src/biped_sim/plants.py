@@ -14,11 +14,21 @@ import numpy as np
 
 from biped_sim.kinematics import CELLS, MOTORS
 from biped_sim.model import BODY, G, PendulumParams, home_state, load_scene, slope_quat
-from biped_sim.sensing import LoadCellNoise, LowPass, Sensors, cop_1d
+from biped_sim.sensing import LoadCellFaults, LoadCellNoise, LowPass, Sensors, cop_1d
 from biped_sim.settings import Scenario
 
 TIPPED_RAD = 0.05  # [rad] the pendulum's foot has tipped over its heel or toe
 FALLEN_RAD = 0.6  # [rad] body (pendulum) or torso (biped) tilt from the floor's normal: fallen
+NO_FORCE = np.zeros(3)
+
+
+def push_window(scenario: Scenario, rate_hz: float) -> tuple[int, int, np.ndarray]:
+    """The push as control steps [start, stop) and the force [N] that delivers its impulse
+    exactly over them: impulse / ((stop - start) / rate)."""
+    push = scenario.push
+    start = round(push.start_s * rate_hz)
+    steps = max(1, round(push.duration_s * rate_hz))
+    return start, start + steps, np.array(push.impulse_ns) * rate_hz / steps
 
 
 class Plant:
@@ -30,7 +40,13 @@ class Plant:
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         self.scenario = scenario
-        self.model = load_scene(self.kind, scenario.slope_deg, scenario.payload_kg)
+        self.model = load_scene(
+            self.kind,
+            scenario.slope_deg,
+            scenario.payload_kg,
+            scenario.cross_slope_deg,
+            scenario.friction,
+        )
         self.data = mujoco.MjData(self.model)
         self.sensors = Sensors(
             self.model,
@@ -38,8 +54,18 @@ class Plant:
             self.cells,
             LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed),
             LowPass(cutoff_hz, rate_hz, len(self.cells)),
+            LoadCellFaults(scenario.faults, self.cells, rate_hz, scenario.seed),
         )
         self.body_id = self.model.body(BODY[self.kind]).id
+        self.force = np.array(scenario.force_n, dtype=float)
+        self.push = push_window(scenario, rate_hz)
+
+    def apply_forces(self, k: int) -> None:
+        """Set the external force at the body's CoM for control step `k`: the constant force
+        from its start time, plus the push's force in its window."""
+        start, stop, push = self.push
+        force = self.force if self.data.time >= self.scenario.force_start_s else NO_FORCE
+        self.data.xfrc_applied[self.body_id, :3] = force + push if start <= k < stop else force
 
     def reset(self) -> None:
         raise NotImplementedError
@@ -107,7 +133,7 @@ class BipedPlant(Plant):
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         super().__init__(scenario, cutoff_hz, rate_hz)
         rot = np.empty(9)
-        mujoco.mju_quat2Mat(rot, slope_quat(scenario.slope_deg))
+        mujoco.mju_quat2Mat(rot, slope_quat(scenario.slope_deg, scenario.cross_slope_deg))
         self.floor_axes = rot.reshape(3, 3)  # columns: along the slope, lateral, floor normal
         self.weight = float(self.model.body_subtreemass[self.body_id]) * G
         self.sole_geoms = np.array(
@@ -121,7 +147,8 @@ class BipedPlant(Plant):
         self.sole_sites = [m.site("left_sole").id, m.site("right_sole").id]
 
     def reset(self) -> None:
-        home_state(self.model, self.data, self.kind, self.scenario.slope_deg)
+        sc = self.scenario
+        home_state(self.model, self.data, self.kind, sc.slope_deg, sc.cross_slope_deg)
 
     def torso_in_floor(self) -> np.ndarray:
         """[m] the torso origin along the slope, across it and above it."""
@@ -167,3 +194,6 @@ class BipedPlant(Plant):
 
     def model_summary(self) -> dict[str, float]:
         return {"M_kg": self.weight / G, "weight_n": self.weight}
+
+
+PLANTS: dict[str, type[Plant]] = {"pendulum": PendulumPlant, "biped": BipedPlant}

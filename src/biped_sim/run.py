@@ -59,9 +59,8 @@ def simulate(
     plant.reset()
     nsub = max(1, round(1.0 / (controller.rate_hz * model.opt.timestep)))
     nsteps = math.ceil(scenario.seconds * controller.rate_hz)
-    force = np.array(scenario.force_n, dtype=float)
     rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
-    outcome, fell_at = "ok", None
+    outcome, fell_at, warning = "ok", None, None
     wall0 = time.perf_counter()
     bar = tqdm(
         total=round(scenario.seconds, 1),
@@ -72,8 +71,7 @@ def simulate(
         leave=False,
     )
     for k in range(nsteps):
-        if data.time >= scenario.force_start_s:
-            data.xfrc_applied[plant.body_id, :3] = force
+        plant.apply_forces(k)
         obs = plant.sensors.observe(data)
         u = ctrl.step(obs)
         data.ctrl[:] = u
@@ -84,12 +82,10 @@ def simulate(
             rows.setdefault(key, []).append(value)
         for key, value in ctrl.probe().items():
             rows.setdefault(key, []).append(value)
+        start = data.time
         mujoco.mj_step(model, data, nsub)
-        if (
-            not np.isfinite(data.qpos).all()
-            or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-        ):
-            outcome, fell_at = "diverged", data.time
+        if data.warning.number.any():  # MuJoCo resets the state on a bad qpos, qvel or qacc
+            outcome, fell_at, warning = "diverged", start, mujoco_warning(data, start)
             break
         if plant.fallen():
             outcome, fell_at = "fell", data.time
@@ -100,7 +96,19 @@ def simulate(
     series = {key: np.asarray(value) for key, value in rows.items()}
     result = RunResult(names[0], names[1], outcome, fell_at, series)
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
+    result.summary["warning"] = warning
     return result
+
+
+def mujoco_warning(data: mujoco.MjData, start_s: float) -> dict[str, Any]:
+    """The first MuJoCo warning that fired: its `mjtWarning` name, MuJoCo's text, and the start
+    of the control step [s] in which it fired."""
+    kind = int(np.flatnonzero(data.warning.number)[0])
+    return {
+        "kind": mujoco.mjtWarning(kind).name,
+        "text": mujoco.mju_warningText(kind, int(data.warning.lastinfo[kind])),
+        "at_s": start_s,
+    }
 
 
 def scenario_label(names: tuple[str, str]) -> str:
@@ -115,10 +123,11 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "controller": result.controller,
         "model_kind": scenario.model,
         "slope_deg": scenario.slope_deg,
+        "cross_slope_deg": scenario.cross_slope_deg,
         "force_n": list(scenario.force_n),
         "noise_n": scenario.noise_n,
         "seed": scenario.seed,
-        "sim_s": float(plant.data.time),
+        "sim_s": (result.fell_at_s or 0.0) if result.outcome == "diverged" else plant.data.time,
         "wall_s": wall_s,
         "outcome": result.outcome,
         "fell_at_s": result.fell_at_s,

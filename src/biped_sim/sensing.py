@@ -1,8 +1,8 @@
 """What the real robot sensed: encoder angles and velocities and the load cells, and the CoP.
 
 The controller sees an `Observation` and nothing else: never the floor's slope, the base pose or
-the simulator's contacts. Load cells get optional seeded Gaussian noise and a streaming low-pass
-filter before they reach it.
+the simulator's contacts. Load cells get optional seeded Gaussian noise, optional faults and a
+streaming low-pass filter before they reach it.
 """
 
 from __future__ import annotations
@@ -13,6 +13,8 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 from scipy import signal
+
+from biped_sim.settings import Fault
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,37 @@ class LoadCellNoise:
         return forces + self.rng.normal(0.0, self.std_n, self.n)
 
 
+class LoadCellFaults:
+    """Faulty cells, each from its `start_s` on: `dead` reads 0 N, `stuck` holds its reading at
+    `start_s`, `spikes` adds +-`magnitude_n` (random sign) to a sample with probability
+    `rate_hz / sample rate`. Seeded apart from the noise, whose draws it leaves unchanged."""
+
+    def __init__(
+        self, faults: Sequence[Fault], cells: Sequence[str], rate_hz: float, seed: int
+    ) -> None:
+        self.faults = [
+            (f, cells.index(f.cell) if isinstance(f.cell, str) else f.cell) for f in faults
+        ]
+        self.rate_hz = rate_hz
+        self.held: dict[int, float] = {}
+        self.rng = np.random.default_rng([seed, 1])
+
+    def __call__(self, time: float, forces: np.ndarray) -> np.ndarray:
+        if not self.faults:
+            return forces
+        out = forces.copy()
+        for i, (fault, cell) in enumerate(self.faults):
+            if time < fault.start_s:
+                continue
+            if fault.kind == "dead":
+                out[cell] = 0.0
+            elif fault.kind == "stuck":
+                out[cell] = self.held.setdefault(i, float(out[cell]))
+            elif self.rng.random() < fault.rate_hz / self.rate_hz:
+                out[cell] += fault.magnitude_n * (1.0 if self.rng.random() < 0.5 else -1.0)
+        return out
+
+
 class LowPass:
     """Second-order Butterworth low-pass filter, run sample by sample (scipy.signal, streaming).
 
@@ -83,6 +116,7 @@ class Sensors:
         cells: Sequence[str],
         noise: LoadCellNoise,
         lowpass: LowPass,
+        faults: LoadCellFaults | None = None,
     ) -> None:
         def adr(name: str) -> int:
             return int(model.sensor(name).adr[0])
@@ -91,13 +125,14 @@ class Sensors:
         self.qd_adr = np.array([adr(f"{j}_vel") for j in joints])
         self.cell_adr = np.array([adr(c) for c in cells])
         self.noise, self.lowpass = noise, lowpass
+        self.faults = faults or LoadCellFaults((), cells, 1.0, 0)
 
     def raw_load(self, data: mujoco.MjData) -> np.ndarray:
         """[N] the cells as the simulator measures them, before noise and filter."""
         return data.sensordata[self.cell_adr]
 
     def observe(self, data: mujoco.MjData) -> Observation:
-        load = self.lowpass(self.noise(self.raw_load(data)))
+        load = self.lowpass(self.faults(data.time, self.noise(self.raw_load(data))))
         return Observation(
             data.time, data.sensordata[self.q_adr].copy(), data.sensordata[self.qd_adr].copy(), load
         )

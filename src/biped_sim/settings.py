@@ -201,6 +201,31 @@ class Success(_Settings):
     settle_tol_deg: float = Field(0.02, gt=0.0)  # [deg] peak-to-peak theta in the final 2 s
 
 
+class Push(_Settings):
+    """A force impulse on the body/torso at its CoM: impulse / duration over the window."""
+
+    impulse_ns: list[float] = Field(
+        [0.0, 0.0, 0.0], min_length=3, max_length=3
+    )  # [N s] world frame; zero: no push
+    start_s: float = Field(1.0, ge=0.0)  # [s]
+    duration_s: float = Field(0.1, gt=0.0, le=5.0)  # [s]
+
+
+FaultKind = Literal["dead", "stuck", "spikes"]
+"""`dead` reads 0 N; `stuck` holds its reading at `start_s`; `spikes` adds +-`magnitude_n` at
+random samples, `rate_hz` on average (Poisson)."""
+
+
+class Fault(_Settings):
+    """A load-cell fault from `start_s` on, in what the controller reads (after the noise)."""
+
+    cell: str | int  # a load cell's name (kinematics.CELLS, or F_H, F_T) or its index
+    kind: FaultKind
+    start_s: float = Field(0.0, ge=0.0)  # [s]
+    magnitude_n: float = Field(0.0, ge=0.0, le=1000.0)  # [N] spikes only
+    rate_hz: float = Field(0.0, ge=0.0, le=1000.0)  # [Hz] spikes only
+
+
 class Scenario(_Settings):
     """What is simulated."""
 
@@ -208,15 +233,37 @@ class Scenario(_Settings):
     controller: str = Field(min_length=1)  # name in controllers/ or a path
     seconds: float = Field(gt=0.0, le=600.0)  # [s] simulated time
     slope_deg: float = Field(0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG)  # [deg], + rises toward +x
+    cross_slope_deg: float = Field(
+        0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG
+    )  # [deg] roll about the walking direction, + rises toward +y (biped only)
+    friction: float | None = Field(
+        None, gt=0.0, le=5.0
+    )  # floor's sliding coefficient; None: MJCF's
     force_n: list[float] = Field(
         [0.0, 0.0, 0.0], min_length=3, max_length=3
     )  # [N] world, at the CoM
     force_start_s: float = Field(0.0, ge=0.0)  # [s] the force acts from this time on
+    push: Push = Push()
     payload_kg: float = Field(0.0, ge=0.0, le=5.0)  # [kg] added to the body/torso, at its CoM
     initial_theta_deg: float = Field(0.0, ge=-10.0, le=10.0)  # [deg] pendulum's initial ankle angle
     noise_n: float = Field(0.0, ge=0.0, le=10.0)  # [N] std of Gaussian noise on each load cell
     seed: int = Field(0, ge=0)
+    faults: list[Fault] = []
     success: Success = Success()
+
+
+RUN_FLAGS = {
+    "seconds": "seconds",
+    "slope": "slope_deg",
+    "cross_slope": "cross_slope_deg",
+    "payload": "payload_kg",
+    "friction": "friction",
+    "noise": "noise_n",
+    "seed": "seed",
+}
+"""The `run` command's scalar flags (`--cross-slope` is `cross_slope`) and the scenario keys they
+set; `force` and `push` (three numbers each) set `force_n` and `push.impulse_ns`."""
+VECTOR_FLAGS = {"force": "force_n", "push": "push.impulse_ns"}
 
 
 # --- loading -------------------------------------------------------------------------------------
@@ -318,6 +365,7 @@ def load_settings(
         ours["controller"] = controller_name
     data = apply_overrides(read_toml(scenario_path), ours, str(scenario_path))
     scenario: Scenario = validate(Scenario, data, str(scenario_path))
+    check_scenario(scenario, str(scenario_path))
     controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_toml(controller_path), theirs, str(controller_path))
     controller = validate(ControllerSettings, data, str(controller_path))
@@ -329,6 +377,39 @@ def load_settings(
             f"expected {kinds} for a {scenario.model} scenario (got {controller.type!r})",
         )
     return scenario, controller, scenario_path, controller_path
+
+
+def check_scenario(scenario: Scenario, source: str) -> None:
+    """What the field types cannot say: the model's own cells, the pendulum's plane."""
+    from biped_sim.plants import PLANTS  # the plants compile models: import them only here
+
+    if scenario.model == "pendulum" and scenario.cross_slope_deg:
+        raise ConfigError(
+            source,
+            "cross_slope_deg",
+            f"expected 0 for the planar pendulum model (got {scenario.cross_slope_deg!r})",
+        )
+    cells = PLANTS[scenario.model].cells
+    for i, fault in enumerate(scenario.faults):
+        key = f"faults.{i}"
+        if fault.cell not in cells and fault.cell not in range(len(cells)):
+            raise ConfigError(
+                source,
+                f"{key}.cell",
+                f"expected one of {', '.join(cells)} or an index below {len(cells)} "
+                f"(got {fault.cell!r})",
+            )
+        spikes = fault.kind == "spikes"
+        for name in ("magnitude_n", "rate_hz"):
+            value = getattr(fault, name)
+            if spikes and value <= 0.0:
+                raise ConfigError(
+                    source, f"{key}.{name}", f"expected > 0 for spikes (got {value!r})"
+                )
+            if not spikes and value:
+                raise ConfigError(
+                    source, f"{key}.{name}", f"expected only with kind 'spikes' (got {value!r})"
+                )
 
 
 def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
