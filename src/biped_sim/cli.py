@@ -1,4 +1,4 @@
-"""The `biped-sim` command line: run a scenario, analyse stability.
+"""The `biped-sim` command line: run a scenario, analyse stability, sweep parameters.
 
 Exit codes: 0 the run met its scenario's success criterion, 1 it did not (fell, diverged),
 2 bad input (one line on stderr naming the file, the key and what was expected).
@@ -204,6 +204,37 @@ def cmd_invariance(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from biped_sim.results import read_rows
+    from biped_sim.settings import SWEEP_DIR, resolve
+    from biped_sim.sweep_spec import load_spec
+    from biped_sim.sweeps import run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ConfigError("--workers", None, f"expected at least 1 (got {args.workers})")
+    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
+    axes = args.axes.split(",") if args.axes else spec.axes[:2]
+    if args.plot and (len(axes) != 2 or not set(axes) <= set(spec.axes)):
+        raise ConfigError(
+            "--axes", args.axes, f"expected two of the swept parameters {', '.join(spec.axes)}"
+        )
+    path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
+    rows = read_rows(path)
+    outcomes = [r["outcome"] for r in rows]
+    counts = ", ".join(f"{o} {outcomes.count(o)}" for o in ("ok", "fell", "diverged", "failed"))
+    print(f"{path}: {made} runs made, {len(rows)} in the file: {counts}")
+    if args.plot:
+        from biped_sim.plots import plot_success
+        from biped_sim.results import success_grid
+        from biped_sim.sweeps import stability_boundary
+
+        grid = success_grid(rows, axes[0], axes[1])
+        kp = grid.x_values if axes[0] == "balance.kp" else grid.y_values
+        curves = stability_boundary(spec, axes[0], axes[1], kp)
+        plot_success(grid, args.plot, f"{spec.path.stem}: {spec.scenario}", curves)
+    return 0
+
+
 def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
     """A sweep subcommand with the options every sweep takes."""
     sp = sub.add_parser(name, help=help_)
@@ -283,6 +314,29 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     st.set_defaults(func=cmd_stability)
+
+    sw = sub.add_parser(
+        "sweep", help="a grid and random samples over scenario parameters, into a results file"
+    )
+    sw.add_argument("spec", help="a sweep spec: a name in sweeps/ or a path to a TOML file")
+    sw.add_argument(
+        "--workers", type=int, help="processes (default: the cores; with --scheduler its threads)"
+    )
+    sw.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on this Dask scheduler (tcp://host:8786)"
+    )
+    sw.add_argument(
+        "--out", default="out", metavar="DIR", help="results go to DIR/<spec>.csv (default: out)"
+    )
+    sw.add_argument(
+        "--samples", type=int, help="random draws (default: the spec's [random] samples)"
+    )
+    sw.add_argument("--plot", metavar="FILE", help="write a PNG heat map of the runs ended ok")
+    sw.add_argument(
+        "--axes", metavar="X,Y", help="the heat map's parameters (default: the first two)"
+    )
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
 
     ab = _sweep(
         sub,

@@ -1,9 +1,12 @@
-"""PNG plots of a run's traces (matplotlib, no screen needed)."""
+"""PNG plots of a run's traces and of a sweep's success (matplotlib, no screen needed)."""
 
 from __future__ import annotations
 
+import itertools
 import math
+import textwrap
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -11,6 +14,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+from biped_sim.results import SuccessGrid
 from biped_sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
@@ -112,6 +116,63 @@ def plot_invariance(out: dict, path: str | Path) -> None:
     axes[0, 0].legend(fontsize=7, ncol=3)
     axes[-1, 0].set_xlabel("gait cycle [%] (from left single support)")
     fig.suptitle("Fig. 1: the lateral CoP stays, the joint angles change with the slope")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _edges(values: list[Any], numeric: bool) -> np.ndarray:
+    """Cell edges around each value: midway to its neighbours (unit cells for categories)."""
+    if not numeric or len(values) == 1:
+        centres = np.array(values, float) if numeric else np.arange(len(values), dtype=float)
+        return np.concatenate([centres - 0.5, centres[-1:] + 0.5])
+    v = np.array(values, float)
+    mid = (v[1:] + v[:-1]) / 2
+    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+
+
+Curve2D = tuple[str, np.ndarray, np.ndarray]
+
+
+def plot_success(
+    grid: SuccessGrid, path: str | Path, title: str, curves: tuple[Curve2D, ...] = ()
+) -> None:
+    """Heat map of the fraction of runs that ended ok at each pair of parameter values, the
+    count in each cell, and `curves` (label, x, y) over it (numeric axes only)."""
+    fig, ax = plt.subplots(figsize=(7, 5))
+    xe, ye = _edges(grid.x_values, grid.numeric[0]), _edges(grid.y_values, grid.numeric[1])
+    fraction = np.where(grid.runs > 0, grid.ok / np.maximum(grid.runs, 1), np.nan)
+    mesh = ax.pcolormesh(xe, ye, fraction, cmap="RdYlGn", vmin=0.0, vmax=1.0, edgecolors="w")
+    fig.colorbar(mesh, ax=ax, label="runs ended ok (no fall, no divergence)")
+    xc, yc = (xe[1:] + xe[:-1]) / 2, (ye[1:] + ye[:-1]) / 2
+    for j, i in itertools.product(range(len(yc)), range(len(xc))):
+        if grid.runs[j, i]:
+            ax.text(
+                xc[i],
+                yc[j],
+                f"{grid.ok[j, i]}/{grid.runs[j, i]}",
+                ha="center",
+                va="center",
+                fontsize=7,
+            )
+    for axis, values, numeric in (
+        (ax.xaxis, grid.x_values, grid.numeric[0]),
+        (ax.yaxis, grid.y_values, grid.numeric[1]),
+    ):
+        if not numeric:
+            axis.set_ticks(
+                np.arange(len(values)), [textwrap.fill(str(v), 24) for v in values], fontsize=6
+            )
+    for label, x, y in curves:
+        ax.plot(x, y, "k--", lw=1.5, label=label)
+    if curves:
+        ax.set_xlim(xe[0], xe[-1])
+        ax.set_ylim(ye[0], ye[-1])
+        ax.legend(fontsize=8, loc="upper right")
+    ax.set_xlabel(grid.labels[0])
+    ax.set_ylabel(grid.labels[1])
+    ax.set_title(title)
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)

@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[2]
 SCENARIO_DIR = ROOT / "scenarios"
 CONTROLLER_DIR = ROOT / "controllers"
 MODEL_DIR = ROOT / "models"
+SWEEP_DIR = ROOT / "sweeps"
 
 MAX_SLOPE_DEG = 15.0
 

@@ -1,12 +1,17 @@
-"""Sweeps over scenarios and settings, run in parallel processes with a progress bar:
-the paper's ablation (slope x gravity term) and Fig. 1's invariance of the CoP across grounds."""
+"""Sweeps over scenarios and settings, run in parallel processes (or on a Dask cluster) with a
+progress bar: a spec's grid and random samples into a results file, the paper's ablation (slope x
+gravity term) and Fig. 1's invariance of the CoP across grounds."""
 
 from __future__ import annotations
 
 import itertools
 import os
 import re
-from concurrent.futures import ProcessPoolExecutor
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -15,8 +20,12 @@ from tqdm import tqdm
 
 from biped_sim.gait import Phase
 from biped_sim.kinematics import HINGES
+from biped_sim.model import PendulumParams, load_scene
+from biped_sim.results import FIGURES, ResultsFile
 from biped_sim.run import RunResult, simulate
-from biped_sim.settings import load_settings
+from biped_sim.settings import PendulumController, load_settings
+from biped_sim.stability import kf_window
+from biped_sim.sweep_spec import SweepSpec
 
 SLOPES = (-5.0, 0.0, 5.0)
 GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
@@ -36,23 +45,159 @@ JOINTS = ("left_hip_roll", "left_hip_pitch", "left_ankle_pitch", "left_ankle_rol
 """Joint angles compared across grounds (the right side mirrors them through the coupling)."""
 
 
-def _run(job: tuple[str, dict[str, Any], str | None]) -> RunResult:
+Job = tuple[str, dict[str, Any], str | None]
+"""A run: scenario name, dotted-key overrides, controller name (None: the scenario's)."""
+
+
+def _run(job: Job) -> RunResult:
     scenario_name, overrides, controller = job
     scenario, settings, spath, cpath = load_settings(scenario_name, overrides, controller)
     return simulate(scenario, settings, (spath.stem, cpath.stem))
 
 
-def run_many(
-    jobs: list[tuple[str, dict[str, Any], str | None]], workers: int | None = None
-) -> list[RunResult]:
-    """Run jobs (scenario, overrides, controller) in processes, in order, with a progress bar.
+def run_figures(job: Job) -> dict[str, Any]:
+    """Run a job and keep only its summary figures (what a sweep's results file holds)."""
+    summary = _run(job).summary
+    figures = {k: summary.get(k) for k in FIGURES}
+    figures["unmet"] = "; ".join(summary["unmet"])
+    if summary["warning"]:
+        w = summary["warning"]
+        figures["warning"] = f"{w['kind']} at {w['at_s']:.4f} s: {w['text']}"
+    return figures
+
+
+@dataclass(frozen=True)
+class Failed:
+    """A job that raised, or whose worker process died."""
+
+    error: str
+
+
+def run_each(
+    fn: Callable[[Any], Any],
+    items: Sequence[Any],
+    workers: int,
+    executor: Callable[[], Executor] | None = None,
+) -> Iterator[tuple[int, Any]]:
+    """Yield (index, fn(item) or `Failed`) as each item finishes, at most `workers` at a time.
+
+    `executor` makes the pool (default: a process pool of `workers`). When a worker process
+    dies, every job then in flight breaks the pool: the pool is made anew, and those jobs are
+    rerun one at a time, so the one that dies alone is the one recorded as failed."""
+    make = executor or (lambda: ProcessPoolExecutor(max_workers=workers))
+    pool = make()
+    queue, suspects = deque(range(len(items))), deque[int]()
+    flight: dict[Future[Any], int] = {}
+    alone = False
+    try:
+        while queue or suspects or flight:
+            if suspects and not flight:
+                i = suspects.popleft()
+                flight[pool.submit(fn, items[i])] = i
+                alone = True
+            while not suspects and not alone and queue and len(flight) < workers:
+                i = queue.popleft()
+                flight[pool.submit(fn, items[i])] = i
+            done, _ = wait(flight, return_when=FIRST_COMPLETED)
+            if any(isinstance(f.exception(), BrokenProcessPool) for f in done):
+                done = wait(flight).done  # every job in flight is lost with the pool
+            broken = False
+            for future in done:
+                i = flight.pop(future)
+                error = future.exception()
+                if isinstance(error, BrokenProcessPool) and not alone:
+                    suspects.append(i)
+                elif error is not None:
+                    yield i, Failed(f"{type(error).__name__}: {error}".replace("\n", " "))
+                else:
+                    yield i, future.result()
+                broken |= isinstance(error, BrokenProcessPool)
+            alone = False
+            if broken:
+                pool.shutdown(wait=False)
+                pool = make()
+    finally:
+        pool.shutdown(wait=not flight)
+
+
+def run_many(jobs: list[Job], workers: int | None = None) -> list[RunResult]:
+    """Run jobs in processes, in order, with a progress bar; any failed job is an error.
 
     Settings are validated here first, so bad input fails before any work starts."""
     for name, overrides, controller in jobs:
         load_settings(name, overrides, controller)
+    results: list[Any] = [None] * len(jobs)
     workers = workers or min(len(jobs), os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=workers) as pool:
-        return list(tqdm(pool.map(_run, jobs), total=len(jobs), desc="runs", unit="run"))
+    for i, result in tqdm(run_each(_run, jobs, workers), total=len(jobs), desc="runs", unit="run"):
+        results[i] = result
+    failed = [(job, r.error) for job, r in zip(jobs, results, strict=True) if isinstance(r, Failed)]
+    if failed:
+        raise RuntimeError(f"run {failed[0][0]}: {failed[0][1]}")
+    return results
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+) -> tuple[Path, int]:
+    """Run the spec's parameter sets not yet in `out/<spec name>.csv`, appending each row as it
+    finishes; on a process pool of `workers` (default: the cores) or, given a `scheduler`
+    address, on that Dask cluster (`workers` default: its threads). Returns (file, runs made)."""
+    results = ResultsFile(out / f"{spec.path.stem}.csv", spec.axes)
+    done = results.done()
+    todo = [r for r in spec.runs() if r.key not in done]
+    jobs = [(spec.scenario, r.overrides, spec.controller) for r in todo]
+    client, executor = None, None
+    if scheduler is not None:
+        from dask.distributed import Client
+
+        client = Client(scheduler)
+        workers = workers or sum(client.nthreads().values())
+        executor = lambda: client.get_executor(pure=False)
+    workers = max(1, min(len(jobs), workers or os.cpu_count() or 1))
+    try:
+        bar = tqdm(total=len(jobs), desc=spec.path.stem, unit="run", disable=not progress)
+        for i, figures in run_each(run_figures, jobs, workers, executor):
+            if isinstance(figures, Failed):
+                figures = {"outcome": "failed", "success": False, "error": figures.error}
+            row = {"scenario": spec.scenario, "controller": spec.controller} | todo[i].params
+            results.append(row | figures | {"overrides": todo[i].overrides})
+            bar.update()
+        bar.close()
+    finally:
+        if client is not None:
+            client.close()
+    return results.path, len(jobs)
+
+
+GAINS = ("balance.kp", "balance.kf")
+"""A pendulum sweep over these two gets the Routh-Hurwitz window drawn over its heat map."""
+
+
+def stability_boundary(
+    spec: SweepSpec, x: str, y: str, kp: Sequence[float]
+) -> tuple[tuple[str, np.ndarray, np.ndarray], ...]:
+    """For eq. (2) or (1) swept over kp x kf at a fixed kd: the Routh-Hurwitz window's bounds
+    0 < kf < kf_max(kp) (`stability.kf_window`, under the scenario's constant force), as (label,
+    x, y) curves; none for other sweeps."""
+    if {x, y} != set(GAINS) or "balance.kd" in spec.axes:
+        return ()
+    scenario, controller, _, _ = load_settings(spec.scenario, spec.fixed, spec.controller)
+    if not isinstance(controller, PendulumController) or controller.feedback != "force":
+        return ()
+    params = PendulumParams.from_model(load_scene("pendulum", payload_kg=scenario.payload_kg))
+    fx, _, fz = scenario.force_n
+    kps = np.linspace(0.5 * min(kp), 1.5 * max(kp), 300)  # past the plot's edges, which clip it
+    kd, gravity = controller.balance.kd, controller.gravity
+    upper = np.array([kf_window(params, k, kd, fx, fz, gravity)[1] for k in kps])
+    curves = (
+        ("Routh-Hurwitz window 0 < kf < kf_max(kp)", kps, upper),
+        ("_", kps, 0 * kps),  # matplotlib leaves "_" labels out of the legend
+    )
+    return curves if x == "balance.kp" else tuple((c[0], c[2], c[1]) for c in curves)
 
 
 def ablation(

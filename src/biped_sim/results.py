@@ -1,0 +1,160 @@
+"""A sweep's results file: one CSV row per run, appended (and flushed to disk) as each run
+finishes, so an interrupted sweep loses no finished run and resumes where it stopped; and the
+success counts over two of its parameters that a heat map shows.
+
+Cells hold strings as they are, nothing as an empty cell, and anything else (numbers, booleans,
+lists, tables) as JSON.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from biped_sim.errors import ConfigError
+from biped_sim.sweep_spec import is_number
+
+FIGURES = (
+    "outcome",  # ok, fell, diverged, or failed (the run raised, or its worker died)
+    "success",
+    "sim_s",
+    "fell_at_s",
+    "steps",
+    "distance_m",
+    "lateral_m",
+    "min_swing_clearance_mm",
+    "saturation",
+    "settling_s",
+    "wall_s",
+    "unmet",
+    "warning",
+    "error",
+)
+"""The summary figures each row holds after the run's parameters."""
+
+
+def columns(axes: list[str]) -> list[str]:
+    """A results file's header: the run's identity, its swept parameters, the figures."""
+    return ["scenario", "controller", *axes, *FIGURES, "overrides"]
+
+
+def _encode(value: Any) -> str:
+    if value is None:
+        return ""
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def _decode(cell: str) -> Any:
+    if cell == "":
+        return None
+    try:
+        return json.loads(cell)
+    except json.JSONDecodeError:
+        return cell
+
+
+def read_rows(path: Path) -> list[dict[str, Any]]:
+    """Every complete row of a results file, decoded (a row cut short by a crash is left out)."""
+    text = path.read_text()
+    complete = text[: text.rfind("\n") + 1]
+    reader = csv.reader(io.StringIO(complete))
+    header = next(reader, None)
+    if header is None:
+        return []
+    return [
+        {k: _decode(v) for k, v in zip(header, row, strict=True)}
+        for row in reader
+        if len(row) == len(header)
+    ]
+
+
+class ResultsFile:
+    """Appends rows to `path` under a fixed header; knows the runs it already holds."""
+
+    def __init__(self, path: Path, axes: list[str]) -> None:
+        self.path, self.header = path, columns(axes)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if path.exists() and path.stat().st_size:
+            with path.open(newline="") as f:
+                found = next(csv.reader(f), [])
+            if found != self.header:
+                raise ConfigError(
+                    str(path),
+                    None,
+                    f"expected the columns {', '.join(self.header)} (a results file of another "
+                    "sweep: choose another --out)",
+                )
+            self._drop_partial_row()
+        else:
+            self._write(self.header, "w")
+
+    def _drop_partial_row(self) -> None:
+        """Cut a last line left unfinished by a crash, so the next row starts on its own."""
+        text = self.path.read_bytes()
+        if not text.endswith(b"\n"):
+            with self.path.open("r+b") as f:
+                f.truncate(text.rfind(b"\n") + 1)
+
+    def done(self) -> set[str]:
+        """The `overrides` keys of the runs already in the file."""
+        return {json.dumps(r["overrides"], sort_keys=True) for r in read_rows(self.path)}
+
+    def append(self, row: dict[str, Any]) -> None:
+        """Write one run's row and force it to disk."""
+        self._write([_encode(row.get(k)) for k in self.header], "a")
+
+    def _write(self, cells: list[str], mode: str) -> None:
+        with self.path.open(mode, newline="") as f:
+            csv.writer(f).writerow(cells)
+            f.flush()
+            os.fsync(f.fileno())
+
+
+def axis(name: str, values: list[Any]) -> tuple[str, Callable[[Any], Any], bool]:
+    """How a swept parameter is plotted: (label, value -> coordinate, numeric). Numbers as they
+    are; vectors of which one component varies (a push along y) as that component; anything
+    else (fault lists, vectors in several directions) as its JSON text, a category."""
+    if all(is_number(v) for v in values):
+        return name, float, True
+    vectors = [v for v in values if isinstance(v, list) and all(is_number(c) for c in v)]
+    if len(vectors) == len(values) and len({len(v) for v in vectors}) == 1:
+        varying = {i for v in vectors for i, c in enumerate(v) if c != 0}
+        if len(varying) == 1:
+            i = varying.pop()
+            part = "xyz"[i] if len(vectors[0]) == 3 else str(i)
+            return f"{name} {part}", lambda v: float(v[i]), True
+    return name, lambda v: v if isinstance(v, str) else json.dumps(v), False
+
+
+@dataclass(frozen=True)
+class SuccessGrid:
+    """Runs that ended "ok" (whole run, no fall or divergence) over two swept parameters, the
+    other parameters pooled: `ok[j, i]` of `runs[j, i]` at (x_values[i], y_values[j])."""
+
+    labels: tuple[str, str]
+    x_values: list[Any]
+    y_values: list[Any]
+    numeric: tuple[bool, bool]
+    ok: np.ndarray
+    runs: np.ndarray
+
+
+def success_grid(rows: list[dict[str, Any]], x: str, y: str) -> SuccessGrid:
+    """Count the results' rows by their (x, y) values (numeric axes sorted, others in order)."""
+    (xl, fx, xn), (yl, fy, yn) = (axis(n, [r[n] for r in rows]) for n in (x, y))
+    xs, ys = [fx(r[x]) for r in rows], [fy(r[y]) for r in rows]
+    xv = sorted(set(xs)) if xn else list(dict.fromkeys(xs))
+    yv = sorted(set(ys)) if yn else list(dict.fromkeys(ys))
+    ok, runs = np.zeros((len(yv), len(xv)), int), np.zeros((len(yv), len(xv)), int)
+    for row, a, b in zip(rows, xs, ys, strict=True):
+        runs[yv.index(b), xv.index(a)] += 1
+        ok[yv.index(b), xv.index(a)] += row["outcome"] == "ok"
+    return SuccessGrid((xl, yl), xv, yv, (xn, yn), ok, runs)

@@ -1,0 +1,177 @@
+"""Sweep specs: a grid and random samples over scenario parameters, read from TOML, expanded
+into runs. At its simplest:
+
+    scenario = "flat"             # a name in scenarios/ or a path
+    seconds = 20.0
+    [grid]                        # every combination of these values
+    slope = [-6.0, 0.0, 6.0]      # the run flags' names (slope, cross_slope, force, push, ...)
+    "double_support.balance.kf" = [-20.0, -10.0]   # or the dotted names --set takes
+
+Optional: `controller` (default: the scenario's), a `[set]` table of values fixed in every run,
+and a `[random]` table of `[low, high]` ranges drawn uniformly (integers when both ends are;
+componentwise for three-number keys) `samples` times from `draw_seed` (default 0): the same
+draws at every grid point.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import Field
+
+from biped_sim.errors import ConfigError
+from biped_sim.settings import (
+    RUN_FLAGS,
+    VECTOR_FLAGS,
+    _Settings,
+    load_settings,
+    read_toml,
+    validate,
+)
+
+
+class SpecFile(_Settings):
+    """The spec's top level, before its keys are checked against the scenario's settings."""
+
+    scenario: str = Field(min_length=1)
+    controller: str | None = None
+    seconds: float | None = Field(None, gt=0.0, le=600.0)  # [s] simulated per run
+    set: dict[str, Any] = Field(default_factory=dict)
+    grid: dict[str, list[Any]] = Field(default_factory=dict)
+    random: dict[str, Any] = Field(default_factory=dict)
+
+
+def override_key(name: str) -> str:
+    """The settings key a spec key sets: a run flag's (`slope` -> `slope_deg`) or itself."""
+    return RUN_FLAGS.get(name) or VECTOR_FLAGS.get(name) or name
+
+
+@dataclass(frozen=True)
+class Run:
+    """One parameter set: the swept values under the spec's names, and every override."""
+
+    params: dict[str, Any]
+    overrides: dict[str, Any]
+
+    @property
+    def key(self) -> str:
+        """The run's identity in a results file: its overrides as canonical JSON."""
+        return json.dumps(self.overrides, sort_keys=True)
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A validated spec: what is fixed, the grid, and the random ranges."""
+
+    path: Path
+    scenario: str
+    controller: str | None
+    fixed: dict[str, Any]  # settings key -> value, in every run
+    grid: dict[str, list[Any]]  # spec name -> values
+    ranges: dict[str, tuple[Any, Any]]  # spec name -> (low, high)
+    samples: int
+    seed: int
+
+    @property
+    def axes(self) -> list[str]:
+        """The swept parameters' names, grid first."""
+        return [*self.grid, *self.ranges]
+
+    def runs(self) -> list[Run]:
+        """Every grid point with every random draw (the grid alone without draws)."""
+        rng = np.random.default_rng(self.seed)
+        draws = [
+            {name: _draw(rng, lo, hi) for name, (lo, hi) in self.ranges.items()}
+            for _ in range(self.samples)
+        ] or [{}]
+        points = [
+            dict(zip(self.grid, combo, strict=True))
+            for combo in itertools.product(*self.grid.values())
+        ]
+        runs = []
+        for point in points:
+            for draw in draws:
+                params = point | draw
+                overrides = self.fixed | {override_key(k): v for k, v in params.items()}
+                runs.append(Run(params, overrides))
+        return runs
+
+
+def _draw(rng: np.random.Generator, lo: Any, hi: Any) -> Any:
+    if isinstance(lo, list):
+        return [_draw(rng, a, b) for a, b in zip(lo, hi, strict=True)]
+    if isinstance(lo, int) and isinstance(hi, int):
+        return int(rng.integers(lo, hi, endpoint=True))
+    return float(rng.uniform(lo, hi))
+
+
+def is_number(v: Any) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool)
+
+
+def _range(source: str, key: str, value: Any) -> tuple[Any, Any]:
+    """A `[low, high]` range of numbers, or of two equal-length lists of numbers."""
+    ok = isinstance(value, list) and len(value) == 2
+    if ok and all(isinstance(v, list) for v in value):
+        lo, hi = value
+        ok = len(lo) == len(hi) and all(
+            is_number(a) and is_number(b) and a <= b for a, b in zip(lo, hi, strict=True)
+        )
+    elif ok:
+        ok = all(is_number(v) for v in value) and value[0] <= value[1]
+    if not ok:
+        raise ConfigError(
+            source, key, f"expected a range [low, high] with low <= high (got {value!r})"
+        )
+    return value[0], value[1]
+
+
+def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
+    """Read and check a spec: its structure, then each swept key and value against the
+    scenario's settings (each error one line naming the spec, its key and what was expected).
+    `samples` overrides the `[random]` table's count."""
+    source = str(path)
+    data: SpecFile = validate(SpecFile, read_toml(path), source)
+    random = dict(data.random)
+    count, seed = random.pop("samples", 0), random.pop("draw_seed", 0)
+    for key, value in (("random.samples", count), ("random.draw_seed", seed)):
+        if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+            raise ConfigError(source, key, f"expected a whole number >= 0 (got {value!r})")
+    count = count if samples is None else samples
+    ranges = {name: _range(source, f"random.{name}", v) for name, v in random.items()}
+    if ranges and not count:
+        raise ConfigError(source, "random.samples", "expected >= 1 with ranges to draw from")
+    for name, values in data.grid.items():
+        if not values:
+            raise ConfigError(source, f"grid.{name}", "expected a non-empty list of values")
+        if name in ranges:
+            raise ConfigError(source, f"random.{name}", "expected a key not also in [grid]")
+
+    def check(key: str, overrides: dict[str, Any]) -> None:
+        try:
+            load_settings(data.scenario, overrides, data.controller)
+        except ConfigError as e:
+            raise ConfigError(source, key, str(e)) from None
+
+    check("scenario", {})
+    fixed = {}
+    for name, value in data.set.items():
+        check(f"set.{name}", {override_key(name): value})
+        fixed[override_key(name)] = value
+    if data.seconds is not None:
+        fixed["seconds"] = data.seconds
+    check("seconds", fixed)
+    for name, values in data.grid.items():
+        for value in values:
+            check(f"grid.{name}", fixed | {override_key(name): value})
+    for name, (lo, hi) in ranges.items():
+        for value in (lo, hi):
+            check(f"random.{name}", fixed | {override_key(name): value})
+    return SweepSpec(
+        path, data.scenario, data.controller, fixed, dict(data.grid), ranges, count, seed
+    )

@@ -1,0 +1,223 @@
+"""Sweeps: specs and their errors, the results file (appended, resumed), local and Dask runs,
+a worker that dies, and the success heat map."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from biped_sim.errors import ConfigError
+from biped_sim.plots import plot_success
+from biped_sim.results import ResultsFile, axis, read_rows, success_grid
+from biped_sim.stability import kf_window
+from biped_sim.sweep_spec import load_spec
+from biped_sim.sweeps import Failed, run_each, run_sweep, stability_boundary
+
+# kf -0.2 falls (outside the Routh-Hurwitz window, a slow lean), 0.14 stands; 2.5 s runs with
+# the settling criterion off, so that standing is "ok".
+PENDULUM = """
+scenario = "pendulum"
+seconds = 2.5
+[set]
+"success.settle" = false
+[grid]
+"balance.kp" = [5.0, 10.0]
+"balance.kf" = [-0.2, 0.14]
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "spec.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_a_spec_expands_to_the_grid_times_the_random_draws(tmp_path: Path) -> None:
+    spec = load_spec(
+        write(
+            tmp_path,
+            PENDULUM
+            + "[random]\nsamples = 3\ndraw_seed = 4\nnoise = [0.0, 2.0]\nseed = [0, 9]\n"
+            + "force = [[0.0, 0.0, 0.0], [3.0, 0.0, 0.0]]\n",
+        )
+    )
+    runs = spec.runs()
+    assert spec.axes == ["balance.kp", "balance.kf", "noise", "seed", "force"]
+    assert len(runs) == 4 * 3 and len({r.key for r in runs}) == 12
+    draws = [r.params for r in runs[:3]]
+    assert [r.params["noise"] for r in runs[3:6]] == [d["noise"] for d in draws]  # at every point
+    assert all(0.0 <= d["noise"] <= 2.0 and isinstance(d["seed"], int) for d in draws)
+    assert all(0.0 <= d["force"][0] <= 3.0 and d["force"][1:] == [0.0, 0.0] for d in draws)
+    first = runs[0].overrides
+    assert first["seconds"] == 2.5 and first["success.settle"] is False
+    assert {"noise_n", "seed", "force_n", "balance.kp"} <= first.keys()  # flags -> settings keys
+    assert [r.key for r in load_spec(spec.path).runs()] == [r.key for r in runs]  # seeded
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ('scenario = "pendulum"\ngrids = {}\n', "spec.toml: grids: unknown key"),
+        ('scenario = "nope"\n', "spec.toml: scenario: nope: no such scenario file"),
+        (
+            'scenario = "pendulum"\n[grid]\nslope = [0.0, 40.0]\n',
+            "spec.toml: grid.slope: ",  # ...scenarios/pendulum.toml: slope_deg: expected <= 15
+        ),
+        ('scenario = "pendulum"\n[grid]\n"balance.kq" = [1.0]\n', "balance.kq: unknown key"),
+        ('scenario = "pendulum"\n[grid]\nslope = []\n', "grid.slope: expected a non-empty list"),
+        ('scenario = "pendulum"\n[grid]\nslope = 3.0\n', "grid.slope: expected a valid list"),
+        (
+            'scenario = "pendulum"\n[random]\nsamples = 2\nnoise = [2.0, 1.0]\n',
+            "random.noise: expected a range [low, high] with low <= high",
+        ),
+        ('scenario = "pendulum"\n[random]\nnoise = [0.0, 1.0]\n', "random.samples: expected >= 1"),
+        ('scenario = "pendulum"\n[set]\nnoise = -1.0\n', "set.noise: "),
+    ],
+)
+def test_bad_specs_give_one_line_errors(tmp_path: Path, text: str, expected: str) -> None:
+    with pytest.raises(ConfigError) as e:
+        load_spec(write(tmp_path, text))
+    message = str(e.value)
+    assert message.startswith(str(tmp_path)) and expected in message and "\n" not in message
+
+
+def test_the_cli_turns_a_bad_spec_into_one_line_and_exit_2(tmp_path: Path) -> None:
+    spec = write(tmp_path, 'scenario = "pendulum"\n[grid]\nslope = [0.0, 40.0]\n')
+    proc = subprocess.run(
+        [sys.executable, "-m", "biped_sim.cli", "sweep", str(spec), "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=False,
+        timeout=120,
+    )
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert (
+        "grid.slope" in proc.stderr
+        and "slope_deg: expected less than or equal to 15" in proc.stderr
+    )
+
+
+def test_a_sweep_appends_each_run_and_resumes_where_it_stopped(tmp_path: Path) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM))
+    path, made = run_sweep(spec, tmp_path / "out", workers=2, progress=False)
+    rows = read_rows(path)
+    assert made == 4 and len(rows) == 4
+    by_kf = {(r["balance.kp"], r["balance.kf"]): r for r in rows}
+    for kp in (5.0, 10.0):
+        assert by_kf[kp, -0.2]["outcome"] == "fell" and 1.0 < by_kf[kp, -0.2]["fell_at_s"] < 2.5
+        assert by_kf[kp, 0.14]["outcome"] == "ok" and by_kf[kp, 0.14]["sim_s"] == pytest.approx(2.5)
+    assert rows[0]["overrides"]["seconds"] == 2.5 and rows[0]["scenario"] == "pendulum"
+    assert run_sweep(spec, tmp_path / "out", workers=2, progress=False)[1] == 0
+    # A crash while writing the last row: the cut row is dropped and that run made again.
+    text = path.read_text()
+    path.write_text(text[: text.rstrip().rfind("\n") + 30])
+    assert run_sweep(spec, tmp_path / "out", workers=1, progress=False)[1] == 1
+    again = read_rows(path)
+    assert len(again) == 4 and {r["overrides"]["balance.kf"] for r in again} == {-0.2, 0.14}
+
+
+def test_a_results_file_of_another_sweep_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "r.csv"
+    ResultsFile(path, ["slope"])
+    with pytest.raises(ConfigError, match="expected the columns scenario, controller, noise"):
+        ResultsFile(path, ["noise"])
+
+
+def test_the_same_sweep_runs_on_a_dask_cluster(tmp_path: Path) -> None:
+    from dask.distributed import LocalCluster
+
+    spec = load_spec(write(tmp_path, PENDULUM))
+    local, _ = run_sweep(spec, tmp_path / "local", workers=2, progress=False)
+    with LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+    ) as cluster:
+        remote, made = run_sweep(
+            spec, tmp_path / "dask", scheduler=cluster.scheduler_address, progress=False
+        )
+    assert made == 4
+
+    def outcomes(path: Path) -> dict:
+        return {
+            (r["balance.kp"], r["balance.kf"]): (r["outcome"], r["fell_at_s"])
+            for r in read_rows(path)
+        }
+
+    assert outcomes(remote) == outcomes(local)
+
+
+def _exit_on_two(x: int) -> int:
+    """Kill the worker process on item 2, as a segfault or the OOM killer would."""
+    if x == 2:
+        os._exit(3)
+    return x * 10
+
+
+def _raise_on_one(x: int) -> int:
+    if x == 1:
+        raise ValueError("bad item")
+    return x
+
+
+def test_a_worker_that_dies_is_recorded_as_failed_and_the_rest_go_on() -> None:
+    out = dict(run_each(_exit_on_two, list(range(6)), workers=2))
+    assert sorted(out) == list(range(6))
+    assert isinstance(out[2], Failed) and "BrokenProcessPool" in out[2].error
+    assert {i: v for i, v in out.items() if i != 2} == {0: 0, 1: 10, 3: 30, 4: 40, 5: 50}
+
+
+def test_a_job_that_raises_is_recorded_as_failed() -> None:
+    out = dict(run_each(_raise_on_one, [0, 1, 2], workers=2))
+    assert out[1] == Failed("ValueError: bad item") and out[0] == 0 and out[2] == 2
+
+
+def test_vector_and_category_axes() -> None:
+    label, f, numeric = axis("push", [[0.0, 1.0, 0.0], [0.0, -2.0, 0.0]])
+    assert (label, f([0.0, -2.0, 0.0]), numeric) == ("push y", -2.0, True)
+    label, f, numeric = axis("faults", [[], [{"cell": 0, "kind": "dead"}]])
+    assert not numeric and f([]) == "[]"
+
+
+def test_the_success_grid_counts_runs_ok_per_cell_and_plots(tmp_path: Path) -> None:
+    rows = [
+        {"slope": s, "push": [0.0, p, 0.0], "outcome": o}
+        for s, p, o in [
+            (0, 1, "ok"),
+            (0, 1, "fell"),
+            (5, 1, "ok"),
+            (0, 2, "diverged"),
+            (5, 2, "ok"),
+        ]
+    ]
+    grid = success_grid(rows, "slope", "push")
+    assert grid.labels == ("slope", "push y") and grid.x_values == [0.0, 5.0]
+    assert grid.ok.tolist() == [[1, 1], [0, 1]] and grid.runs.tolist() == [[2, 1], [1, 1]]
+    plot_success(grid, tmp_path / "map.png", "test")
+    assert (tmp_path / "map.png").stat().st_size > 10_000
+
+
+def test_a_pendulum_gains_sweep_gets_the_routh_hurwitz_window(tmp_path, pendulum_params) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM))
+    (label, kp, upper), (_, _, lower) = stability_boundary(
+        spec, "balance.kp", "balance.kf", [5, 10]
+    )
+    assert "Routh-Hurwitz" in label and kp[0] <= 5 and kp[-1] >= 10 and np.all(lower == 0)
+    i = np.argmin(abs(kp - 10.0))
+    assert upper[i] == pytest.approx(kf_window(pendulum_params, kp[i], 1.0, 3.0, 0.0)[1])
+    (_, kf, kp_again), _ = stability_boundary(spec, "balance.kf", "balance.kp", [5, 10])
+    assert np.array_equal(kp_again, kp) and np.array_equal(kf, upper)
+    assert stability_boundary(spec, "balance.kp", "noise", [5, 10]) == ()
+
+
+def test_the_sweep_command_writes_the_results_and_the_heat_map(tmp_path: Path) -> None:
+    from biped_sim.cli import main
+
+    spec, png = write(tmp_path, PENDULUM, "gains.toml"), tmp_path / "map.png"
+    argv = ["sweep", str(spec), "--out", str(tmp_path / "out"), "--workers", "2", "--quiet"]
+    assert main([*argv, "--plot", str(png)]) == 0
+    assert len(read_rows(tmp_path / "out" / "gains.csv")) == 4 and png.stat().st_size > 10_000
+    assert main([*argv, "--plot", str(png), "--axes", "balance.kp,noise"]) == 2
