@@ -14,6 +14,7 @@ import pytest
 from biped_sim.errors import ConfigError
 from biped_sim.plots import plot_success
 from biped_sim.results import ResultsFile, axis, read_rows, success_grid
+from biped_sim.settings import SWEEP_DIR
 from biped_sim.stability import kf_window
 from biped_sim.sweep_spec import load_spec
 from biped_sim.sweeps import Failed, run_each, run_sweep, stability_boundary
@@ -221,3 +222,9 @@ def test_the_sweep_command_writes_the_results_and_the_heat_map(tmp_path: Path) -
     assert main([*argv, "--plot", str(png)]) == 0
     assert len(read_rows(tmp_path / "out" / "gains.csv")) == 4 and png.stat().st_size > 10_000
     assert main([*argv, "--plot", str(png), "--axes", "balance.kp,noise"]) == 2
+
+
+@pytest.mark.parametrize("path", sorted(SWEEP_DIR.glob("*.toml")), ids=lambda p: p.stem)
+def test_the_example_specs_are_valid(path: Path) -> None:
+    spec = load_spec(path)
+    assert len(spec.runs()) >= 10 and spec.axes

@@ -207,7 +207,7 @@ def cmd_invariance(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.results import read_rows
     from biped_sim.settings import SWEEP_DIR, resolve
-    from biped_sim.sweep_spec import load_spec
+    from biped_sim.sweep_spec import load_spec, run_key
     from biped_sim.sweeps import run_sweep
 
     if args.workers is not None and args.workers < 1:
@@ -219,10 +219,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             "--axes", args.axes, f"expected two of the swept parameters {', '.join(spec.axes)}"
         )
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
-    rows = read_rows(path)
+    keys = {r.key for r in spec.runs()}
+    rows = [r for r in read_rows(path) if run_key(r["overrides"]) in keys]
     outcomes = [r["outcome"] for r in rows]
     counts = ", ".join(f"{o} {outcomes.count(o)}" for o in ("ok", "fell", "diverged", "failed"))
-    print(f"{path}: {made} runs made, {len(rows)} in the file: {counts}")
+    print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
     if args.plot:
         from biped_sim.plots import plot_success
         from biped_sim.results import success_grid

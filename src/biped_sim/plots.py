@@ -6,7 +6,6 @@ import itertools
 import math
 import textwrap
 from pathlib import Path
-from typing import Any
 
 import matplotlib
 
@@ -122,14 +121,16 @@ def plot_invariance(out: dict, path: str | Path) -> None:
     plt.close(fig)
 
 
-def _edges(values: list[Any], numeric: bool) -> np.ndarray:
-    """Cell edges around each value: midway to its neighbours (unit cells for categories)."""
-    if not numeric or len(values) == 1:
-        centres = np.array(values, float) if numeric else np.arange(len(values), dtype=float)
-        return np.concatenate([centres - 0.5, centres[-1:] + 0.5])
-    v = np.array(values, float)
-    mid = (v[1:] + v[:-1]) / 2
-    return np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+def _cells(v: np.ndarray, values: list[float]) -> np.ndarray:
+    """Parameter values -> coordinates on a heat map of equal cells centred on 0, 1, ...:
+    piecewise linear between the swept values, linear past the ends."""
+    if len(values) == 1:
+        return v - values[0]
+    x, i = np.asarray(values, float), np.arange(len(values), dtype=float)
+    inside = np.interp(v, x, i)
+    below = (v - x[0]) / (x[1] - x[0])
+    above = i[-1] + (v - x[-1]) / (x[-1] - x[-2])
+    return np.where(v < x[0], below, np.where(v > x[-1], above, inside))
 
 
 Curve2D = tuple[str, np.ndarray, np.ndarray]
@@ -138,37 +139,38 @@ Curve2D = tuple[str, np.ndarray, np.ndarray]
 def plot_success(
     grid: SuccessGrid, path: str | Path, title: str, curves: tuple[Curve2D, ...] = ()
 ) -> None:
-    """Heat map of the fraction of runs that ended ok at each pair of parameter values, the
-    count in each cell, and `curves` (label, x, y) over it (numeric axes only)."""
-    fig, ax = plt.subplots(figsize=(7, 5))
-    xe, ye = _edges(grid.x_values, grid.numeric[0]), _edges(grid.y_values, grid.numeric[1])
+    """Heat map of the fraction of runs that ended ok at each pair of parameter values (equal
+    cells, the values on the ticks), the counts when cells pool several runs, and `curves`
+    (label, x, y) in parameter values over it (numeric axes only)."""
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    ny, nx = grid.runs.shape
     fraction = np.where(grid.runs > 0, grid.ok / np.maximum(grid.runs, 1), np.nan)
-    mesh = ax.pcolormesh(xe, ye, fraction, cmap="RdYlGn", vmin=0.0, vmax=1.0, edgecolors="w")
-    fig.colorbar(mesh, ax=ax, label="runs ended ok (no fall, no divergence)")
-    xc, yc = (xe[1:] + xe[:-1]) / 2, (ye[1:] + ye[:-1]) / 2
-    for j, i in itertools.product(range(len(yc)), range(len(xc))):
-        if grid.runs[j, i]:
-            ax.text(
-                xc[i],
-                yc[j],
-                f"{grid.ok[j, i]}/{grid.runs[j, i]}",
-                ha="center",
-                va="center",
-                fontsize=7,
-            )
+    mesh = ax.pcolormesh(
+        np.arange(nx + 1) - 0.5,
+        np.arange(ny + 1) - 0.5,
+        fraction,
+        cmap="RdYlGn",
+        vmin=0.0,
+        vmax=1.0,
+        edgecolors="w",
+    )
+    fig.colorbar(mesh, ax=ax, label="fraction of runs ended ok")
+    if grid.runs.max() > 1:
+        for j, i in itertools.product(range(ny), range(nx)):
+            if grid.runs[j, i]:
+                text = f"{grid.ok[j, i]}/{grid.runs[j, i]}"
+                ax.text(i, j, text, ha="center", va="center", fontsize=7)
     for axis, values, numeric in (
         (ax.xaxis, grid.x_values, grid.numeric[0]),
         (ax.yaxis, grid.y_values, grid.numeric[1]),
     ):
-        if not numeric:
-            axis.set_ticks(
-                np.arange(len(values)), [textwrap.fill(str(v), 24) for v in values], fontsize=6
-            )
+        labels = [f"{v:g}" if numeric else textwrap.fill(str(v), 24) for v in values]
+        axis.set_ticks(np.arange(len(values)), labels, fontsize=7 if numeric else 6)
     for label, x, y in curves:
-        ax.plot(x, y, "k--", lw=1.5, label=label)
+        ax.plot(_cells(x, grid.x_values), _cells(y, grid.y_values), "k--", lw=1.5, label=label)
     if curves:
-        ax.set_xlim(xe[0], xe[-1])
-        ax.set_ylim(ye[0], ye[-1])
+        ax.set_xlim(-0.5, nx - 0.5)
+        ax.set_ylim(-0.5, ny - 0.5)
         ax.legend(fontsize=8, loc="upper right")
     ax.set_xlabel(grid.labels[0])
     ax.set_ylabel(grid.labels[1])

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from biped_sim.errors import ConfigError
-from biped_sim.sweep_spec import is_number
+from biped_sim.sweep_spec import is_number, run_key
 
 FIGURES = (
     "outcome",  # ok, fell, diverged, or failed (the run raised, or its worker died)
@@ -105,7 +105,7 @@ class ResultsFile:
 
     def done(self) -> set[str]:
         """The `overrides` keys of the runs already in the file."""
-        return {json.dumps(r["overrides"], sort_keys=True) for r in read_rows(self.path)}
+        return {run_key(r["overrides"]) for r in read_rows(self.path)}
 
     def append(self, row: dict[str, Any]) -> None:
         """Write one run's row and force it to disk."""

@@ -60,8 +60,12 @@ class Run:
 
     @property
     def key(self) -> str:
-        """The run's identity in a results file: its overrides as canonical JSON."""
-        return json.dumps(self.overrides, sort_keys=True)
+        return run_key(self.overrides)
+
+
+def run_key(overrides: dict[str, Any]) -> str:
+    """A run's identity in a results file: its overrides as canonical JSON."""
+    return json.dumps(overrides, sort_keys=True)
 
 
 @dataclass(frozen=True)
