@@ -171,6 +171,22 @@ def test_a_worker_that_dies_is_recorded_as_failed_and_the_rest_go_on() -> None:
     assert {i: v for i, v in out.items() if i != 2} == {0: 0, 1: 10, 3: 30, 4: 40, 5: 50}
 
 
+def test_a_dask_worker_that_dies_is_recorded_as_failed_and_the_rest_go_on() -> None:
+    """On a cluster of worker processes, Dask gives up on the jobs of a worker that died (here at
+    the first death); the one that dies again alone is failed, the one beside it reruns."""
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 0}),
+        LocalCluster(n_workers=1, threads_per_worker=2, dashboard_address=None) as cluster,
+        Client(cluster.scheduler_address) as client,
+    ):
+        out = dict(run_each(_exit_on_two, [0, 1, 2, 3], 2, lambda: client.get_executor(pure=False)))
+    assert isinstance(out[2], Failed) and "KilledWorker" in out[2].error
+    assert {i: v for i, v in out.items() if i != 2} == {0: 0, 1: 10, 3: 30}
+
+
 def test_a_job_that_raises_is_recorded_as_failed() -> None:
     out = dict(run_each(_raise_on_one, [0, 1, 2], workers=2))
     assert out[1] == Failed("ValueError: bad item") and out[0] == 0 and out[2] == 2

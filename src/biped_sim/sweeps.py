@@ -73,6 +73,12 @@ class Failed:
     error: str
 
 
+def _worker_died(error: BaseException | None) -> bool:
+    """The job was lost with its worker process: a broken process pool, or Dask's KilledWorker
+    (named, not imported: Dask is needed only with a scheduler)."""
+    return isinstance(error, BrokenProcessPool) or type(error).__name__ == "KilledWorker"
+
+
 def run_each(
     fn: Callable[[Any], Any],
     items: Sequence[Any],
@@ -81,9 +87,10 @@ def run_each(
 ) -> Iterator[tuple[int, Any]]:
     """Yield (index, fn(item) or `Failed`) as each item finishes, at most `workers` at a time.
 
-    `executor` makes the pool (default: a process pool of `workers`). When a worker process
-    dies, every job then in flight breaks the pool: the pool is made anew, and those jobs are
-    rerun one at a time, so the one that dies alone is the one recorded as failed."""
+    `executor` makes the pool (default: a process pool of `workers`). A worker process that
+    dies takes down the jobs running beside it (a process pool breaks, and is made anew; Dask
+    may give up on a job that shared the dying worker): those jobs are rerun one at a time, so
+    the one that dies alone is the one recorded as failed."""
     make = executor or (lambda: ProcessPoolExecutor(max_workers=workers))
     pool = make()
     queue, suspects = deque(range(len(items))), deque[int]()
@@ -99,19 +106,18 @@ def run_each(
                 i = queue.popleft()
                 flight[pool.submit(fn, items[i])] = i
             done, _ = wait(flight, return_when=FIRST_COMPLETED)
-            if any(isinstance(f.exception(), BrokenProcessPool) for f in done):
+            broken = any(isinstance(f.exception(), BrokenProcessPool) for f in done)
+            if broken:
                 done = wait(flight).done  # every job in flight is lost with the pool
-            broken = False
             for future in done:
                 i = flight.pop(future)
                 error = future.exception()
-                if isinstance(error, BrokenProcessPool) and not alone:
+                if _worker_died(error) and not alone:
                     suspects.append(i)
                 elif error is not None:
                     yield i, Failed(f"{type(error).__name__}: {error}".replace("\n", " "))
                 else:
                     yield i, future.result()
-                broken |= isinstance(error, BrokenProcessPool)
             alone = False
             if broken:
                 pool.shutdown(wait=False)
