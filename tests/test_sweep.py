@@ -244,3 +244,9 @@ def test_the_sweep_command_writes_the_results_and_the_heat_map(tmp_path: Path) -
 def test_the_example_specs_are_valid(path: Path) -> None:
     spec = load_spec(path)
     assert len(spec.runs()) >= 10 and spec.axes
+
+
+def test_an_unreachable_scheduler_is_bad_input(tmp_path: Path) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM))
+    with pytest.raises(ConfigError, match="--scheduler: nowhere: expected a Dask scheduler"):
+        run_sweep(spec, tmp_path / "out", scheduler="nowhere", progress=False)

@@ -210,8 +210,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.sweep_spec import load_spec, run_key
     from biped_sim.sweeps import run_sweep
 
-    if args.workers is not None and args.workers < 1:
-        raise ConfigError("--workers", None, f"expected at least 1 (got {args.workers})")
+    for flag, least in (("workers", 1), ("samples", 0)):
+        value = getattr(args, flag)
+        if value is not None and value < least:
+            raise ConfigError(f"--{flag}", None, f"expected at least {least} (got {value})")
     spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
     axes = args.axes.split(",") if args.axes else spec.axes[:2]
     if args.plot and (len(axes) != 2 or not set(axes) <= set(spec.axes)):

@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
+from biped_sim.errors import ConfigError
 from biped_sim.gait import Phase
 from biped_sim.kinematics import HINGES
 from biped_sim.model import PendulumParams, load_scene
@@ -28,6 +29,7 @@ from biped_sim.stability import kf_window
 from biped_sim.sweep_spec import SweepSpec
 
 SLOPES = (-5.0, 0.0, 5.0)
+CONNECT_TIMEOUT = "10s"  # to reach a Dask scheduler
 GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("model", {"gravity": "model"}),
     ("cop (paper's M g P_CoP)", {"gravity": "cop", "gravity_cop_cutoff_hz": 0.0}),
@@ -160,7 +162,13 @@ def run_sweep(
     if scheduler is not None:
         from dask.distributed import Client
 
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, ValueError) as e:
+            message = str(e).replace("\n", " ")
+            raise ConfigError(
+                "--scheduler", scheduler, f"expected a Dask scheduler ({message})"
+            ) from None
         workers = workers or sum(client.nthreads().values())
         executor = lambda: client.get_executor(pure=False)
     workers = max(1, min(len(jobs), workers or os.cpu_count() or 1))
