@@ -210,3 +210,12 @@ def test_bad_disturbances_give_one_line_errors(overrides: dict, expected: str) -
     with pytest.raises(ConfigError, match=expected.replace("(", r"\(")) as e:
         run_scenario("pendulum", **overrides)
     assert "scenarios/pendulum.toml" in str(e.value) and "\n" not in str(e.value)
+
+
+def test_a_non_finite_gain_is_bad_input() -> None:
+    from biped_sim.errors import ConfigError
+
+    with pytest.raises(
+        ConfigError, match="controllers/pendulum.toml: balance.kf: expected a finite"
+    ):
+        run_scenario("pendulum", balance__kf=float("nan"))

@@ -25,7 +25,7 @@ MAX_SLOPE_DEG = 15.0
 
 
 class _Settings(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
 
 
 # --- controller settings -------------------------------------------------------------------------
