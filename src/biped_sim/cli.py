@@ -1,4 +1,4 @@
-"""The `biped-sim` command line: run a scenario, analyse stability.
+"""The `biped-sim` command line: run a scenario, analyse stability, sweep parameters.
 
 Exit codes: 0 the run met its scenario's success criterion, 1 it did not (fell, diverged),
 2 bad input (one line on stderr naming the file, the key and what was expected).
@@ -16,21 +16,25 @@ from typing import Any
 
 from biped_sim.errors import BipedSimError, ConfigError
 from biped_sim.settings import (
+    RUN_FLAGS,
+    VECTOR_FLAGS,
     PendulumController,
     load_controller,
     load_settings,
     parse_set_value,
 )
 
+VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
 
-def _force(text: str) -> list[float]:
+
+def _force(text: str, flag: str = "force") -> list[float]:
     try:
         values = [float(v) for v in text.split(",")]
     except ValueError:
         values = []
     if len(values) != 3 or not all(math.isfinite(v) for v in values):
         raise ConfigError(
-            "--force", None, f"expected three numbers FX,FY,FZ in newtons (got {text!r})"
+            f"--{flag}", None, f"expected three numbers {VECTORS[flag]} (got {text!r})"
         )
     return values
 
@@ -68,16 +72,12 @@ def cmd_run(args: argparse.Namespace) -> int:
     from biped_sim.run import simulate
 
     overrides = _sets(args.set)
-    for flag, key in (
-        ("seconds", "seconds"),
-        ("slope", "slope_deg"),
-        ("noise", "noise_n"),
-        ("seed", "seed"),
-    ):
+    for flag, key in RUN_FLAGS.items():
         if getattr(args, flag) is not None:
             overrides[key] = getattr(args, flag)
-    if args.force is not None:
-        overrides["force_n"] = _force(args.force)
+    for flag, key in VECTOR_FLAGS.items():
+        if getattr(args, flag) is not None:
+            overrides[key] = _force(getattr(args, flag), flag)
     scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
     if args.video:
         from biped_sim.video import VideoSettings, check_video
@@ -139,8 +139,10 @@ def one_line(summary: dict[str, Any]) -> str:
     """A run's outcome in one line for the terminal."""
     s, f = summary, summary.get("final", {})
     head = f"{s['scenario']} / {s['controller']}: slope {s['slope_deg']:+.1f} deg, {s['outcome']}"
-    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] else ""
+    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] is not None else ""
     parts = [f"{s['sim_s']:.1f} s simulated in {s['wall_s']:.1f} s"]
+    if s.get("warning"):
+        parts.insert(0, f"MuJoCo {s['warning']['kind']}: {s['warning']['text']}")
     if s["outcome"] == "ok" and not s["success"]:
         parts.append("criterion not met: " + "; ".join(s["unmet"]))
     if "steps" in s:
@@ -252,6 +254,40 @@ def cmd_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from biped_sim.results import read_rows
+    from biped_sim.settings import SWEEP_DIR, resolve
+    from biped_sim.sweep_spec import load_spec, run_key
+    from biped_sim.sweeps import run_sweep
+
+    for flag, least in (("workers", 1), ("samples", 0)):
+        value = getattr(args, flag)
+        if value is not None and value < least:
+            raise ConfigError(f"--{flag}", None, f"expected at least {least} (got {value})")
+    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
+    axes = args.axes.split(",") if args.axes else spec.axes[:2]
+    if args.plot and (len(axes) != 2 or not set(axes) <= set(spec.axes)):
+        raise ConfigError(
+            "--axes", args.axes, f"expected two of the swept parameters {', '.join(spec.axes)}"
+        )
+    path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
+    keys = {r.key for r in spec.runs()}
+    rows = [r for r in read_rows(path) if run_key(r["overrides"]) in keys]
+    outcomes = [r["outcome"] for r in rows]
+    counts = ", ".join(f"{o} {outcomes.count(o)}" for o in ("ok", "fell", "diverged", "failed"))
+    print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
+    if args.plot:
+        from biped_sim.plots import plot_success
+        from biped_sim.results import success_grid
+        from biped_sim.sweeps import stability_boundary
+
+        grid = success_grid(rows, axes[0], axes[1])
+        kp = grid.x_values if axes[0] == "balance.kp" else grid.y_values
+        curves = stability_boundary(spec, axes[0], axes[1], kp)
+        plot_success(grid, args.plot, f"{spec.path.stem}: {spec.scenario}", curves)
+    return 0
+
+
 def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
     """A sweep subcommand with the options every sweep takes."""
     sp = sub.add_parser(name, help=help_)
@@ -288,8 +324,20 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument(
         "--force", help="constant external force FX,FY,FZ [N], world frame, at the body's CoM"
     )
+    run.add_argument(
+        "--cross-slope",
+        type=float,
+        help="floor roll about the walking direction [deg], + rises to the left",
+    )
+    run.add_argument(
+        "--push",
+        help="impulse IX,IY,IZ [N s], world frame, at the body's CoM, over push.duration_s "
+        "(0.1 s) from push.start_s (1 s)",
+    )
+    run.add_argument("--payload", type=float, help="mass added to the body/torso [kg]")
+    run.add_argument("--friction", type=float, help="floor sliding friction coefficient")
     run.add_argument("--noise", type=float, help="load-cell noise std [N]")
-    run.add_argument("--seed", type=int, help="noise seed")
+    run.add_argument("--seed", type=int, help="noise (and spike fault) seed")
     run.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
     )
@@ -344,6 +392,29 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     st.set_defaults(func=cmd_stability)
+
+    sw = sub.add_parser(
+        "sweep", help="a grid and random samples over scenario parameters, into a results file"
+    )
+    sw.add_argument("spec", help="a sweep spec: a name in sweeps/ or a path to a TOML file")
+    sw.add_argument(
+        "--workers", type=int, help="processes (default: the cores; with --scheduler its threads)"
+    )
+    sw.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on this Dask scheduler (tcp://host:8786)"
+    )
+    sw.add_argument(
+        "--out", default="out", metavar="DIR", help="results go to DIR/<spec>.csv (default: out)"
+    )
+    sw.add_argument(
+        "--samples", type=int, help="random draws (default: the spec's [random] samples)"
+    )
+    sw.add_argument("--plot", metavar="FILE", help="write a PNG heat map of the runs ended ok")
+    sw.add_argument(
+        "--axes", metavar="X,Y", help="the heat map's parameters (default: the first two)"
+    )
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
 
     ab = _sweep(
         sub,

@@ -1,8 +1,10 @@
-"""PNG plots of a run's traces (matplotlib, no screen needed)."""
+"""PNG plots of a run's traces and of a sweep's success (matplotlib, no screen needed)."""
 
 from __future__ import annotations
 
+import itertools
 import math
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -12,6 +14,7 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
+from biped_sim.results import SuccessGrid
 from biped_sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
@@ -117,6 +120,63 @@ def plot_invariance(out: dict, path: str | Path) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _cells(v: np.ndarray, values: list[float]) -> np.ndarray:
+    """Parameter values -> coordinates on a heat map of equal cells centred on 0, 1, ...:
+    piecewise linear between the swept values, linear past the ends."""
+    if len(values) == 1:
+        return v - values[0]
+    x, i = np.asarray(values, float), np.arange(len(values), dtype=float)
+    inside = np.interp(v, x, i)
+    below = (v - x[0]) / (x[1] - x[0])
+    above = i[-1] + (v - x[-1]) / (x[-1] - x[-2])
+    return np.where(v < x[0], below, np.where(v > x[-1], above, inside))
+
+
+Curve2D = tuple[str, np.ndarray, np.ndarray]
+
+
+def plot_success(
+    grid: SuccessGrid, path: str | Path, title: str, curves: tuple[Curve2D, ...] = ()
+) -> None:
+    """Heat map of the fraction of runs that ended ok at each pair of parameter values (equal
+    cells, the values on the ticks), the counts when cells pool several runs, and `curves`
+    (label, x, y) in parameter values over it (numeric axes only)."""
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    ny, nx = grid.runs.shape
+    fraction = np.where(grid.runs > 0, grid.ok / np.maximum(grid.runs, 1), np.nan)
+    mesh = ax.pcolormesh(
+        np.arange(nx + 1) - 0.5,
+        np.arange(ny + 1) - 0.5,
+        fraction,
+        cmap="RdYlGn",
+        vmin=0.0,
+        vmax=1.0,
+        edgecolors="w",
+    )
+    fig.colorbar(mesh, ax=ax, label="fraction of runs ended ok")
+    if grid.runs.max() > 1:
+        for j, i in itertools.product(range(ny), range(nx)):
+            if grid.runs[j, i]:
+                text = f"{grid.ok[j, i]}/{grid.runs[j, i]}"
+                ax.text(i, j, text, ha="center", va="center", fontsize=7)
+    for axis, values, numeric in (
+        (ax.xaxis, grid.x_values, grid.numeric[0]),
+        (ax.yaxis, grid.y_values, grid.numeric[1]),
+    ):
+        labels = [f"{v:g}" if numeric else textwrap.fill(str(v), 24) for v in values]
+        axis.set_ticks(np.arange(len(values)), labels, fontsize=7 if numeric else 6)
+    for label, x, y in curves:
+        ax.plot(_cells(x, grid.x_values), _cells(y, grid.y_values), "k--", lw=1.5, label=label)
+    if curves:
+        ax.set_xlim(-0.5, nx - 0.5)
+        ax.set_ylim(-0.5, ny - 0.5)
+        ax.legend(fontsize=8, loc="upper right")
+    ax.set_xlabel(grid.labels[0])
+    ax.set_ylabel(grid.labels[1])
+    ax.set_title(title)
+    _save(fig, path)
 
 
 def _save(fig: plt.Figure, path: str | Path) -> None:

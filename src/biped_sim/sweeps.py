@@ -1,6 +1,7 @@
-"""Sweeps over scenarios and settings, run in parallel processes with a progress bar:
-the paper's ablation (slope x gravity term), Fig. 1's invariance of the CoP across grounds, and
-on the two-link model eq. (15)'s posture over forces and the Routh-Hurwitz grid of gains.
+"""Sweeps over scenarios and settings, run in parallel processes (or on a Dask cluster) with a
+progress bar: a spec's grid and random samples into a results file, the paper's ablation (slope x
+gravity term), Fig. 1's invariance of the CoP across grounds, and on the two-link model eq. (15)'s
+posture over forces and the Routh-Hurwitz grid of gains.
 
 Each sweep is built from jobs (scenario, overrides, controller) and rows made from their results,
 so that a caller can run several sweeps' jobs in one pool (`biped_sim.report`)."""
@@ -11,24 +12,32 @@ import itertools
 import math
 import os
 import re
-from concurrent.futures import ProcessPoolExecutor
+from collections import deque
+from collections.abc import Callable, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from tqdm import tqdm
 
+from biped_sim.errors import ConfigError
 from biped_sim.gait import Phase
 from biped_sim.kinematics import HINGES
-from biped_sim.model import PendulumParams
+from biped_sim.model import PendulumParams, load_scene
+from biped_sim.results import FIGURES, ResultsFile
 from biped_sim.run import RunResult, simulate
-from biped_sim.settings import Gains, load_settings
+from biped_sim.settings import Gains, PendulumController, load_settings
 from biped_sim.stability import analyse, equilibrium_angle, kf_window
+from biped_sim.sweep_spec import SweepSpec
 
 Job = tuple[str, dict[str, Any], str | None]
 """A run: scenario name or path, dotted-key overrides, controller (None: the scenario's)."""
 
 SLOPES = (-5.0, 0.0, 5.0)
+CONNECT_TIMEOUT = "10s"  # to reach a Dask scheduler
 GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
     ("model", {"gravity": "model"}),
     ("cop (paper's M g P_CoP)", {"gravity": "cop", "gravity_cop_cutoff_hz": 0.0}),
@@ -58,14 +67,92 @@ def pool_size(jobs: list[Job], workers: int | None) -> int:
     return workers or min(len(jobs), os.cpu_count() or 1)
 
 
+def run_figures(job: Job) -> dict[str, Any]:
+    """Run a job and keep only its summary figures (what a sweep's results file holds)."""
+    summary = run_job(job).summary
+    figures = {k: summary.get(k) for k in FIGURES}
+    figures["unmet"] = "; ".join(summary["unmet"])
+    if summary["warning"]:
+        w = summary["warning"]
+        figures["warning"] = f"{w['kind']} at {w['at_s']:.4f} s: {w['text']}"
+    return figures
+
+
+@dataclass(frozen=True)
+class Failed:
+    """A job that raised, or whose worker process died."""
+
+    error: str
+
+
+def _worker_died(error: BaseException | None) -> bool:
+    """The job was lost with its worker process: a broken process pool, or Dask's KilledWorker
+    (named, not imported: Dask is needed only with a scheduler)."""
+    return isinstance(error, BrokenProcessPool) or type(error).__name__ == "KilledWorker"
+
+
+def run_each(
+    fn: Callable[[Any], Any],
+    items: Sequence[Any],
+    workers: int,
+    executor: Callable[[], Executor] | None = None,
+) -> Iterator[tuple[int, Any]]:
+    """Yield (index, fn(item) or `Failed`) as each item finishes, at most `workers` at a time.
+
+    `executor` makes the pool (default: a process pool of `workers`). A worker process that
+    dies takes down the jobs running beside it (a process pool breaks, and is made anew; Dask
+    may give up on a job that shared the dying worker): those jobs are rerun one at a time, so
+    the one that dies alone is the one recorded as failed."""
+    make = executor or (lambda: ProcessPoolExecutor(max_workers=workers))
+    pool = make()
+    queue, suspects = deque(range(len(items))), deque[int]()
+    flight: dict[Future[Any], int] = {}
+    alone = False
+    try:
+        while queue or suspects or flight:
+            if suspects and not flight:
+                i = suspects.popleft()
+                flight[pool.submit(fn, items[i])] = i
+                alone = True
+            while not suspects and not alone and queue and len(flight) < workers:
+                i = queue.popleft()
+                flight[pool.submit(fn, items[i])] = i
+            done, _ = wait(flight, return_when=FIRST_COMPLETED)
+            broken = any(isinstance(f.exception(), BrokenProcessPool) for f in done)
+            if broken:
+                done = wait(flight).done  # every job in flight is lost with the pool
+            for future in done:
+                i = flight.pop(future)
+                error = future.exception()
+                if _worker_died(error) and not alone:
+                    suspects.append(i)
+                elif error is not None:
+                    yield i, Failed(f"{type(error).__name__}: {error}".replace("\n", " "))
+                else:
+                    yield i, future.result()
+            alone = False
+            if broken:
+                pool.shutdown(wait=False)
+                pool = make()
+    finally:
+        pool.shutdown(wait=not flight)
+
+
 def run_many(jobs: list[Job], workers: int | None = None) -> list[RunResult]:
-    """Run jobs (scenario, overrides, controller) in processes, in order, with a progress bar.
+    """Run jobs in processes, in order, with a progress bar; any failed job is an error.
 
     Settings are validated here first, so bad input fails before any work starts."""
     for name, overrides, controller in jobs:
         load_settings(name, overrides, controller)
-    with ProcessPoolExecutor(max_workers=pool_size(jobs, workers)) as pool:
-        return list(tqdm(pool.map(run_job, jobs), total=len(jobs), desc="runs", unit="run"))
+    results: list[Any] = [None] * len(jobs)
+    for i, result in tqdm(
+        run_each(run_job, jobs, pool_size(jobs, workers)), total=len(jobs), desc="runs", unit="run"
+    ):
+        results[i] = result
+    failed = [(job, r.error) for job, r in zip(jobs, results, strict=True) if isinstance(r, Failed)]
+    if failed:
+        raise RuntimeError(f"run {failed[0][0]}: {failed[0][1]}")
+    return results
 
 
 def ablation_jobs(
@@ -102,6 +189,76 @@ def ablation_row(label: str, job: Job, result: RunResult) -> dict[str, Any]:
         "distance_m": s.get("distance_m"),
         "unmet": s["unmet"],
     }
+
+
+def run_sweep(
+    spec: SweepSpec,
+    out: Path,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+) -> tuple[Path, int]:
+    """Run the spec's parameter sets not yet in `out/<spec name>.csv`, appending each row as it
+    finishes; on a process pool of `workers` (default: the cores) or, given a `scheduler`
+    address, on that Dask cluster (`workers` default: its threads). Returns (file, runs made)."""
+    results = ResultsFile(out / f"{spec.path.stem}.csv", spec.axes)
+    done = results.done()
+    todo = [r for r in spec.runs() if r.key not in done]
+    jobs = [(spec.scenario, r.overrides, spec.controller) for r in todo]
+    client, executor = None, None
+    if scheduler is not None:
+        from dask.distributed import Client
+
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, ValueError) as e:
+            message = str(e).replace("\n", " ")
+            raise ConfigError(
+                "--scheduler", scheduler, f"expected a Dask scheduler ({message})"
+            ) from None
+        workers = workers or sum(client.nthreads().values())
+        executor = lambda: client.get_executor(pure=False)
+    workers = max(1, min(len(jobs), workers or os.cpu_count() or 1))
+    try:
+        bar = tqdm(total=len(jobs), desc=spec.path.stem, unit="run", disable=not progress)
+        for i, figures in run_each(run_figures, jobs, workers, executor):
+            if isinstance(figures, Failed):
+                figures = {"outcome": "failed", "success": False, "error": figures.error}
+            row = {"scenario": spec.scenario, "controller": spec.controller} | todo[i].params
+            results.append(row | figures | {"overrides": todo[i].overrides})
+            bar.update()
+        bar.close()
+    finally:
+        if client is not None:
+            client.close()
+    return results.path, len(jobs)
+
+
+GAINS = ("balance.kp", "balance.kf")
+"""A pendulum sweep over these two gets the Routh-Hurwitz window drawn over its heat map."""
+
+
+def stability_boundary(
+    spec: SweepSpec, x: str, y: str, kp: Sequence[float]
+) -> tuple[tuple[str, np.ndarray, np.ndarray], ...]:
+    """For eq. (2) or (1) swept over kp x kf at a fixed kd: the Routh-Hurwitz window's bounds
+    0 < kf < kf_max(kp) (`stability.kf_window`, under the scenario's constant force), as (label,
+    x, y) curves; none for other sweeps."""
+    if {x, y} != set(GAINS) or "balance.kd" in spec.axes:
+        return ()
+    scenario, controller, _, _ = load_settings(spec.scenario, spec.fixed, spec.controller)
+    if not isinstance(controller, PendulumController) or controller.feedback != "force":
+        return ()
+    params = PendulumParams.from_model(load_scene("pendulum", payload_kg=scenario.payload_kg))
+    fx, _, fz = scenario.force_n
+    kps = np.linspace(0.5 * min(kp), 1.5 * max(kp), 300)  # past the plot's edges, which clip it
+    kd, gravity = controller.balance.kd, controller.gravity
+    upper = np.array([kf_window(params, k, kd, fx, fz, gravity)[1] for k in kps])
+    curves = (
+        ("Routh-Hurwitz window 0 < kf < kf_max(kp)", kps, upper),
+        ("_", kps, 0 * kps),  # matplotlib leaves "_" labels out of the legend
+    )
+    return curves if x == "balance.kp" else tuple((c[0], c[2], c[1]) for c in curves)
 
 
 def ablation(
