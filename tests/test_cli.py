@@ -112,7 +112,7 @@ BAD_TOML = 'model = "pendulum"\nseconds = [\n'
         ),
         (
             ["run", "pendulum", "--slope", "60"],
-            "scenarios/pendulum.toml: slope_deg: expected less than or equal to 15",
+            "scenarios/pendulum.toml: slope_deg: expected less than or equal to 30",
         ),
         (
             ["run", "pendulum", "--set", "payload_kg=-1"],

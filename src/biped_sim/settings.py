@@ -21,7 +21,7 @@ CONTROLLER_DIR = ROOT / "controllers"
 MODEL_DIR = ROOT / "models"
 SWEEP_DIR = ROOT / "sweeps"
 
-MAX_SLOPE_DEG = 15.0
+MAX_SLOPE_DEG = 30.0  # [deg] beyond what the robot walks (README: robustness)
 
 
 class _Settings(BaseModel):
