@@ -44,7 +44,8 @@ def tracking(
         return float("nan"), float("nan")
     rms = float(np.sqrt(np.mean((cop_y[ds] - p_d[ds]) ** 2)))
     dt = float(np.median(np.diff(t)))
-    n, kmax = len(ds), int(LAG_MAX_S / dt)
+    n = len(ds)
+    kmax = min(int(LAG_MAX_S / dt), n - 1)  # shorter runs: the shifts that still overlap
     best, lag = np.inf, 0
     for k in range(-kmax, kmax + 1):
         a, b = max(0, -k), min(n, n - k)  # compare cop[i + k] with p_d[i] for i in [a, b)
