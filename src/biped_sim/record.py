@@ -59,7 +59,7 @@ def write_rrd(result: RunResult, path: str | Path) -> None:
             rec.send_columns(
                 "world/robot",
                 indexes=[time_column],
-                columns=rr.LineStrips3D.columns(strips=list(strips)).partition(np.full(len(t), 3)),
+                columns=rr.LineStrips3D.columns(strips=strips).partition(np.full(len(t), 3)),
             )
         spatial.append(rrb.Spatial3DView(origin="world", name="robot (floor frame)"))
     rec.log(
