@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from biped_sim.sensing import LoadCellNoise, LowPass, Observation, cop, cop_1d
+from biped_sim.sensing import LoadCellNoise, LowPass, Observation, butterworth2, cop, cop_1d
 
 
 def test_cop_1d_is_eq23() -> None:
@@ -47,3 +47,19 @@ def test_lowpass_passes_dc_and_attenuates_above_cutoff() -> None:
 
 def test_observation_holds_only_encoders_load_cells_and_time() -> None:
     assert [f.name for f in dataclasses.fields(Observation)] == ["time", "q", "qd", "load"]
+
+
+@pytest.mark.parametrize("cutoff_hz", [0.5, 10.0, 25.0, 200.0])
+def test_lowpass_is_scipys_butterworth_run_by_sosfilt(cutoff_hz: float) -> None:
+    """The closed-form design equals `scipy.signal.butter`, and the streaming filter equals
+    `sosfilt` started in `sosfilt_zi`'s steady state, to rounding."""
+    signal = pytest.importorskip("scipy.signal")
+    sos = signal.butter(2, cutoff_hz, fs=1000.0, output="sos")[0]
+    b, a = butterworth2(cutoff_hz, 1000.0)
+    assert b + a == pytest.approx(tuple(sos), rel=1e-13, abs=1e-16)
+    x = 20.0 + np.random.default_rng(0).normal(0.0, 5.0, (4000, 8))
+    lp = LowPass(cutoff_hz, 1000.0, 8)
+    ours = np.array([lp(row) for row in x])
+    zi = signal.sosfilt_zi(sos[None, :])[:, :, None] * x[0]
+    theirs, _ = signal.sosfilt(sos[None, :], x, axis=0, zi=zi)
+    assert np.abs(ours - theirs).max() < 1e-9 * np.abs(theirs).max()

@@ -21,9 +21,12 @@ class PendulumBalance:
         self.dt = 1.0 / settings.rate_hz
         self.integral = 0.0  # tau_f of eq. (9), or the integral of eq. (24)
 
-    def probe(self) -> dict[str, float]:
-        """The controller's internal state, for recording."""
-        return {"integral": self.integral}
+    probes = (("integral", 0, float),)
+    """What `probe` returns, in order: name, width (0: a scalar) and type of each series."""
+
+    def probe(self) -> tuple[float, ...]:
+        """The controller's internal state, for recording (`probes`)."""
+        return (self.integral,)
 
     def step(self, obs: Observation) -> np.ndarray:
         s, p = self.settings, self.params

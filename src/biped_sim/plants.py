@@ -1,13 +1,13 @@
 """The simulated robots: MuJoCo ids resolved once, sensors, the fall test and the ground truth.
 
-A plant owns the `MjData`; the controller never sees it. The ground truth (`truth`) is for
-recording and summaries only.
+A plant owns the `MjData`; the controller never sees it. The ground truth is for recording and
+summaries only: each control step `record` copies the simulator's raw state (positions, frames,
+sensors) into preallocated rows, and `truth` derives the series from them after the run.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import mujoco
 import numpy as np
@@ -27,6 +27,8 @@ class Plant:
     kind: str
     joints: tuple[str, ...]
     cells: tuple[str, ...]
+    raw: tuple[str, ...] = ("qpos", "sensordata", "actuator_force")
+    """The `MjData` arrays `record` copies each step, for `truth`."""
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         self.scenario = scenario
@@ -47,8 +49,18 @@ class Plant:
     def fallen(self) -> bool:
         raise NotImplementedError
 
-    def truth(self) -> dict[str, Any]:
-        """The ground truth of this instant, for recording and summaries only."""
+    def start_recording(self, steps: int) -> None:
+        """Preallocate `steps` rows of the raw state."""
+        self.rows = {name: np.empty((steps, *getattr(self.data, name).shape)) for name in self.raw}
+        self._sources = [(self.rows[name], getattr(self.data, name)) for name in self.raw]
+
+    def record(self, k: int) -> None:
+        """Copy this instant's raw state into row `k`."""
+        for rows, source in self._sources:
+            rows[k] = source
+
+    def truth(self, n: int) -> dict[str, np.ndarray]:
+        """The ground-truth series of the first `n` recorded rows."""
         raise NotImplementedError
 
     def model_summary(self) -> dict[str, float]:
@@ -82,14 +94,17 @@ class PendulumPlant(Plant):
         tipped = abs(self.data.qpos[self.foot_pitch_adr] + self.slope) > TIPPED_RAD
         return tipped or abs(self.theta()) > FALLEN_RAD
 
-    def truth(self) -> dict[str, Any]:
-        f_heel, f_toe = self.sensors.raw_load(self.data)
+    def truth(self, n: int) -> dict[str, np.ndarray]:
+        qpos, sensors = self.rows["qpos"][:n], self.rows["sensordata"][:n]
+        f_heel, f_toe = sensors[:, self.sensors.cell_adr].T
         return {
-            "theta": self.theta(),
-            "ankle_torque": float(self.data.actuator_force[0]),
-            "cop": cop_1d(float(f_heel), float(f_toe), self.params.l),
-            "F_H": float(f_heel),
-            "F_T": float(f_toe),
+            "theta": qpos[:, self.foot_pitch_adr] + qpos[:, self.ankle_adr],
+            "ankle_torque": self.rows["actuator_force"][:n, 0],
+            "cop": np.array(
+                [cop_1d(h, t, self.params.l) for h, t in zip(f_heel, f_toe, strict=True)]
+            ),
+            "F_H": f_heel,
+            "F_T": f_toe,
         }
 
     def model_summary(self) -> dict[str, float]:
@@ -103,6 +118,7 @@ class BipedPlant(Plant):
     kind = "biped"
     joints = MOTORS
     cells = CELLS
+    raw = ("qpos", "sensordata", "xpos", "xmat")
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         super().__init__(scenario, cutoff_hz, rate_hz)
@@ -119,49 +135,74 @@ class BipedPlant(Plant):
             m.body(f"{side}_{part}").id for side in ("left", "right") for part in ("leg", "foot")
         ]
         self.sole_sites = [m.site("left_sole").id, m.site("right_sole").id]
+        self.floor_normal = self.floor_axes[:, 2].tolist()
+        self._torso_pos, self._torso_xmat = (
+            self.data.xpos[self.body_id],
+            self.data.xmat[self.body_id],
+        )
 
     def reset(self) -> None:
         home_state(self.model, self.data, self.kind, self.scenario.slope_deg)
 
-    def torso_in_floor(self) -> np.ndarray:
-        """[m] the torso origin along the slope, across it and above it."""
-        return self.data.xpos[self.body_id] @ self.floor_axes
-
     def tilt(self) -> float:
         """[rad] the torso's z axis from the world vertical."""
-        return float(math.acos(min(1.0, self.data.xmat[self.body_id][8])))
-
-    def pitch(self) -> float:
-        """[rad] the torso's lean toward +x from the world vertical (sagittal plane)."""
-        z_axis = self.data.xmat[self.body_id].reshape(3, 3)[:, 2]
-        return float(math.atan2(z_axis[0], z_axis[2]))
+        return math.acos(min(1.0, float(self._torso_xmat[8])))
 
     def fallen(self) -> bool:
-        return self.tilt() > FALLEN_RAD or self.torso_in_floor()[2] < 0.12
+        x, y, z = self._torso_pos.tolist()
+        nx, ny, nz = self.floor_normal
+        return self.tilt() > FALLEN_RAD or x * nx + y * ny + z * nz < 0.12
 
-    def clearance(self) -> np.ndarray:
-        """[m] (left, right): each sole's lowest point above the floor plane."""
-        heights = self.data.geom_xpos[self.sole_geoms] @ self.floor_axes[:, 2]
-        return heights.min(axis=1) - self.sole_radius
-
-    def truth(self) -> dict[str, Any]:
+    def truth(self, n: int) -> dict[str, np.ndarray]:
+        """The torso in the floor frame, its tilt and pitch, the raw load cells, each sole's
+        clearance, qpos and the skeleton, from the recorded body frames."""
+        r = self.rows
+        xpos, xmat = r["xpos"][:n], r["xmat"][:n].reshape(n, -1, 3, 3)
+        torso = xmat[:, self.body_id]
         return {
-            "torso": self.torso_in_floor(),
-            "tilt": self.tilt(),
-            "pitch": self.pitch(),
-            "load_raw": self.sensors.raw_load(self.data).copy(),
-            "clearance": self.clearance(),
-            "qpos": self.data.qpos.copy(),
-            "skeleton": self.skeleton(),
+            "torso": xpos[:, self.body_id] @ self.floor_axes,
+            "tilt": np.arccos(np.minimum(1.0, torso[:, 2, 2])),
+            "pitch": np.arctan2(torso[:, 0, 2], torso[:, 2, 2]),
+            "load_raw": r["sensordata"][:n, self.sensors.cell_adr],
+            "clearance": self.clearance(xpos, xmat),
+            "qpos": r["qpos"][:n],
+            "skeleton": self.skeleton(xpos, xmat),
         }
 
-    def skeleton(self) -> np.ndarray:
-        """[m] (6, 3) in the floor frame: left hip, ankle, sole centre, then the right."""
-        d = self.data
-        hips_ankles = d.xpos[self.skeleton_bodies]
-        soles = d.site_xpos[self.sole_sites]
+    def on_foot(
+        self, xpos: np.ndarray, xmat: np.ndarray, body: int, local: np.ndarray
+    ) -> np.ndarray:
+        """(n, k, 3) world positions of points `local` (k, 3) fixed in `body`, per recorded row."""
+        return xpos[:, None, body] + np.einsum("nij,kj->nki", xmat[:, body], local)
+
+    def clearance(self, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
+        """[m] (n, 2) (left, right): each sole's lowest point above the floor plane."""
+        m = self.model
+        heights = [
+            self.on_foot(xpos, xmat, int(m.geom_bodyid[g[0]]), m.geom_pos[g])
+            @ self.floor_axes[:, 2]
+            for g in self.sole_geoms
+        ]
+        return np.stack([h.min(axis=1) for h in heights], axis=1) - self.sole_radius
+
+    def skeleton(self, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
+        """[m] (n, 6, 3) in the floor frame: left hip, ankle, sole centre, then the right."""
+        m = self.model
+        hips_ankles = xpos[:, self.skeleton_bodies]
+        soles = [
+            self.on_foot(xpos, xmat, int(m.site_bodyid[s]), m.site_pos[[s]])[:, 0]
+            for s in self.sole_sites
+        ]
         points = np.stack(
-            [hips_ankles[0], hips_ankles[1], soles[0], hips_ankles[2], hips_ankles[3], soles[1]]
+            [
+                hips_ankles[:, 0],
+                hips_ankles[:, 1],
+                soles[0],
+                hips_ankles[:, 2],
+                hips_ankles[:, 3],
+                soles[1],
+            ],
+            axis=1,
         )
         return points @ self.floor_axes
 

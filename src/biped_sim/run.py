@@ -9,7 +9,6 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from tqdm import tqdm
 
 from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
@@ -60,47 +59,73 @@ def simulate(
     nsub = max(1, round(1.0 / (controller.rate_hz * model.opt.timestep)))
     nsteps = math.ceil(scenario.seconds * controller.rate_hz)
     force = np.array(scenario.force_n, dtype=float)
-    rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
+    # Preallocated rows, filled in place each control step (`k` rows by the end).
+    times = np.empty(nsteps)
+    applied = np.empty((nsteps, model.nu))
+    loads = np.empty((nsteps, len(plant.cells)))
+    probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in ctrl.probes)))
+    plant.start_recording(nsteps)
+    ctrl_in, forces_out = data.ctrl, data.actuator_force  # views, read and written in place
+    qpos, bad_qacc = data.qpos, data.warning[mujoco.mjtWarning.mjWARN_BADQACC]
     outcome, fell_at = "ok", None
     wall0 = time.perf_counter()
-    bar = tqdm(
-        total=round(scenario.seconds, 1),
-        desc=scenario_label(names),
-        unit="sim s",
-        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
-        disable=not progress,
-        leave=False,
-    )
+    bar = progress_bar(scenario.seconds, names) if progress else None
+    k = -1
     for k in range(nsteps):
         if data.time >= scenario.force_start_s:
             data.xfrc_applied[plant.body_id, :3] = force
         obs = plant.sensors.observe(data)
         u = ctrl.step(obs)
-        data.ctrl[:] = u
-        rows["time"].append(data.time)
-        rows["ctrl"].append(data.actuator_force.copy() if k else np.asarray(u))
-        rows["load"].append(obs.load.copy())
-        for key, value in plant.truth().items():
-            rows.setdefault(key, []).append(value)
-        for key, value in ctrl.probe().items():
-            rows.setdefault(key, []).append(value)
+        ctrl_in[:] = u
+        times[k] = data.time
+        applied[k] = forces_out if k else u
+        loads[k] = obs.load
+        plant.record(k)
+        probes[k] = ctrl.probe()
         mujoco.mj_step(model, data, nsub)
-        if (
-            not np.isfinite(data.qpos).all()
-            or data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number
-        ):
+        if not math.isfinite(sum(qpos.tolist())) or bad_qacc.number:  # a NaN or inf in qpos
             outcome, fell_at = "diverged", data.time
             break
         if plant.fallen():
             outcome, fell_at = "fell", data.time
             break
-        if k % 100 == 0:
+        if bar is not None and k % 100 == 0:
             bar.update(round(min(100, nsteps - k) / controller.rate_hz, 3))
-    bar.close()
-    series = {key: np.asarray(value) for key, value in rows.items()}
+    if bar is not None:
+        bar.close()
+    n = k + 1
+    series = {"time": times[:n], "ctrl": applied[:n], "load": loads[:n]}
+    series |= plant.truth(n) | split_columns(probes[:n], ctrl.probes)
     result = RunResult(names[0], names[1], outcome, fell_at, series)
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
     return result
+
+
+def progress_bar(seconds: float, names: tuple[str, str]) -> Any:
+    """A progress bar in simulated seconds."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=round(seconds, 1),
+        desc=scenario_label(names),
+        unit="sim s",
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
+        leave=False,
+    )
+
+
+def split_columns(
+    rows: np.ndarray, spec: tuple[tuple[str, int, type], ...]
+) -> dict[str, np.ndarray]:
+    """Named series from the columns of `rows`, in `spec`'s order: (name, width, type), a width
+    of 0 for a scalar series."""
+    out: dict[str, np.ndarray] = {}
+    col = 0
+    for name, width, kind in spec:
+        block = rows[:, col : col + max(1, width)]
+        out[name] = (block if width else block[:, 0]).astype(kind)
+        col += max(1, width)
+    return out
 
 
 def scenario_label(names: tuple[str, str]) -> str:
@@ -120,6 +145,7 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "seed": scenario.seed,
         "sim_s": float(plant.data.time),
         "wall_s": wall_s,
+        "physics_s": plant.data.timer[mujoco.mjtTimer.mjTIMER_STEP].duration,  # inside mj_step
         "outcome": result.outcome,
         "fell_at_s": result.fell_at_s,
         "model": plant.model_summary(),

@@ -7,12 +7,13 @@ filter before they reach it.
 
 from __future__ import annotations
 
+import math
+import operator
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
-from scipy import signal
 
 
 @dataclass(frozen=True)
@@ -31,13 +32,15 @@ def cop_1d(f_heel: float, f_toe: float, l: float) -> float:
     return (f_toe - f_heel) / total * l if total > 0.0 else 0.0
 
 
-def cop(forces: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Centre of pressure of vertical forces `forces` (n,) at `points` (n, 2): sum f p / sum f. [m]
+def cop(forces: Sequence[float], points: Sequence[Sequence[float]]) -> tuple[float, ...]:
+    """Centre of pressure of vertical forces `forces` (n,) at `points` (n, k): sum f p / sum f. [m]
 
     The same as eq. (23) along each axis; zeros when nothing is loaded.
     """
-    total = float(forces.sum())
-    return forces @ points / total if total > 0.0 else np.zeros(points.shape[1])
+    total = sum(forces)
+    if not total > 0.0:
+        return (0.0,) * len(points[0])
+    return tuple(sum(map(operator.mul, forces, axis)) / total for axis in zip(*points, strict=True))
 
 
 class LoadCellNoise:
@@ -53,24 +56,49 @@ class LoadCellNoise:
         return forces + self.rng.normal(0.0, self.std_n, self.n)
 
 
-class LowPass:
-    """Second-order Butterworth low-pass filter, run sample by sample (scipy.signal, streaming).
+def butterworth2(cutoff_hz: float, rate_hz: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The second-order Butterworth low-pass in discrete time: (b0, b1, b2), (1, a1, a2) of
+    H(z) = (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2), by the bilinear transform with the
+    cut-off pre-warped (what `scipy.signal.butter(2, cutoff_hz, fs=rate_hz)` designs)."""
+    k = math.tan(math.pi * cutoff_hz / rate_hz)
+    norm = 1.0 / (1.0 + math.sqrt(2.0) * k + k * k)
+    b0 = k * k * norm
+    return (b0, 2.0 * b0, b0), (
+        1.0,
+        2.0 * (k * k - 1.0) * norm,
+        (1.0 - math.sqrt(2.0) * k + k * k) * norm,
+    )
 
-    A cut-off of 0 passes the signal through. The state starts at the first sample's steady state.
+
+class LowPass:
+    """Second-order Butterworth low-pass filter (`butterworth2`), run sample by sample on n
+    channels in direct form II transposed. A cut-off of 0 passes the signal through. The state
+    starts at the first sample's steady state.
+
+    One step is a 3 x 3 matrix on (input, state): y = b0 x + z1, z1' = b1 x - a1 y + z2,
+    z2' = b2 x - a2 y with y substituted; one matrix product per sample for all channels.
     """
 
     def __init__(self, cutoff_hz: float, rate_hz: float, n: int) -> None:
-        self.sos = signal.butter(2, cutoff_hz, fs=rate_hz, output="sos") if cutoff_hz > 0 else None
         self.n = n
-        self.zi: np.ndarray | None = None
+        self.step: np.ndarray | None = None
+        if cutoff_hz > 0:
+            (b0, b1, b2), (_, a1, a2) = butterworth2(cutoff_hz, rate_hz)
+            self.step = np.array(
+                [[b0, 1.0, 0.0], [b1 - a1 * b0, -a1, 1.0], [b2 - a2 * b0, -a2, 0.0]]
+            )
+            self.steady = (b1 + b2 - a1 - a2, b2 - a2)  # z1, z2 per unit of a constant input
+        self.state: np.ndarray | None = None  # rows: the input, z1, z2
 
     def __call__(self, x: np.ndarray) -> np.ndarray:
-        if self.sos is None:
+        if self.step is None:
             return x
-        if self.zi is None:
-            self.zi = signal.sosfilt_zi(self.sos)[:, :, None] * x[None, None, :]
-        y, self.zi = signal.sosfilt(self.sos, x[None, :], axis=0, zi=self.zi)
-        return y[0]
+        if self.state is None:
+            self.state = np.array([x, self.steady[0] * x, self.steady[1] * x])
+        self.state[0] = x
+        out = self.step @ self.state
+        self.state[1:] = out[1:]
+        return out[0]
 
 
 class Sensors:
@@ -93,11 +121,10 @@ class Sensors:
         self.noise, self.lowpass = noise, lowpass
 
     def raw_load(self, data: mujoco.MjData) -> np.ndarray:
-        """[N] the cells as the simulator measures them, before noise and filter."""
-        return data.sensordata[self.cell_adr]
+        """[N] the cells as the simulator measures them, before noise and filter (a copy)."""
+        return data.sensordata.take(self.cell_adr)
 
     def observe(self, data: mujoco.MjData) -> Observation:
         load = self.lowpass(self.noise(self.raw_load(data)))
-        return Observation(
-            data.time, data.sensordata[self.q_adr].copy(), data.sensordata[self.qd_adr].copy(), load
-        )
+        sensed = data.sensordata
+        return Observation(data.time, sensed.take(self.q_adr), sensed.take(self.qd_adr), load)

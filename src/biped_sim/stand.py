@@ -29,30 +29,35 @@ class StandBalance:
         self.kin = Kinematics(robot)
         self.dt = 1.0 / settings.rate_hz
         self.integral = 0.0  # of P_CoP - P_d, eq. (24)
-        self.cop = np.zeros(2)  # [m] last measured CoP in the soles' frame
+        self.cop: tuple[float, ...] = (0.0, 0.0)  # [m] last measured CoP in the soles' frame
 
-    def probe(self) -> dict[str, object]:
-        """The controller's internal state, for recording."""
-        return {"cop": self.cop.copy(), "p_d": self.settings.p_d, "integral": self.integral}
+    probes = (("cop", 2, float), ("p_d", 0, float), ("integral", 0, float))
+    """What `probe` returns, in order: name, width (0: a scalar) and type of each series."""
+
+    def probe(self) -> tuple[float, ...]:
+        """The controller's internal state, for recording (`probes`)."""
+        return (*self.cop, self.settings.p_d, self.integral)
 
     def step(self, obs: Observation) -> np.ndarray:
         s, kin = self.settings, self.kin
-        kin.update(obs.q)
+        kin.update(obs.q.tolist())
         left, right = kin.sole("left"), kin.sole("right")
-        soles = SoleFrame((left.origin + right.origin) / 2.0, left.rot)
-        self.cop = cop(obs.load, soles.point(kin.cells())[:, :2])
+        x, y, z = ((a + b) / 2.0 for a, b in zip(left.origin, right.origin, strict=True))
+        soles = SoleFrame((x, y, z), left.axes)  # between the soles, the left one's axes
+        load = obs.load.tolist()
+        self.cop = (0.0, 0.0)
+        if sum(load) > 0.0:
+            self.cop = soles.point(cop(load, kin.cells()))[:2]
         # The body's lean toward +x relative to the soles: ankle pitch > 0 tilts the leg back.
         theta = -float(obs.q[PITCH].mean())
         theta_dot = -float(obs.qd[PITCH].mean())
         upper_mass = kin.mass_without(*FEET)
-        self.integral += cop_error(float(self.cop[0]), s.p_d) * self.dt
+        self.integral += cop_error(self.cop[0], s.p_d) * self.dt
         if s.gravity == "model":
-            ankle = soles.point((kin.ankle("left") + kin.ankle("right")) / 2.0)
-            gravity = gravity_model(
-                upper_mass, float(soles.point(kin.com(without=FEET))[0] - ankle[0])
-            )
+            ankle_x = (soles.point(kin.ankle("left"))[0] + soles.point(kin.ankle("right"))[0]) / 2
+            gravity = gravity_model(upper_mass, soles.point(kin.com(without=FEET))[0] - ankle_x)
         elif s.gravity == "cop":
-            gravity = gravity_cop(upper_mass, float(self.cop[0]))
+            gravity = gravity_cop(upper_mass, self.cop[0])
         else:
             gravity = 0.0
         tau = balance_torque(

@@ -25,31 +25,33 @@ import mujoco
 import numpy as np
 
 from biped_sim.gait import OTHER, Phase, PhaseMachine
-from biped_sim.kinematics import MOTORS, Kinematics, joint_angles
+from biped_sim.kinematics import HINGES, MOTORS, Kinematics, SoleFrame, Vec, joint_angles
 from biped_sim.laws import balance_torque, gravity_cop
 from biped_sim.model import G
 from biped_sim.references import blend, quintic_from
 from biped_sim.sensing import LowPass, Observation, cop
 from biped_sim.settings import WalkController
-from biped_sim.sway import sway_actuators, sway_jacobian, sway_torques
+from biped_sim.sway import ROLLS, dot4, sway_actuators, sway_direction, sway_torques
 
 # Indices into the eight hinge angles (see kinematics.joint_angles).
 HIP_ROLL = {"left": 0, "right": 4}
 HIP_PITCH = {"left": 1, "right": 5}
 ANKLE_PITCH = {"left": 2, "right": 6}
 ANKLE_ROLL = {"left": 3, "right": 7}
-ROLL_IDX = [
-    HIP_ROLL["left"],
-    HIP_ROLL["right"],
-    ANKLE_ROLL["left"],
-    ANKLE_ROLL["right"],
-]  # sway.ROLLS
+ROLL_IDX = [HINGES.index(name) for name in ROLLS]
 # Indices into the six motors.
 U_ROLL = {side: MOTORS.index(f"{side}_ankle_roll") for side in ("left", "right")}
 U_PITCH = {side: MOTORS.index(f"{side}_ankle_pitch") for side in ("left", "right")}
 U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
-CELL_SLICE = {"left": slice(0, 4), "right": slice(4, 8)}
-EPS = 1e-4  # [rad] finite-difference step on the encoder kinematics
+CELL_SLICE = {"left": slice(0, 4), "right": slice(4, 8), "all": slice(0, 8)}
+PROBES = (
+    ("phase", 0, int),
+    ("cop", 2, float),
+    ("p_d", 0, float),
+    ("tau_balance", 0, float),
+    ("gravity_term", 0, float),
+)
+"""What `probe` returns, in order: name, width (0: a scalar) and type of each recorded series."""
 
 
 def first_order(previous: float | None, x: float, cutoff_hz: float, dt: float) -> float:
@@ -78,50 +80,62 @@ class WalkBalance:
         self.support_cop: float | None = None  # low-passed CoP of the support sole
         self.ds_start: tuple[float, float, float] | None = None  # P_d's start, CoM and its rate
         self.swing_start = 0.0  # [rad] hip_swing at the start of single support
-        self.record: dict[str, float] = {
-            "cop_y": math.nan,
-            "cop_x": math.nan,
-            "p_d": math.nan,
-            "tau": 0.0,
-            "grav": 0.0,
-        }
+        self._cops: dict[str, tuple[float, ...]] = {}  # this step's CoPs, torso frame
+        self.record = (math.nan, math.nan, math.nan, 0.0, 0.0)  # PROBES after the phase
 
-    def probe(self) -> dict[str, object]:
-        """What the controller believes, for recording: phase, lateral CoP and P_d [m]."""
-        return {
-            "phase": int(self.machine.phase),
-            "cop": np.array([self.record["cop_x"], self.record["cop_y"]]),
-            "p_d": self.record["p_d"],
-            "tau_balance": self.record["tau"],
-            "gravity_term": self.record["grav"],
-        }
+    probes = PROBES
+
+    def probe(self) -> tuple[float, ...]:
+        """What the controller believes, for recording (`PROBES`): the phase, the CoP (x, y)
+        and P_d [m], the balance torque and its gravity term [N m]."""
+        return (self.machine.phase, *self.record)
+
+    def _cop(self, frame: SoleFrame, load: list[float], cells: str = "all") -> Vec:
+        """The CoP of the cells of `cells` ("all", or a foot) in `frame` (eq. 23 on each axis);
+        zeros when they are unloaded. Each is computed once a step, in the torso frame."""
+        p = self._cops.get(cells)
+        if p is None:
+            forces = load[CELL_SLICE[cells]]
+            loaded = sum(forces) > 0.0
+            p = self._cops[cells] = (
+                cop(forces, self.kin.cells()[CELL_SLICE[cells]]) if loaded else ()
+            )
+        return frame.point(p) if p else (0.0, 0.0, 0.0)
 
     def step(self, obs: Observation) -> np.ndarray:
-        kin, s = self.kin, self.settings
-        q, qd = joint_angles(obs.q), joint_angles(obs.qd)
-        load = obs.load
+        kin, s, machine = self.kin, self.settings, self.machine
+        q, qd = joint_angles(obs.q.tolist()), joint_angles(obs.qd.tolist())
+        load = obs.load.tolist()
         kin.set_joints(q)
-        frame = kin.sole(self.frame)
-        cop_frame = cop(load, frame.point(kin.cells())[:, :2])
-        target_y = float(frame.point(kin.sole(self.machine.target).origin)[1])
-        self.switch_cop = first_order(
-            self.switch_cop, float(cop_frame[1]), s.double_support.switch_cutoff_hz, self.dt
-        )
-        before = self.machine.phase
-        left, right = float(load[:4].sum()), float(load[4:].sum())
-        if self.machine.update(obs.time, left, right, self.switch_cop, target_y):
+        self._cops = {}
+        before = machine.phase
+        target_y = 0.0
+        if before is Phase.DOUBLE_SUPPORT:  # the switching CoP counts in double support only
+            frame = kin.sole(self.frame)
+            target_y = frame.point(kin.sole(machine.target).origin)[1]
+            self.switch_cop = first_order(
+                self.switch_cop,
+                self._cop(frame, load)[1],
+                s.double_support.switch_cutoff_hz,
+                self.dt,
+            )
+        left, right = sum(load[:4]), sum(load[4:])
+        cop_y = self.switch_cop or 0.0  # read in double support only
+        if machine.update(obs.time, left, right, cop_y, target_y):
             self.integral = 0.0
-            if self.machine.phase is Phase.DOUBLE_SUPPORT:
+            if machine.phase is Phase.DOUBLE_SUPPORT:
                 self.frame = "left" if before is Phase.LEFT_SUPPORT else "right"
                 self.switch_cop, self.ds_start = None, None
             else:
-                self.swing_start = float(q[HIP_PITCH["left"]])
-        phase = self.machine.phase
+                self.swing_start = q[HIP_PITCH["left"]]
+        phase = machine.phase
         if phase is Phase.FALLEN:
             return np.zeros(len(MOTORS))
         if phase is Phase.DOUBLE_SUPPORT:
-            return self._double_support(obs.time, q, qd, load)
-        return self._single_support(obs.time, q, qd, load, self.machine.support)
+            if machine.phase is not before:  # a new frame and target
+                target_y = kin.sole(self.frame).point(kin.sole(machine.target).origin)[1]
+            return self._double_support(obs.time, q, qd, load, target_y)
+        return self._single_support(obs.time, q, qd, load, machine.support)
 
     def _gravity(
         self, model_term: float, p_cop: float, mass: float, lowpass: LowPass | None = None
@@ -137,9 +151,9 @@ class WalkBalance:
 
     def _sagittal(
         self,
-        q: np.ndarray,
-        qd: np.ndarray,
-        load: np.ndarray,
+        q: list[float],
+        qd: list[float],
+        load: list[float],
         feet: tuple[str, ...],
         frame: str,
     ) -> tuple[float, float]:
@@ -148,14 +162,15 @@ class WalkBalance:
         Returns (the body torque tau about +y, CoP x); each ankle joint takes -tau / len(feet)."""
         kin, sg = self.kin, self.settings.sagittal
         cells = kin.cells()
-        points = np.vstack([kin.sole(f).point(cells[CELL_SLICE[f]])[:, :1] for f in feet])
-        p_x = float(cop(np.concatenate([load[CELL_SLICE[f]] for f in feet]), points)[0])
-        theta = -float(np.mean([q[HIP_PITCH[f]] + q[ANKLE_PITCH[f]] for f in feet]))
-        theta_dot = -float(np.mean([qd[HIP_PITCH[f]] + qd[ANKLE_PITCH[f]] for f in feet]))
+        forces = [f for foot in feet for f in load[CELL_SLICE[foot]]]
+        points = [kin.sole(foot).point(p)[:1] for foot in feet for p in cells[CELL_SLICE[foot]]]
+        p_x = cop(forces, points)[0]
+        theta = -sum(q[HIP_PITCH[f]] + q[ANKLE_PITCH[f]] for f in feet) / len(feet)
+        theta_dot = -sum(qd[HIP_PITCH[f]] + qd[ANKLE_PITCH[f]] for f in feet) / len(feet)
         sole = kin.sole(frame)
-        ankle_x = float(np.mean([sole.point(kin.ankle(f))[0] for f in feet]))
+        ankle_x = sum(sole.point(kin.ankle(f))[0] for f in feet) / len(feet)
         mass = kin.mass_without(*feet)
-        x_offset = float(sole.point(kin.com(without=feet))[0]) - ankle_x
+        x_offset = sole.point(kin.com(without=feet))[0] - ankle_x
         self.sag_integral += (p_x - sg.p_d_m) * self.dt
         gravity = self._gravity(mass * G * x_offset, p_x, mass, self.cop_x_filter)
         tau = balance_torque(
@@ -163,36 +178,22 @@ class WalkBalance:
         )
         return tau, p_x
 
-    def _along(self, q: np.ndarray, direction: np.ndarray, f) -> float:
-        """Central difference of f() at the pose q + t direction, t = 0 (encoder kinematics)."""
-        self.kin.set_joints(q + EPS * direction)
-        plus = f()
-        self.kin.set_joints(q - EPS * direction)
-        minus = f()
-        self.kin.set_joints(q)
-        return (plus - minus) / (2.0 * EPS)
-
     def _double_support(
-        self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray
+        self, t: float, q: list[float], qd: list[float], load: list[float], target_y: float
     ) -> np.ndarray:
+        """`target_y`: the new support foot's centre in the frame sole."""
         s, kin, side = self.settings, self.kin, self.frame
         ds = s.double_support
         sole = kin.sole(side)
-        p_cop = float(cop(load, sole.point(kin.cells())[:, :2])[1])
-        ankles_y = (sole.point(kin.ankle("left"))[1] + sole.point(kin.ankle("right"))[1]) / 2.0
-        target_y = float(sole.point(kin.sole(self.machine.target).origin)[1])
-
-        def com_y() -> float:
-            return float(kin.sole(side).point(kin.com())[1])
-
-        com = com_y()
-        j = sway_jacobian(kin)
-        along = np.zeros(8)
-        along[ROLL_IDX] = j
-        phi_dot = float(j @ qd[ROLL_IDX] / (j @ j))
-        dcom = self._along(q, along, com_y)  # [m/rad] CoM per unit phi
+        p_cop = self._cop(sole, load)[1]
+        com = sole.point(kin.com())[1]
+        j = sway_direction(kin)
+        phi_dot = dot4(j, [qd[i] for i in ROLL_IDX]) / dot4(j, j)
+        # The CoM seen from the sole as phi moves (Theta = J phi): [m/rad]
+        rate = sole.vector(kin.com_rate(side, dict(zip(ROLLS, j, strict=True))))
+        dcom = rate[1]
         if self.ds_start is None:
-            if load.sum() < 0.5 * self.weight:  # no valid CoP yet: the run's first instant
+            if sum(load) < 0.5 * self.weight:  # no valid CoP yet: the run's first instant
                 return np.zeros(len(MOTORS))
             start = p_cop if self.support_cop is None else self.support_cop
             self.machine.entered_s = t
@@ -202,13 +203,17 @@ class WalkBalance:
         com_d, com_rate_d = quintic_from(
             self.ds_start[1], self.ds_start[2], target_y, ds.duration_s, elapsed
         )
-        gravity_model = -self._along(q, along, lambda: kin.potential(side))  # -dV/dphi
-        gravity = self._gravity(gravity_model, p_cop - ankles_y, kin.mass_without("left", "right"))
+        # The model's gravity term, -dV/dphi, V the potential with gravity normal to the sole:
+        # V = M G (com - origin).z in the sole's frame.
+        gravity = -kin.total_mass * G * rate[2]
+        if s.gravity != "model":  # the paper's M g P_CoP (from the ankles' midpoint), or none
+            ankles_y = (sole.point(kin.ankle("left"))[1] + sole.point(kin.ankle("right"))[1]) / 2
+            gravity = self._gravity(gravity, p_cop - ankles_y, kin.mass_without("left", "right"))
         self.integral += (p_cop - p_d) * self.dt
         tau_phi = balance_torque(
             ds.balance, (com_d - com) / dcom, phi_dot - com_rate_d / dcom, self.integral, gravity
         )
-        u = np.zeros(len(MOTORS))
+        u = [0.0] * len(MOTORS)
         for motor, torque in sway_actuators(sway_torques(j, tau_phi)).items():
             u[motor] = torque
         u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
@@ -220,17 +225,17 @@ class WalkBalance:
         else:
             for foot in ("left", "right"):
                 u[U_PITCH[foot]] = self._square(ds.pitch_kp, ds.pitch_kd, q, qd, foot)
-        self.record = {"cop_y": p_cop, "cop_x": cop_x, "p_d": p_d, "tau": tau_phi, "grav": gravity}
-        return u
+        self.record = (cop_x, p_cop, p_d, tau_phi, gravity)
+        return np.array(u)
 
     @staticmethod
-    def _square(kp: float, kd: float, q: np.ndarray, qd: np.ndarray, foot: str) -> float:
+    def _square(kp: float, kd: float, q: list[float], qd: list[float], foot: str) -> float:
         """PD holding a sole square to the torso: hip pitch + ankle pitch = 0."""
         a, h = ANKLE_PITCH[foot], HIP_PITCH[foot]
         return kp * (-q[h] - q[a]) - kd * (qd[a] + qd[h])
 
     def _single_support(
-        self, t: float, q: np.ndarray, qd: np.ndarray, load: np.ndarray, support: str
+        self, t: float, q: list[float], qd: list[float], load: list[float], support: str
     ) -> np.ndarray:
         s, kin = self.settings, self.kin
         ss, hips, sw = s.single_support, s.hips, s.swing_ankle
@@ -238,20 +243,14 @@ class WalkBalance:
         toward_support = 1.0 if support == "left" else -1.0  # the support foot's side, in y
         elapsed = t - self.machine.entered_s
         sole = kin.sole(support)
-        p_cop = float(
-            cop(load[CELL_SLICE[support]], sole.point(kin.cells()[CELL_SLICE[support]])[:, :2])[1]
-        )
+        p_cop = self._cop(sole, load, support)[1]
         mass_above = kin.mass_without(support)
-
-        def offset() -> float:
-            """[m] the CoM above the support ankle, laterally from it, in the support sole's frame."""
-            f = kin.sole(support)
-            return float(f.point(kin.com(without=(support,)))[1] - f.point(kin.ankle(support))[1])
-
-        y_offset = offset()
-        roll = np.zeros(8)
-        roll[ANKLE_ROLL[support]] = 1.0
-        d_offset = self._along(q, roll, offset)  # [m/rad]
+        # [m] the CoM above the support ankle, laterally from it, in the support sole's frame,
+        # and its rate with the support ankle roll [m/rad] (the ankle, on the support foot, does
+        # not move seen from its sole).
+        y_offset = sole.point(kin.com(without=(support,)))[1] - sole.point(kin.ankle(support))[1]
+        roll = {HINGES[ANKLE_ROLL[support]]: 1.0}
+        d_offset = sole.vector(kin.com_rate(support, roll, without=(support,)))[1]
         inward = -toward_support
         p_d = inward * (ss.p_d_m + (ss.slant_m if elapsed > ss.slant_start_s else 0.0))
         self.integral += (p_cop - p_d) * self.dt
@@ -264,8 +263,10 @@ class WalkBalance:
             if elapsed < self.dt
             else first_order(self.support_cop, p_cop, s.double_support.start_cutoff_hz, self.dt)
         )
-        gravity = self._gravity(mass_above * G * y_offset, p_cop, mass_above)
-        u = np.zeros(len(MOTORS))
+        gravity = mass_above * G * y_offset  # the model's
+        if s.gravity != "model":
+            gravity = self._gravity(gravity, p_cop, mass_above)
+        u = [0.0] * len(MOTORS)
         u[U_ROLL[support]] = balance_torque(
             ss.balance, theta_error, qd[ANKLE_ROLL[support]], self.integral, gravity
         )
@@ -293,9 +294,9 @@ class WalkBalance:
         )
         feedforward = 0.0
         if hips.sway_feedforward:
-            sway = np.zeros(8)
-            sway[[HIP_ROLL["left"], HIP_ROLL["right"]]] = 1.0
-            feedforward = self._along(q, sway, lambda: kin.potential(support))
+            # dV/d(hip rolls), V the potential with gravity normal to the support sole
+            both = {HINGES[HIP_ROLL["left"]]: 1.0, HINGES[HIP_ROLL["right"]]: 1.0}
+            feedforward = kin.total_mass * G * sole.vector(kin.com_rate(support, both))[2]
         u[U_SWAY] = (
             hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + feedforward
         )
@@ -311,11 +312,5 @@ class WalkBalance:
             - qd[ANKLE_PITCH[support]]
         )
         u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - sw.kd * pitch_rate
-        self.record = {
-            "cop_y": p_cop,
-            "cop_x": cop_x,
-            "p_d": p_d,
-            "tau": float(u[U_ROLL[support]]),
-            "grav": gravity,
-        }
-        return u
+        self.record = (cop_x, p_cop, p_d, u[U_ROLL[support]], gravity)
+        return np.array(u)
