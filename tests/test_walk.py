@@ -73,9 +73,14 @@ def test_sagittal_cop_feedback_finds_the_slope(mode: str, lean_deg: tuple[float,
 
 def test_noise_without_the_filter_makes_it_fall() -> None:
     """The paper: "the robot still sometimes fell over because of high-frequency noise in the
-    load cell signals"; the same 1 N noise with the 25 Hz filter off."""
-    result = run_scenario("flat", noise_n=1.0, seed=1, filter__cutoff_hz=0.0, seconds=30.0)
-    assert result.outcome == "fell"
+    load cell signals"; the same 1 N noise with the 25 Hz filter off. Whether one noisy run falls
+    within 30 s is chance (a 1e-9 N push flips some seeds), so: at least half of eight seeds fall
+    (about 85 % of runs do)."""
+    outcomes = [
+        run_scenario("flat", noise_n=1.0, seed=seed, filter__cutoff_hz=0.0, seconds=30.0).outcome
+        for seed in range(1, 9)
+    ]
+    assert outcomes.count("fell") >= 4, outcomes
 
 
 def test_same_scenario_and_seed_give_the_same_walk() -> None:
