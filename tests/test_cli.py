@@ -94,6 +94,18 @@ def test_flags_and_set_override_the_files(tmp_path: Path) -> None:
     assert s["slope_deg"] == 3.0 and s["sim_s"] == pytest.approx(2.0, abs=0.01)
 
 
+def test_bench_json_has_the_promised_keys(tmp_path: Path) -> None:
+    """The speeds and ratios only (a benchmark states no thresholds); a short walk, twice."""
+    out = tmp_path / "bench.json"
+    assert main(["bench", "--seconds", "0.3", "--repeats", "2", "--json", str(out)]) == 0
+    b = json.loads(out.read_text())
+    for key in ("raw_steps_per_s", "walk_steps_per_s", "recorded_steps_per_s"):
+        assert b[key] > 0 and len(b["samples"][key.removesuffix("_steps_per_s")]) == 2
+    assert b["walk_over_raw"] == pytest.approx(b["raw_steps_per_s"] / b["walk_steps_per_s"])
+    assert b["recorded_over_raw"] == pytest.approx(b["raw_steps_per_s"] / b["recorded_steps_per_s"])
+    assert b["walk_over_raw"] == pytest.approx(b["physics_over_raw"] * b["walk_over_physics"])
+
+
 BAD_TOML = 'model = "pendulum"\nseconds = [\n'
 
 
@@ -128,6 +140,8 @@ BAD_TOML = 'model = "pendulum"\nseconds = [\n'
             ["stability", "--controller", "stand"],
             "controllers/stand.toml: type: expected a 'pendulum' controller",
         ),
+        (["bench", "--repeats", "0"], "--repeats: expected at least 1"),
+        (["bench", "--seconds", "-1"], "--seconds: expected a positive duration"),
     ],
 )
 def test_bad_input_gives_one_line_and_exit_2(

@@ -154,6 +154,20 @@ def cmd_stability(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench(args: argparse.Namespace) -> int:
+    from biped_sim.bench import bench, report
+
+    if not args.seconds > 0:
+        raise ConfigError("--seconds", None, f"expected a positive duration (got {args.seconds})")
+    if args.repeats < 1:
+        raise ConfigError("--repeats", None, f"expected at least 1 (got {args.repeats})")
+    result = bench(args.scenario, args.seconds, args.repeats)
+    if args.json:
+        _write_json(args.json, result)
+    print(report(result))
+    return 0
+
+
 def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], table: str) -> int:
     from biped_sim.sweeps import write_between_markers
 
@@ -269,6 +283,15 @@ def parser() -> argparse.ArgumentParser:
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
     st.set_defaults(func=cmd_stability)
+
+    bn = sub.add_parser(
+        "bench", help="steps per second of the raw physics, the walk and the recorded walk"
+    )
+    bn.add_argument("--scenario", default="flat", help="the scenario (default: flat)")
+    bn.add_argument("--seconds", type=float, default=10.0, help="simulated time per run [s]")
+    bn.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (median)")
+    bn.add_argument("--json", metavar="FILE", help="write the benchmark as JSON")
+    bn.set_defaults(func=cmd_bench)
 
     ab = _sweep(
         sub,
