@@ -67,7 +67,7 @@ def test_a_spec_expands_to_the_grid_times_the_random_draws(tmp_path: Path) -> No
         ('scenario = "nope"\n', "spec.toml: scenario: nope: no such scenario file"),
         (
             'scenario = "pendulum"\n[grid]\nslope = [0.0, 40.0]\n',
-            "spec.toml: grid.slope: ",  # ...scenarios/pendulum.toml: slope_deg: expected <= 15
+            "spec.toml: grid.slope: ",  # ...scenarios/pendulum.toml: slope_deg: expected <= 30
         ),
         ('scenario = "pendulum"\n[grid]\n"balance.kq" = [1.0]\n', "balance.kq: unknown key"),
         ('scenario = "pendulum"\n[grid]\nslope = []\n', "grid.slope: expected a non-empty list"),
@@ -99,7 +99,7 @@ def test_the_cli_turns_a_bad_spec_into_one_line_and_exit_2(tmp_path: Path) -> No
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
     assert (
         "grid.slope" in proc.stderr
-        and "slope_deg: expected less than or equal to 15" in proc.stderr
+        and "slope_deg: expected less than or equal to 30" in proc.stderr
     )
 
 

@@ -26,9 +26,12 @@ class PendulumBalance:
         self.theta_f: float | None = None  # [rad] the estimated equilibrium (tuning)
         self.load_sum: float | None = None  # [N]
 
-    def probe(self) -> dict[str, float]:
-        """The controller's internal state, for recording."""
-        return {"tau_f": self.tau_f, "kp": self.gains.kp, "kf": self.gains.kf}
+    probes = (("tau_f", 0, float), ("kp", 0, float), ("kf", 0, float))
+    """What `probe` returns, in order: name, width (0: a scalar) and type of each series."""
+
+    def probe(self) -> tuple[float, ...]:
+        """The controller's internal state, for recording (`probes`)."""
+        return (self.tau_f, self.gains.kp, self.gains.kf)
 
     def step(self, obs: Observation) -> np.ndarray:
         s, p = self.settings, self.params

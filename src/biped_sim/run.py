@@ -10,7 +10,6 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from tqdm import tqdm
 
 from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
@@ -84,44 +83,45 @@ def simulate(
     plant.reset()
     nsub = substeps(plant, controller.rate_hz)
     nsteps = math.ceil(scenario.seconds * controller.rate_hz)
-    rows: dict[str, list[Any]] = {"time": [], "ctrl": [], "load": []}
+    # Preallocated rows, filled in place each control step (`k` rows by the end).
+    times = np.empty(nsteps)
+    applied = np.empty((nsteps, model.nu))
+    loads = np.empty((nsteps, len(plant.cells)))
+    probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in ctrl.probes)))
+    plant.start_recording(nsteps)
+    forces_out, warnings = data.actuator_force, data.warning.number  # views, read in place
     outcome, fell_at, warning = "ok", None, None
     watch, every = (
         (None, 0) if monitor is None else (monitor[0], round(controller.rate_hz / monitor[1]))
     )
     wall0 = time.perf_counter()
-    bar = tqdm(
-        total=round(scenario.seconds, 1),
-        desc=scenario_label(names),
-        unit="sim s",
-        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
-        disable=not progress,
-        leave=False,
-    )
+    bar = progress_bar(scenario.seconds, names) if progress else None
+    k = -1
     for k in range(nsteps):
         plant.apply_forces(k)
         obs, u = control(plant, ctrl)
-        rows["time"].append(data.time)
-        rows["ctrl"].append(data.actuator_force.copy() if k else np.asarray(u))
-        rows["load"].append(obs.load.copy())
-        for key, value in plant.truth().items():
-            rows.setdefault(key, []).append(value)
-        for key, value in ctrl.probe().items():
-            rows.setdefault(key, []).append(value)
+        times[k] = data.time
+        applied[k] = forces_out if k else u
+        loads[k] = obs.load
+        plant.record(k)
+        probes[k] = ctrl.probe()
         if watch is not None and k % every == 0:
-            watch({key: np.asarray(value[-1:]) for key, value in rows.items()})
+            watch(latest_row(plant, ctrl, times, applied, loads, probes, k))
         start = data.time
         mujoco.mj_step(model, data, nsub)
-        if data.warning.number.any():  # MuJoCo resets the state on a bad qpos, qvel or qacc
+        if warnings.any():  # MuJoCo resets the state on a bad qpos, qvel or qacc
             outcome, fell_at, warning = "diverged", start, mujoco_warning(data, start)
             break
         if plant.fallen():
             outcome, fell_at = "fell", data.time
             break
-        if k % 100 == 0:
+        if bar is not None and k % 100 == 0:
             bar.update(round(min(100, nsteps - k) / controller.rate_hz, 3))
-    bar.close()
-    series = {key: np.asarray(value) for key, value in rows.items()}
+    if bar is not None:
+        bar.close()
+    n = k + 1
+    series = {"time": times[:n], "ctrl": applied[:n], "load": loads[:n]}
+    series |= plant.truth(n) | split_columns(probes[:n], ctrl.probes)
     result = RunResult(names[0], names[1], outcome, fell_at, series)
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
     result.summary["warning"] = warning
@@ -137,6 +137,48 @@ def mujoco_warning(data: mujoco.MjData, start_s: float) -> dict[str, Any]:
         "text": mujoco.mju_warningText(kind, int(data.warning.lastinfo[kind])),
         "at_s": start_s,
     }
+
+
+def progress_bar(seconds: float, names: tuple[str, str]) -> Any:
+    """A progress bar in simulated seconds."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=round(seconds, 1),
+        desc=scenario_label(names),
+        unit="sim s",
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
+        leave=False,
+    )
+
+
+def split_columns(
+    rows: np.ndarray, spec: tuple[tuple[str, int, type], ...]
+) -> dict[str, np.ndarray]:
+    """Named series from the columns of `rows`, in `spec`'s order: (name, width, type), a width
+    of 0 for a scalar series."""
+    out: dict[str, np.ndarray] = {}
+    col = 0
+    for name, width, kind in spec:
+        block = rows[:, col : col + max(1, width)]
+        out[name] = (block if width else block[:, 0]).astype(kind)
+        col += max(1, width)
+    return out
+
+
+def latest_row(
+    plant: Plant,
+    ctrl: Controller,
+    times: np.ndarray,
+    applied: np.ndarray,
+    loads: np.ndarray,
+    probes: np.ndarray,
+    k: int,
+) -> dict[str, np.ndarray]:
+    """Row `k` of the series a monitor is sent: time, torques, loads, qpos, the probes."""
+    row = slice(k, k + 1)
+    series = {"time": times[row], "ctrl": applied[row], "load": loads[row]}
+    return series | {"qpos": plant.rows["qpos"][row]} | split_columns(probes[row], ctrl.probes)
 
 
 def scenario_label(names: tuple[str, str]) -> str:
@@ -157,6 +199,7 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "seed": scenario.seed,
         "sim_s": (result.fell_at_s or 0.0) if result.outcome == "diverged" else plant.data.time,
         "wall_s": wall_s,
+        "physics_s": plant.data.timer[mujoco.mjtTimer.mjTIMER_STEP].duration,  # inside mj_step
         "outcome": result.outcome,
         "fell_at_s": result.fell_at_s,
         "model": plant.model_summary(),
