@@ -24,6 +24,7 @@ TIMELINE = "sim_time"
 LIVE_HZ = 30.0  # [Hz] what a live viewer is sent
 ARROW_M_PER_N = 0.004  # [m/N] load-cell arrow length
 LOADED_N = 0.5  # [N] a cell loaded this much is a corner of the support polygon
+SUPPORT_HZ = 100.0  # [Hz] the support polygon's rate (its hull is the recorder's costliest part)
 FLOOR_HALF_M = (4.0, 0.6)  # [m] the drawn part of the floor plane at most, along and across
 FLOOR_RGBA = (0.35, 0.35, 0.38, 1.0)
 EYE_M = (-0.9, -1.2, 0.55)  # [m] the 3-D view's camera, following the tracked body
@@ -146,7 +147,7 @@ class Recorder:
             self._phase_text(times, series["phase"])
         if "qpos" in series:
             self._joints(t, series["qpos"])
-            self._scene(t, series["qpos"], load)
+            self._scene(times, series["qpos"], load)
 
     def _phase_text(self, times: np.ndarray, phase: np.ndarray) -> None:
         changes = [i for i in range(len(phase)) if (phase[i - 1] if i else self.phase) != phase[i]]
@@ -169,7 +170,8 @@ class Recorder:
 
     # --- the 3-D scene ---------------------------------------------------------------------
 
-    def _scene(self, t: rr.TimeColumn, qpos: np.ndarray, load: np.ndarray) -> None:
+    def _scene(self, times: np.ndarray, qpos: np.ndarray, load: np.ndarray) -> None:
+        t = rr.TimeColumn(TIMELINE, duration=times)
         n = len(qpos)
         m, d = self.model, self.data
         xpos = np.empty((n, m.nbody, 3))
@@ -208,11 +210,14 @@ class Recorder:
         )
         along = (cop - self.floor_pos) @ self.floor_axes[:, :2]
         self._scalars("cop/robot", t, along, ["along", "across"])
-        hulls = [self._on_floor(cells[i][load[i] > LOADED_N]) for i in range(n)]
-        hulls = [support_polygon(h, self.floor_axes) for h in hulls]
+        rows = _every(times, SUPPORT_HZ)
+        floor = self._on_floor(cells[rows].reshape(-1, 3)).reshape(len(rows), -1, 3)
+        hulls = [
+            support_polygon(p[f > LOADED_N], self.floor_axes) for p, f in zip(floor, load[rows])
+        ]
         self.rec.send_columns(
             "world/support_polygon",
-            indexes=[t],
+            indexes=[rr.TimeColumn(TIMELINE, duration=times[rows])],
             columns=rr.LineStrips3D.columns(strips=[h for h in hulls if len(h)]).partition(
                 [int(len(h) > 0) for h in hulls]
             ),
@@ -311,6 +316,14 @@ def support_polygon(points: np.ndarray, floor_axes: np.ndarray) -> np.ndarray:
 
     hull = half(order) + half(order[::-1])
     return points[hull + hull[:1]]
+
+
+def _every(times: np.ndarray, hz: float) -> np.ndarray:
+    """Indices of the rows at about `hz` (with a batch's first row: a live viewer's rows)."""
+    if len(times) < 2:
+        return np.arange(len(times))
+    stride = max(1, round(1.0 / (hz * float(times[1] - times[0]))))
+    return np.arange(0, len(times), stride)
 
 
 def _weighted(load: np.ndarray, points: np.ndarray) -> np.ndarray:
