@@ -56,7 +56,7 @@ PENDULUM = "pendulum"  # the two-link scenario (eq. 2) of the posture sweep and 
 class Plan:
     """What the report runs."""
 
-    walk_s: float = 16.0  # [s] each walk: every slope x gravity variant of the ablation
+    walk_s: float = 60.0  # [s] each walk: every slope x gravity variant of the ablation
     gravity: tuple[str, ...] = tuple(label for label, _ in GRAVITY_VARIANTS)  # ablation labels
     fig5_window_s: tuple[float, float] = (8.0, 12.0)  # [s] of the flat walk drawn in Fig. 5
     cycle_skip_s: float = 5.0  # [s] Fig. 1 averages the gait cycles after this
