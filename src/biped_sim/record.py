@@ -249,7 +249,7 @@ def blueprint(series: list[str]) -> rrb.Blueprint:
     """The 3-D view beside the CoP against P_d, the load cells and the phase; every series in a
     second tab."""
     have = set(series)
-    cop = [f"/series/{n}" for n in ("cop", "p_d") if f"series/{n}" in have]
+    cop = [f"/series/{n}" for n in ("cop", "p_d", "p_d_x") if f"series/{n}" in have]
     window = rrb.VisibleTimeRange(  # 3 s either side of the time cursor
         TIMELINE,
         start=rrb.TimeRangeBoundary.cursor_relative(seconds=-3.0),

@@ -48,6 +48,7 @@ PROBES = (
     ("phase", 0, int),
     ("cop", 2, float),
     ("p_d", 0, float),
+    ("p_d_x", 0, float),
     ("tau_balance", 0, float),
     ("gravity_term", 0, float),
 )
@@ -73,14 +74,17 @@ class WalkBalance:
         self.ds_start: tuple[float, float, float] | None = None  # P_d's start, CoM and its rate
         self.swing_start = 0.0  # [rad] hip_swing at the start of single support
         self._cops: dict[str, tuple[float, ...]] = {}  # this step's CoPs, torso frame
-        self.record = (math.nan, math.nan, math.nan, 0.0, 0.0)  # PROBES after the phase
+        self.record = (math.nan, math.nan, math.nan, 0.0, 0.0)  # PROBES after the phase, but p_d_x
+        sg = settings.sagittal
+        self.p_d_x = sg.p_d_m if sg.mode == "cop" else math.nan
 
     probes = PROBES
 
     def probe(self) -> tuple[float, ...]:
-        """What the controller believes, for recording (`PROBES`): the phase, the CoP (x, y)
-        and P_d [m], the balance torque and its gravity term [N m]."""
-        return (self.machine.phase, *self.record)
+        """What the controller believes, for recording (`PROBES`): the phase, the CoP (x, y),
+        P_d and the sagittal P_d (NaN with the soles held square) [m], the balance torque and its
+        gravity term [N m]."""
+        return (self.machine.phase, *self.record[:3], self.p_d_x, *self.record[3:])
 
     def _cop(self, frame: SoleFrame, load: list[float], cells: str = "all") -> Vec:
         """The CoP of the cells of `cells` ("all", or a foot) in `frame` (eq. 23 on each axis);
