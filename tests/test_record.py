@@ -5,10 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 import rerun as rr
 from conftest import run_scenario
 from rerun.chunk import RrdReader
 
+from biped_sim.cli import main
 from biped_sim.plots import plot_run
 from biped_sim.record import LIVE_HZ, Recorder, support_polygon, write_rrd
 from biped_sim.run import simulate
@@ -86,3 +88,13 @@ def test_the_support_polygon_is_the_convex_hull() -> None:
     hull = support_polygon(square, axes)
     assert len(hull) == 5 and (hull[0] == hull[-1]).all()  # four corners, closed
     assert not any((p == [0.5, 0.5, 0]).all() for p in hull)
+
+
+def test_spawn_without_a_display_is_one_line_and_exit_2(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["run", "stand", "--seconds", "0.1", "--spawn", "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--spawn: no display" in err

@@ -6,6 +6,8 @@ ground and the load cells as arrows. Styles and the blueprint are static data, s
 
 from __future__ import annotations
 
+import os
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +17,8 @@ import rerun as rr
 import rerun.blueprint as rrb
 import trimesh
 
+from biped_sim.display import has_display
+from biped_sim.errors import DisplayError
 from biped_sim.gait import Phase
 from biped_sim.plants import PLANTS, scene_model
 from biped_sim.run import RunResult
@@ -52,9 +56,20 @@ def write_rrd(result: RunResult, path: str | Path, scenario: Scenario) -> None:
 
 
 def live(scenario: Scenario) -> Recorder:
-    """A recorder streaming to a spawned rerun viewer (send it rows at `LIVE_HZ`)."""
+    """A recorder streaming to a spawned rerun viewer (send it rows at `LIVE_HZ`). The viewer is
+    the `rerun` installed beside this Python (the rerun-sdk package's), else the one on PATH."""
+    if not has_display(os.environ):
+        raise DisplayError(
+            "--spawn: no display (DISPLAY and WAYLAND_DISPLAY are unset) for the rerun viewer: "
+            "write the run with --rrd FILE and open it with `rerun FILE` where there is one"
+        )
+    beside = Path(sys.executable).parent / "rerun"
     rec = rr.RecordingStream(application_id="biped_sim")
-    rec.spawn()
+    try:
+        rr.spawn(executable_path=str(beside) if beside.is_file() else None, recording=rec)
+    except RuntimeError as e:
+        reason = str(e).strip().splitlines()[0]
+        raise DisplayError(f"--spawn: cannot start the rerun viewer ({reason})") from None
     return Recorder(rec, scenario)
 
 
