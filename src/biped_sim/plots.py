@@ -91,10 +91,7 @@ def plot_run(
     fig.suptitle(
         f"{s['scenario']} / {s['controller']}, slope {s['slope_deg']:+.1f} deg: {s['outcome']}"
     )
-    fig.tight_layout()
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_invariance(out: dict, path: str | Path) -> None:
@@ -116,10 +113,7 @@ def plot_invariance(out: dict, path: str | Path) -> None:
     axes[0, 0].legend(fontsize=7, ncol=3)
     axes[-1, 0].set_xlabel("gait cycle [%] (from left single support)")
     fig.suptitle("Fig. 1: the lateral CoP stays, the joint angles change with the slope")
-    fig.tight_layout()
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def _cells(v: np.ndarray, values: list[float]) -> np.ndarray:
