@@ -21,7 +21,8 @@ from tqdm import tqdm
 
 from biped_sim.display import INSTALL_HINT, glfw_reason
 from biped_sim.errors import ConfigError, DisplayError
-from biped_sim.model import BODY, load_scene
+from biped_sim.model import BODY
+from biped_sim.plants import scene_model
 from biped_sim.run import RunResult
 from biped_sim.settings import Scenario
 
@@ -96,7 +97,7 @@ def check_video(path: str | Path, settings: VideoSettings, scenario: Scenario) -
     """Before the run: the file's type and an OpenGL context to render with."""
     if Path(path).suffix not in SUFFIXES:
         raise ConfigError("--video", None, f"expected a .gif or .mp4 file (got {str(path)!r})")
-    renderer(load_scene(scenario.model, scenario.slope_deg), settings).close()
+    renderer(scene_model(scenario), settings).close()
 
 
 def _writer(path: Path, fps: float) -> Any:
@@ -122,7 +123,7 @@ def write_video(
     """Render `result`'s recorded poses to `path` (.gif or .mp4), whole whatever the run's
     outcome; returns the number of frames."""
     path = Path(path)
-    model = load_scene(scenario.model, scenario.slope_deg, scenario.payload_kg)
+    model = scene_model(scenario)
     data = mujoco.MjData(model)
     time, qpos = result.series["time"], result.series["qpos"]
     fps = settings.frame_rate(path.suffix)
