@@ -63,8 +63,8 @@ def run_job(job: Job) -> RunResult:
 
 
 def pool_size(jobs: list[Job], workers: int | None) -> int:
-    """The processes `run_many` starts: `workers`, or one per core, no more than the jobs."""
-    return workers or min(len(jobs), os.cpu_count() or 1)
+    """The jobs run at once: `workers`, or one per core; no more than the jobs, at least one."""
+    return max(1, min(len(jobs), workers or os.cpu_count() or 1))
 
 
 def run_figures(job: Job) -> dict[str, Any]:
@@ -218,7 +218,7 @@ def run_sweep(
             ) from None
         workers = workers or sum(client.nthreads().values())
         executor = lambda: client.get_executor(pure=False)
-    workers = max(1, min(len(jobs), workers or os.cpu_count() or 1))
+    workers = pool_size(jobs, workers)
     try:
         bar = tqdm(total=len(jobs), desc=spec.path.stem, unit="run", disable=not progress)
         for i, figures in run_each(run_figures, jobs, workers, executor):
