@@ -88,6 +88,7 @@ def simulate(
     applied = np.empty((nsteps, model.nu))
     loads = np.empty((nsteps, len(plant.cells)))
     probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in ctrl.probes)))
+    buffers = {"time": times, "ctrl": applied, "load": loads}
     plant.start_recording(nsteps)
     forces_out, warnings = data.actuator_force, data.warning.number  # views, read in place
     outcome, fell_at, warning = "ok", None, None
@@ -106,7 +107,8 @@ def simulate(
         plant.record(k)
         probes[k] = ctrl.probe()
         if watch is not None and k % every == 0:
-            watch(latest_row(plant, ctrl, times, applied, loads, probes, k))
+            row = slice(k, k + 1)
+            watch(columns(buffers, probes, ctrl.probes, row) | {"qpos": plant.rows["qpos"][row]})
         start = data.time
         mujoco.mj_step(model, data, nsub)
         if warnings.any():  # MuJoCo resets the state on a bad qpos, qvel or qacc
@@ -120,8 +122,7 @@ def simulate(
     if bar is not None:
         bar.close()
     n = k + 1
-    series = {"time": times[:n], "ctrl": applied[:n], "load": loads[:n]}
-    series |= plant.truth(n) | split_columns(probes[:n], ctrl.probes)
+    series = columns(buffers, probes, ctrl.probes, slice(0, n)) | plant.truth(n)
     result = RunResult(names[0], names[1], outcome, fell_at, series)
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
     result.summary["warning"] = warning
@@ -166,19 +167,16 @@ def split_columns(
     return out
 
 
-def latest_row(
-    plant: Plant,
-    ctrl: Controller,
-    times: np.ndarray,
-    applied: np.ndarray,
-    loads: np.ndarray,
+def columns(
+    buffers: dict[str, np.ndarray],
     probes: np.ndarray,
-    k: int,
+    spec: tuple[tuple[str, int, type], ...],
+    rows: slice,
 ) -> dict[str, np.ndarray]:
-    """Row `k` of the series a monitor is sent: time, torques, loads, qpos, the probes."""
-    row = slice(k, k + 1)
-    series = {"time": times[row], "ctrl": applied[row], "load": loads[row]}
-    return series | {"qpos": plant.rows["qpos"][row]} | split_columns(probes[row], ctrl.probes)
+    """The series of the run loop's buffers and the controller's probes (`spec`) over `rows`."""
+    return {name: values[rows] for name, values in buffers.items()} | split_columns(
+        probes[rows], spec
+    )
 
 
 def scenario_label(names: tuple[str, str]) -> str:
