@@ -2,8 +2,8 @@
 
 Every run of the report (the walks and their gravity ablation, eq. (15)'s posture over forces,
 the Routh-Hurwitz grid) goes to one process pool, the longest first; the figures and `report.md`
-are drawn from the results. A `Plan` says what runs: its defaults (about 100 CPU-s on an idle core)
-fit five minutes on two cores shared with other work, and a test shrinks them.
+are drawn from the results. A `Plan` says what runs: its defaults (60 s walks; 106 CPU-s, 54 s
+wall on two idle cores) fit five minutes, and a test shrinks them.
 """
 
 from __future__ import annotations
@@ -139,8 +139,8 @@ def markdown(
         "",
         (
             f"Written by `biped-sim report`: {n['runs']} runs from scratch in {n['wall_s']:.0f} s wall "
-            f"on {n['workers']} worker processes ({os.cpu_count()} cores, shared with other work: "
-            "the time is provisional)."
+            f"on {n['workers']} worker processes ({os.cpu_count()} cores; the time depends on what "
+            "else the machine runs)."
         ),
         "",
         "## What ran",
