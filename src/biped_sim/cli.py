@@ -302,6 +302,20 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     return 0
 
 
+def _scenario_command(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
+    """A subcommand on one scenario: SCENARIO, --controller and --set."""
+    sp = sub.add_parser(name, help=help_)
+    sp.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
+    sp.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
+    )
+    sp.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
+    )
+    sp.set_defaults(func=func)
+    return sp
+
+
 def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
     """A sweep subcommand with the options every sweep takes."""
     sp = sub.add_parser(name, help=help_)
@@ -326,11 +340,7 @@ def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="biped-sim", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
 
-    run = sub.add_parser("run", help="run a scenario")
-    run.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
-    run.add_argument(
-        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
-    )
+    run = _scenario_command(sub, "run", "run a scenario", cmd_run)
     run.add_argument("--seconds", type=float, help="simulated time [s]")
     run.add_argument(
         "--slope", type=float, help="floor slope [deg], + rises in the walking direction"
@@ -352,9 +362,6 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--friction", type=float, help="floor sliding friction coefficient")
     run.add_argument("--noise", type=float, help="load-cell noise std [N]")
     run.add_argument("--seed", type=int, help="noise (and spike fault) seed")
-    run.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
-    )
     run.add_argument("--json", metavar="FILE", help="write the run's summary as JSON")
     run.add_argument("--rrd", metavar="FILE", help="write a rerun recording")
     run.add_argument(
@@ -372,24 +379,15 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--fps", type=float, default=25.0, help="the video's frames per second")
     run.add_argument("--size", default="320x240", metavar="WxH", help="the video's frame size [px]")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
-    run.set_defaults(func=cmd_run)
 
-    vw = sub.add_parser(
-        "view", help="MuJoCo's interactive viewer, the controller running in real time"
-    )
-    vw.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
-    vw.add_argument(
-        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
-    )
-    vw.add_argument(
-        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
+    vw = _scenario_command(
+        sub, "view", "MuJoCo's interactive viewer, the controller running in real time", cmd_view
     )
     vw.add_argument(
         "--seconds",
         type=float,
         help="close after this simulated time [s] (default: run until closed)",
     )
-    vw.set_defaults(func=cmd_view)
 
     st = sub.add_parser(
         "stability", help="Routh-Hurwitz analysis of the two-link model, eqs. (16)-(22)"
