@@ -7,31 +7,50 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_sim.gait import Phase
-from biped_sim.metrics import landings, swing_clearances, tracking
+from biped_sim.metrics import DOUBLE, LEFT, RIGHT, flights, frame_sole, on_floor, support, tracking
 from biped_sim.sweeps import ablation_table, write_between_markers
 
-D, L, R = Phase.DOUBLE_SUPPORT, Phase.LEFT_SUPPORT, Phase.RIGHT_SUPPORT
+DT = 0.001
 
 
-def test_landings_and_clearance_per_step() -> None:
-    phase = np.array([D, D, L, L, L, D, D, R, R, D, L])
-    clearance = np.zeros((len(phase), 2))
-    clearance[2:5, 1] = [0.001, 0.012, 0.004]  # right foot swings during left support
-    clearance[7:9, 0] = [0.009, 0.002]
-    assert landings(phase).tolist() == [5, 9]
-    assert swing_clearances(phase, clearance) == pytest.approx(
-        [0.012, 0.009]
-    )  # the last is cut off
+def _loads(left: list[int], right: list[int]) -> np.ndarray:
+    """(n, 8) true cells: 10 N on each cell of a sole where its flag is 1, 0 N where 0."""
+    n = len(left)
+    loads = np.zeros((n, 8))
+    loads[:, :4] = 10.0 * np.array(left)[:, None]
+    loads[:, 4:] = 10.0 * np.array(right)[:, None]
+    return loads
+
+
+def test_steps_are_touchdowns_of_the_true_soles_and_bounces_are_not() -> None:
+    """A flight of 0.2 s of the right sole, then of the left; a 10 ms bounce of the right sole
+    after landing; a flight cut off by the end of the run."""
+    on = [1] * 100
+    left = on * 4 + [0] * 200 + on + [0] * 30
+    right = on + [0] * 200 + [1] * 20 + [0] * 10 + [1] * 400
+    floor = on_floor(_loads(left, right), DT)
+    got = flights(floor, DT)
+    assert got == [(1, 100, 300), (0, 400, 600), (0, 700, 730)]
+    assert floor[320:330, 1].all()  # the bounce is not a flight
+    assert support(floor)[[50, 150, 450]].tolist() == [DOUBLE, LEFT, RIGHT]
+    # The judged frame: the support sole in single support, the next sole to lift (the one the
+    # CoP leaves) in double support.
+    frame = frame_sole(floor, DT)
+    assert frame[[50, 150, 350, 450, 650, 720]].tolist() == [1, 0, 0, 1, 0, 1]
+
+
+def test_a_sole_that_never_leaves_the_floor_takes_no_step() -> None:
+    floor = on_floor(_loads([1] * 500, [1] * 250 + [0] * 20 + [1] * 230), DT)  # a 20 ms lift
+    assert flights(floor, DT) == [] and (support(floor) == DOUBLE).all()
 
 
 @pytest.mark.parametrize("shift_ms", [-40, 0, 60])
 def test_tracking_finds_the_cops_shift(shift_ms: int) -> None:
     t = np.arange(0, 4.0, 0.001)
-    phase = np.full(len(t), D)
+    double = np.ones(len(t), dtype=bool)
     p_d = 0.05 * np.sin(2 * np.pi * 0.5 * t)
     cop_y = 0.05 * np.sin(2 * np.pi * 0.5 * (t - shift_ms / 1000))  # lags P_d by shift_ms
-    rms, lag = tracking(t, phase, cop_y, p_d)
+    rms, lag = tracking(t, double, cop_y, p_d)
     assert lag == pytest.approx(shift_ms / 1000, abs=0.0015)
     assert rms == pytest.approx(np.sqrt(np.mean((cop_y - p_d) ** 2)))
 

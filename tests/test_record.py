@@ -57,7 +57,6 @@ def test_a_walk_recording_matches_the_run(tmp_path: Path) -> None:
     n = len(result.series["time"])
     cop = scalars["/series/cop"]  # the controller's (sagittal, lateral) CoP, one row per step
     np.testing.assert_array_equal(cop, result.series["cop"])  # NaN where it computes none
-    np.testing.assert_allclose(1000.0 * cop[-1, 1], result.summary["final"]["cop_mm"][1])
     robot = scalars["/cop/robot"]  # the whole robot's, from the load cells: on the ground once
     assert robot.shape == (n, 2) and np.isfinite(robot[10:]).all()  # the cells read after 10 ms
     for entity in ("/series/p_d", "/series/phase", "/series/load", "/joints", "/cop/robot"):

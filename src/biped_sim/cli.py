@@ -1,6 +1,7 @@
 """The `biped-sim` command line: run a scenario, analyse stability, sweep parameters.
 
-Exit codes: 0 the run met its scenario's success criterion, 1 it did not (fell, diverged),
+Exit codes: 0 the run met its scenario's success criterion, 1 it did not (fell, diverged,
+unsettled, or a walking criterion missed),
 2 bad input (one line on stderr naming the file, the key and what was expected).
 """
 
@@ -151,8 +152,12 @@ def one_line(summary: dict[str, Any]) -> str:
             f"{s['steps']} steps, {s['distance_m']:.2f} m, lateral {s['lateral_m']:+.3f} m",
             f"clearance >= {clearance:.1f} mm" if clearance is not None else "no complete step",
             f"saturation {100 * s['saturation']:.2f} %",
-            f"double-support CoP error {s['cop_ds_rms_mm']:.1f} mm RMS, lag {s['cop_ds_lag_ms']:+.0f} ms",
         ]
+        if math.isfinite(s["cop_ds_rms_mm"]):
+            parts.append(
+                f"double-support CoP error {s['cop_ds_rms_mm']:.1f} mm RMS, "
+                f"lag {s['cop_ds_lag_ms']:+.0f} ms"
+            )
     elif "theta_deg" in f:
         parts.append(
             f"theta {f['theta_deg']:+.3f} deg, ankle torque {f['ankle_torque_nm']:+.4f} N m, CoP {f['cop_mm']:+.2f} mm"
@@ -287,8 +292,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
     keys = {r.key for r in spec.runs()}
     rows = [r for r in read_rows(path) if run_key(r["overrides"]) in keys]
+    from biped_sim.run import OUTCOMES
+
     outcomes = [r["outcome"] for r in rows]
-    counts = ", ".join(f"{o} {outcomes.count(o)}" for o in ("ok", "fell", "diverged", "failed"))
+    counts = ", ".join(f"{o} {outcomes.count(o)}" for o in (*OUTCOMES, "failed"))
     print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
     if args.plot:
         from biped_sim.plots import plot_success

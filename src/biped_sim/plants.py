@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from biped_sim.kinematics import CELLS, MOTORS
+from biped_sim.metrics import frame_sole, on_floor, support
 from biped_sim.model import BODY, G, PendulumParams, home_state, load_scene, slope_quat
 from biped_sim.sensing import LoadCellFaults, LoadCellNoise, LowPass, Sensors, cop_1d
 from biped_sim.settings import Scenario
@@ -66,6 +67,7 @@ class Plant:
         self.body_id = self.model.body(BODY[self.kind]).id
         self.force = np.array(scenario.force_n, dtype=float)
         self.push = push_window(scenario, rate_hz)
+        self.dt = 1.0 / rate_hz  # [s] between recorded rows
 
     def apply_forces(self, k: int) -> None:
         """Set the external force at the body's CoM for control step `k`: the constant force
@@ -162,6 +164,12 @@ class BipedPlant(Plant):
             [[self.model.geom(c).id for c in CELLS[:4]], [self.model.geom(c).id for c in CELLS[4:]]]
         )
         self.sole_radius = float(self.model.geom_size[self.sole_geoms[0, 0], 0])
+        self.foot_bodies = [int(self.model.geom_bodyid[g[0]]) for g in self.sole_geoms]
+        soles = [self.model.site(f"{side}_sole") for side in ("left", "right")]
+        self.sole_pos = np.array([s.pos for s in soles])  # in each foot body
+        self.sole_rot = np.empty((2, 9))
+        for rot, site in zip(self.sole_rot, soles, strict=True):
+            mujoco.mju_quat2Mat(rot, site.quat)
         self.floor_normal = self.floor_axes[:, 2].tolist()
         self._torso_pos, self._torso_xmat = (
             self.data.xpos[self.body_id],
@@ -183,18 +191,50 @@ class BipedPlant(Plant):
 
     def truth(self, n: int) -> dict[str, np.ndarray]:
         """The torso in the floor frame, its tilt and pitch, the raw load cells, each sole's
-        clearance and qpos, from the recorded body frames."""
+        clearance, which soles are on the floor (`metrics.on_floor`, `metrics.support`), the true
+        CoP in each sole's frame and in the sole `metrics.frame_sole` picks, and qpos, from the
+        recorded body frames and the cells before noise, fault and filter."""
         r = self.rows
         xpos, xmat = r["xpos"][:n], r["xmat"][:n].reshape(n, -1, 3, 3)
         torso = xmat[:, self.body_id]
+        load_raw = r["sensordata"][:n, self.sensors.cell_adr]
+        floor = on_floor(load_raw, self.dt)
+        cop_in_sole = self.cop_in_sole(xpos, xmat, load_raw)
         return {
             "torso": xpos[:, self.body_id] @ self.floor_axes,
             "tilt": np.arccos(np.minimum(1.0, torso[:, 2, 2])),
             "pitch": np.arctan2(torso[:, 0, 2], torso[:, 2, 2]),
-            "load_raw": r["sensordata"][:n, self.sensors.cell_adr],
+            "load_raw": load_raw,
             "clearance": self.clearance(xpos, xmat),
+            "on_floor": floor,
+            "support": support(floor),
+            "cop_in_sole": cop_in_sole,
+            "true_cop": cop_in_sole[np.arange(n), frame_sole(floor, self.dt)],
             "qpos": r["qpos"][:n],
         }
+
+    def cop_in_sole(self, xpos: np.ndarray, xmat: np.ndarray, load_raw: np.ndarray) -> np.ndarray:
+        """[m] (n, 2, 2) the CoP of the eight true cells (eq. 23 on each axis), x and y in the
+        frame of each sole (left, right); NaN where nothing touches."""
+        m = self.model
+        cells = np.concatenate(
+            [
+                self.on_foot(xpos, xmat, body, m.geom_pos[g])
+                for body, g in zip(self.foot_bodies, self.sole_geoms, strict=True)
+            ],
+            axis=1,
+        )
+        total = load_raw.sum(axis=1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            point = np.einsum("nk,nki->ni", load_raw, cells) / total[:, None]
+        point[~(total > 0.0)] = np.nan
+        out = np.empty((len(point), 2, 2))
+        for foot, body in enumerate(self.foot_bodies):
+            rot = xmat[:, body]
+            axes = rot @ self.sole_rot[foot].reshape(3, 3)
+            origin = self.on_foot(xpos, xmat, body, self.sole_pos[foot][None])[:, 0]
+            out[:, foot] = np.einsum("nij,ni->nj", axes, point - origin)[:, :2]
+        return out
 
     def on_foot(
         self, xpos: np.ndarray, xmat: np.ndarray, body: int, local: np.ndarray

@@ -14,6 +14,7 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
+from biped_sim.metrics import DOUBLE, cop_at_reference
 from biped_sim.results import SuccessGrid
 from biped_sim.run import RunResult
 
@@ -30,8 +31,21 @@ PANELS: dict[str, list[tuple[str, list[Curve]]]] = {
         ("load cells [N]", [("load", 0, 1.0, "F_H"), ("load", 1, 1.0, "F_T")]),
     ],
     "biped": [
-        ("lateral CoP [mm]", [("cop", 1, MM, "P_CoP"), ("p_d", None, MM, "P_d")]),
-        ("phase", [("phase", None, 1.0, "0 double, 1 left, 2 right")]),
+        (
+            "lateral CoP [mm]",
+            [
+                ("cop", 1, MM, "P_CoP (controller)"),
+                ("judged_cop", None, MM, "P_CoP (true cells)"),
+                ("p_d", None, MM, "P_d"),
+            ],
+        ),
+        (
+            "phase",
+            [
+                ("phase", None, 1.0, "controller: 0 double, 1 left, 2 right"),
+                ("support", None, 1.0, "true support"),
+            ],
+        ),
         ("foot loads [N]", [("load_left", None, 1.0, "left"), ("load_right", None, 1.0, "right")]),
         (
             "motor torques [N m]",
@@ -49,6 +63,8 @@ def _series(result: RunResult) -> dict[str, np.ndarray]:
     s = dict(result.series)
     if "load" in s and s["load"].shape[1] == 8:
         s["load_left"], s["load_right"] = s["load"][:, :4].sum(axis=1), s["load"][:, 4:].sum(axis=1)
+    if "p_d" in s and "cop_in_sole" in s:
+        s["judged_cop"] = cop_at_reference(s)
     return s
 
 
@@ -72,7 +88,7 @@ def plot_run(
     fig, axes = plt.subplots(
         len(panels), 1, sharex=True, figsize=(10, 1.9 * len(panels)), squeeze=False
     )
-    single = series["phase"][keep] != 0 if "phase" in series else None
+    single = series["support"][keep] != DOUBLE if "support" in series else None
     for ax, (label, curves) in zip(axes[:, 0], panels, strict=True):
         for name, col, scale, legend in curves:
             y = np.asarray(series[name], dtype=float)
@@ -187,13 +203,13 @@ def plot_cop_tracking(result: RunResult, path: str | Path, window_s: tuple[float
     t = s["time"]
     keep = (t >= window_s[0]) & (t <= window_s[1])
     fig, ax = plt.subplots(figsize=(10, 3.4))
-    ax.plot(t[keep], MM * s["cop"][keep, 1], lw=1.0, label="P_CoP (measured, eq. 23)")
+    ax.plot(t[keep], MM * cop_at_reference(s)[keep], lw=1.0, label="P_CoP (true cells, eq. 23)")
     ax.plot(t[keep], MM * s["p_d"][keep], lw=1.0, label="P_d (quintic reference)")
     ax.fill_between(
         t[keep],
         0,
         1,
-        where=s["phase"][keep] != 0,
+        where=s["support"][keep] != DOUBLE,
         transform=ax.get_xaxis_transform(),
         color="0.85",
         lw=0,

@@ -76,7 +76,7 @@ def write_report(out: Path, plan: Plan = Plan(), workers: int | None = None) -> 
         raise ValueError("the plan's gravity variants must include 'model': the walks")
     params = PendulumParams.from_model(load_scene("pendulum"))
     gains = load_settings(PENDULUM, {})[1].balance
-    walk_jobs = ablation_jobs(WALKING, None, plan.walk_s, distance_criterion(plan), variants)
+    walk_jobs = ablation_jobs(WALKING, None, plan.walk_s, {}, variants)
     forces = [(fx, fz) for fz in plan.posture_fz for fx in plan.posture_fx]
     points = [rh_point(params, kp, gains.kd, f) for kp in plan.rh_kp for f in plan.rh_fractions]
     jobs = (
@@ -117,13 +117,6 @@ def write_report(out: Path, plan: Plan = Plan(), workers: int | None = None) -> 
     return numbers
 
 
-def distance_criterion(plan: Plan) -> dict[str, float]:
-    """The walking scenario's minimum distance scaled to the plan's walk length (same speed)."""
-    scenario = load_settings(WALKING, {})[0]
-    key = "success.min_distance_m"
-    return {key: scenario.success.min_distance_m * plan.walk_s / scenario.seconds}
-
-
 def markdown(
     plan: Plan, n: dict[str, Any], gains: dict[str, float], fallen: dict[float, RunResult]
 ) -> str:
@@ -150,8 +143,7 @@ def markdown(
         (
             f"| walks, ablation | `{WALKING}` at {_list(sorted(walks), '+.0f')} deg x "
             f"{len(plan.gravity)} gravity term(s), {plan.walk_s:g} s each, `controllers/walk.toml`; "
-            "the walks are the ablation's `model` runs; the success criterion's distance scaled "
-            f"to the walk: {distance_criterion(plan)['success.min_distance_m']:.2f} m |"
+            "the walks are the ablation's `model` runs |"
         ),
         (
             f"| Fig. 5 | the flat walk, drawn over {plan.fig5_window_s[0]:g}-{plan.fig5_window_s[1]:g} s; "

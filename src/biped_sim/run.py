@@ -14,12 +14,20 @@ import numpy as np
 from biped_sim.balance import PendulumBalance
 from biped_sim.kinematics import load_robot
 from biped_sim.metrics import walk_metrics
+from biped_sim.model import PendulumParams, load_scene
 from biped_sim.plants import BipedPlant, PendulumPlant, Plant
 from biped_sim.sensing import Observation
 from biped_sim.settings import PendulumController, Scenario, StandController
 from biped_sim.stand import StandBalance
 from biped_sim.walk import WalkBalance
 
+OUTCOMES = {
+    "ok": "ran its whole time without falling (and, where the scenario asks, settled)",
+    "fell": "the torso (biped) or body (pendulum) fell, or the pendulum's foot tipped",
+    "diverged": "MuJoCo warned (a bad qpos, qvel, qacc or control, a full contact buffer)",
+    "unsettled": "ran its whole time but was still moving where the scenario asks it to settle",
+}
+"""What each outcome word means; one meaning each, whatever controller ran."""
 SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be still
 SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
 
@@ -30,7 +38,7 @@ class RunResult:
 
     scenario: str
     controller: str
-    outcome: str  # "ok", "fell" or "diverged"
+    outcome: str  # see OUTCOMES
     fell_at_s: float | None
     series: dict[str, np.ndarray]
     summary: dict[str, Any] = field(default_factory=dict)
@@ -44,7 +52,8 @@ def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
     plant: Plant
     if isinstance(controller, PendulumController):
         plant = PendulumPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
-        return plant, PendulumBalance(controller, plant.params)
+        # The robot's own parameters, as its programmer knows them: never the scene's payload.
+        return plant, PendulumBalance(controller, PendulumParams.from_model(load_scene("pendulum")))
     plant = BipedPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
     if isinstance(controller, StandController):
         return plant, StandBalance(controller, load_robot())
@@ -213,7 +222,7 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         if result.outcome == "ok" and scenario.success.settle:
             last = theta[t >= t[-1] - SETTLE_WINDOW_S]
             if math.degrees(float(np.ptp(last))) > scenario.success.settle_tol_deg:
-                result.outcome = summary["outcome"] = "diverged"
+                result.outcome = summary["outcome"] = "unsettled"
     else:
         last = t >= t[-1] - SETTLE_WINDOW_S
         load_sum = float(s["load_raw"][last].sum(axis=1).mean())
@@ -226,13 +235,13 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
             "torso_drift_mm": 1000.0 * float(np.linalg.norm(torso[-1] - torso[settled][0])),
             "final": {
                 "tilt_deg": math.degrees(float(s["tilt"][-1])),
-                "cop_mm": (1000.0 * s["cop"][-1]).tolist(),
+                # from the soles' midpoint: the mean of its coordinates in the two soles' frames
+                "cop_mm": (1000.0 * s["cop_in_sole"][-1].mean(axis=0)).tolist(),
             },
         }
-        if "phase" in s:
-            summary |= walk_metrics(
-                s, plant.model.actuator_ctrlrange[:, 1], summary["sim_s"], result.outcome != "ok"
-            )
+        summary |= walk_metrics(
+            s, plant.model.actuator_ctrlrange[:, 1], summary["sim_s"], result.outcome != "ok"
+        )
     summary["unmet"] = unmet(summary, scenario) if result.outcome == "ok" else [result.outcome]
     summary["success"] = not summary["unmet"]
     return summary
@@ -240,19 +249,25 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
 
 def unmet(summary: dict[str, Any], scenario: Scenario) -> list[str]:
     """The parts of the scenario's success criterion a run that did not fall missed."""
-    c, out = scenario.success, []
-    if "distance_m" in summary:
-        distance, clearance = summary["distance_m"], summary["min_swing_clearance_mm"]
-        if distance < c.min_distance_m:
-            out.append(f"distance {distance:.2f} m < {c.min_distance_m} m")
-        if abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0.0):
-            out.append(
-                f"lateral drift {summary['lateral_m']:.3f} m > {c.max_lateral_fraction:.0%} of the distance"
-            )
-        if clearance is None or clearance < c.min_clearance_mm:
-            out.append(f"swing clearance {clearance} mm < {c.min_clearance_mm} mm")
-        if summary["saturation"] > c.max_saturation:
-            out.append(f"saturation {summary['saturation']:.3f} > {c.max_saturation}")
+    c, out = scenario.success, list[str]()
+    if "distance_m" not in summary or not c.walk:
+        return out
+    distance, clearance = summary["distance_m"], summary["min_swing_clearance_mm"]
+    if not summary["steps"]:
+        out.append("no steps")
+    if summary["speed_mps"] < c.min_speed_mps:
+        out.append(
+            f"speed {1000 * summary['speed_mps']:.1f} mm/s < {1000 * c.min_speed_mps:.1f} mm/s "
+            f"({distance:.2f} m in {summary['sim_s']:g} s)"
+        )
+    if abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0.0):
+        out.append(
+            f"lateral drift {summary['lateral_m']:.3f} m > {c.max_lateral_fraction:.0%} of the distance"
+        )
+    if clearance is not None and clearance < c.min_clearance_mm:
+        out.append(f"swing clearance {clearance:.1f} mm < {c.min_clearance_mm} mm")
+    if summary["saturation"] > c.max_saturation:
+        out.append(f"saturation {summary['saturation']:.3f} > {c.max_saturation}")
     return out
 
 

@@ -206,7 +206,8 @@ class Success(_Settings):
     """What a run must do to count as a success (exit code 0), besides not falling."""
 
     settle: bool = False  # the pendulum must come to rest by the end
-    min_distance_m: float = Field(0.0, ge=0.0)  # [m] walked forward along the slope
+    walk: bool = False  # the biped must step (touchdowns of its soles), with the bounds below
+    min_speed_mps: float = Field(0.0, ge=0.0)  # [m/s] mean speed forward along the slope
     max_lateral_fraction: float = Field(1.0, gt=0.0)  # |lateral drift| / distance
     min_clearance_mm: float = Field(0.0, ge=0.0)  # [mm] every step's swing clearance
     max_saturation: float = Field(1.0, ge=0.0, le=1.0)  # fraction of control steps at a motor limit

@@ -31,8 +31,9 @@ class StandBalance:
         self.integral = 0.0  # of P_CoP - P_d, eq. (24)
         self.cop: tuple[float, ...] = (0.0, 0.0)  # [m] last measured CoP in the soles' frame
 
-    probes = (("cop", 2, float), ("p_d", 0, float), ("integral", 0, float))
-    """What `probe` returns, in order: name, width (0: a scalar) and type of each series."""
+    probes = (("cop", 2, float), ("p_d_x", 0, float), ("integral", 0, float))
+    """What `probe` returns, in order: name, width (0: a scalar) and type of each series; `p_d_x`
+    is sagittal (the soles' x)."""
 
     def probe(self) -> tuple[float, ...]:
         """The controller's internal state, for recording (`probes`)."""

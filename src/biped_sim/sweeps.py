@@ -24,8 +24,8 @@ import numpy as np
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError
-from biped_sim.gait import Phase
 from biped_sim.kinematics import HINGES
+from biped_sim.metrics import LEFT
 from biped_sim.model import PendulumParams, load_scene
 from biped_sim.results import FIGURES, ResultsFile
 from biped_sim.run import RunResult, simulate
@@ -376,13 +376,12 @@ def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:
 def cycle_profiles(
     result: RunResult, names: tuple[str, ...], skip_s: float = 10.0
 ) -> dict[str, np.ndarray]:
-    """Each series averaged over gait cycles (left-support start to left-support start), after
-    `skip_s`, resampled on CYCLE_SAMPLES points of normalised cycle time."""
+    """Each series averaged over gait cycles (from the right sole's lift-off, the true left single
+    support, to the next), after `skip_s`, resampled on CYCLE_SAMPLES points of normalised cycle
+    time."""
     s = result.series
-    t, phase = s["time"], s["phase"]
-    starts = (
-        np.nonzero((phase[1:] == Phase.LEFT_SUPPORT) & (phase[:-1] != Phase.LEFT_SUPPORT))[0] + 1
-    )
+    t, support = s["time"], s["support"]
+    starts = np.nonzero((support[1:] == LEFT) & (support[:-1] != LEFT))[0] + 1
     starts = starts[t[starts] >= skip_s]
     out: dict[str, np.ndarray] = {}
     u = np.linspace(0.0, 1.0, CYCLE_SAMPLES, endpoint=False)
@@ -428,9 +427,9 @@ def invariance(walks_by_slope: dict[float, RunResult], skip_s: float = 10.0) -> 
                 f"{result.scenario} at {slope:+g} deg: the walk ended '{result.outcome}', "
                 "no gait cycle to compare"
             )
-        p = cycle_profiles(result, ("cop", "qpos"), skip_s)
+        p = cycle_profiles(result, ("true_cop", "qpos"), skip_s)
         adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
-        profiles[slope] = {"cop_y_mm": 1000.0 * p["cop"][:, 1]} | {
+        profiles[slope] = {"cop_y_mm": 1000.0 * p["true_cop"][:, 1]} | {
             j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
         }
     flat = profiles[0.0]
@@ -500,7 +499,7 @@ def rh_job(point: dict[str, Any], seconds: float = RH_S) -> Job:
 
 
 def rh_row(point: dict[str, Any], result: RunResult) -> dict[str, Any]:
-    """The point with its simulated outcome: settled (`ok`), fell, or diverged (still moving)."""
+    """The point with its simulated outcome: settled (`ok`), fell, or unsettled (still moving)."""
     return point | {
         "outcome": result.outcome,
         "fell_at_s": result.fell_at_s,

@@ -48,11 +48,15 @@ PROBES = (
     ("phase", 0, int),
     ("cop", 2, float),
     ("p_d", 0, float),
+    ("p_d_sole", 0, int),
     ("p_d_x", 0, float),
     ("tau_balance", 0, float),
     ("gravity_term", 0, float),
 )
-"""What `probe` returns, in order: name, width (0: a scalar) and type of each recorded series."""
+"""What `probe` returns, in order: name, width (0: a scalar) and type of each recorded series.
+`p_d` is lateral, in the frame of sole `p_d_sole` (0 left, 1 right): the judge compares the true
+CoP with it there (`metrics.walk_metrics`)."""
+SOLE_INDEX = {"left": 0, "right": 1}
 
 
 class WalkBalance:
@@ -74,7 +78,14 @@ class WalkBalance:
         self.ds_start: tuple[float, float, float] | None = None  # P_d's start, CoM and its rate
         self.swing_start = 0.0  # [rad] hip_swing at the start of single support
         self._cops: dict[str, tuple[float, ...]] = {}  # this step's CoPs, torso frame
-        self.record = (math.nan, math.nan, math.nan, 0.0, 0.0)  # PROBES after the phase, but p_d_x
+        self.record = (
+            math.nan,
+            math.nan,
+            math.nan,
+            1,
+            0.0,
+            0.0,
+        )  # PROBES after the phase, but p_d_x
         sg = settings.sagittal
         self.p_d_x = sg.p_d_m if sg.mode == "cop" else math.nan
 
@@ -82,9 +93,9 @@ class WalkBalance:
 
     def probe(self) -> tuple[float, ...]:
         """What the controller believes, for recording (`PROBES`): the phase, the CoP (x, y),
-        P_d and the sagittal P_d (NaN with the soles held square) [m], the balance torque and its
-        gravity term [N m]."""
-        return (self.machine.phase, *self.record[:3], self.p_d_x, *self.record[3:])
+        P_d [m] and its sole, the sagittal P_d (NaN with the soles held square) [m], the balance
+        torque and its gravity term [N m]."""
+        return (self.machine.phase, *self.record[:4], self.p_d_x, *self.record[4:])
 
     def _cop(self, frame: SoleFrame, load: list[float], cells: str = "all") -> Vec:
         """The CoP of the cells of `cells` ("all", or a foot) in `frame` (eq. 23 on each axis);
@@ -221,7 +232,7 @@ class WalkBalance:
         else:
             for foot in ("left", "right"):
                 u[U_PITCH[foot]] = self._square(ds.pitch_kp, ds.pitch_kd, q, qd, foot)
-        self.record = (cop_x, p_cop, p_d, tau_phi, gravity)
+        self.record = (cop_x, p_cop, p_d, SOLE_INDEX[side], tau_phi, gravity)
         return np.array(u)
 
     @staticmethod
@@ -308,5 +319,5 @@ class WalkBalance:
             - qd[ANKLE_PITCH[support]]
         )
         u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - sw.kd * pitch_rate
-        self.record = (cop_x, p_cop, p_d, u[U_ROLL[support]], gravity)
+        self.record = (cop_x, p_cop, p_d, SOLE_INDEX[support], u[U_ROLL[support]], gravity)
         return np.array(u)
