@@ -45,14 +45,21 @@ def test_a_sole_that_never_leaves_the_floor_takes_no_step() -> None:
 
 
 @pytest.mark.parametrize("shift_ms", [-40, 0, 60])
-def test_tracking_finds_the_cops_shift(shift_ms: int) -> None:
-    t = np.arange(0, 4.0, 0.001)
-    double = np.ones(len(t), dtype=bool)
-    p_d = 0.05 * np.sin(2 * np.pi * 0.5 * t)
-    cop_y = 0.05 * np.sin(2 * np.pi * 0.5 * (t - shift_ms / 1000))  # lags P_d by shift_ms
-    rms, lag = tracking(t, double, cop_y, p_d)
-    assert lag == pytest.approx(shift_ms / 1000, abs=0.0015)
-    assert rms == pytest.approx(np.sqrt(np.mean((cop_y - p_d) ** 2)))
+def test_tracking_times_the_cops_halfway_crossing(shift_ms: int) -> None:
+    """Two double supports, P_d a ramp to the new sole's centre (+-140 mm); the CoP the same ramp
+    shifted by `shift_ms`, with an impact spike across halfway at touchdown that must not count;
+    P_d's sole changes in the second's last rows (the controller's single support)."""
+    t = np.arange(0, 2.0, DT)
+    double = (t < 0.8) | ((t >= 1.0) & (t < 1.8))
+    new_sole = np.where(t < 0.9, 0.14, -0.14)
+    ramp = np.clip((t % 1.0 - 0.1) / 0.6, 0.0, 1.0)
+    p_d = new_sole * ramp
+    cop_y = new_sole * np.clip((t % 1.0 - 0.1 - shift_ms / 1000) / 0.6, 0.0, 1.0)
+    cop_y[[0, 1000]] = new_sole[[0, 1000]]  # the landing's impact
+    sole = np.where((t >= 1.75) & (t < 1.8), 1, 0)
+    rms, lag = tracking(t, double, cop_y, p_d, new_sole, sole)
+    assert lag == pytest.approx(shift_ms / 1000, abs=1.5 * DT)
+    assert rms == pytest.approx(np.sqrt(np.mean((cop_y - p_d)[double] ** 2)))
 
 
 def test_readme_tables_are_replaced_between_markers(tmp_path: Path) -> None:

@@ -13,7 +13,6 @@ from typing import Any
 
 import numpy as np
 
-LAG_MAX_S = 0.3  # [s] the longest CoP lag searched for
 END_WINDOW_S = 2.0  # [s] the torso's final position: its mean over this window
 CONTACT_N = 0.1  # [N] a sole is on the floor when its four cells (before noise) carry more
 MIN_FLIGHT_S = 0.05  # [s] a sole off the floor for less (a bounce at landing) took no step
@@ -69,34 +68,44 @@ def frame_sole(floor: np.ndarray, dt: float) -> np.ndarray:
     return out
 
 
-def cop_at_reference(series: dict[str, np.ndarray]) -> np.ndarray:
-    """[m] the true lateral CoP in the frame of the sole `p_d` is given in, row by row."""
+def at_reference(series: dict[str, np.ndarray], name: str) -> np.ndarray:
+    """The lateral (y) component of truth series `name` (n, 2, 2) in the frame of the sole `p_d`
+    is given in, row by row: `cop_in_sole` the true CoP, `other_sole` the other sole's centre."""
     rows = np.arange(len(series["time"]))
-    return series["cop_in_sole"][rows, series.get("p_d_sole", 1), 1]
+    return series[name][rows, series.get("p_d_sole", 1), 1]
 
 
 def tracking(
-    t: np.ndarray, double: np.ndarray, cop_y: np.ndarray, p_d: np.ndarray
+    t: np.ndarray,
+    double: np.ndarray,
+    cop_y: np.ndarray,
+    p_d: np.ndarray,
+    new_sole: np.ndarray,
+    sole: np.ndarray,
 ) -> tuple[float, float]:
-    """RMS of P_CoP - P_d over the rows of `double` [m], and the shift [s] of the CoP that
-    minimises it (positive: the CoP lags P_d; negative: it leads), searched within +-LAG_MAX_S."""
+    """RMS of P_CoP - P_d over the rows of `double` [m], and the lag [s] of the CoP behind P_d
+    (negative: it leads), the median over the double supports of: the time the CoP last crosses
+    halfway to the new sole's centre `new_sole` [m] (from the side of the sole the CoP leaves,
+    the frame's origin) minus the time P_d does, while the reference stays in that sole's frame
+    (`sole`). The last crossing, because the landing's impact throws the CoP across briefly."""
     ds = double & np.isfinite(cop_y) & np.isfinite(p_d)
     if ds.sum() < 10:
         return float("nan"), float("nan")
     rms = float(np.sqrt(np.mean((cop_y[ds] - p_d[ds]) ** 2)))
-    dt = float(np.median(np.diff(t)))
-    n = len(ds)
-    kmax = min(int(LAG_MAX_S / dt), n - 1)  # shorter runs: the shifts that still overlap
-    best, lag = np.inf, 0
-    for k in range(-kmax, kmax + 1):
-        a, b = max(0, -k), min(n, n - k)  # compare cop[i + k] with p_d[i] for i in [a, b)
-        both = ds[a:b] & np.isfinite(cop_y[a + k : b + k])  # the same rows of P_d at every k
-        if both.sum() < 10:
-            continue
-        err = np.mean((cop_y[a + k : b + k][both] - p_d[a:b][both]) ** 2)
-        if err < best:
-            best, lag = err, k
-    return rms, lag * dt
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], ds.astype(np.int8), [0]])))
+    lags = []
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        other = np.flatnonzero(sole[a:b] != sole[a])
+        b = a + (other[0] if other.size else b - a)
+        half = 0.5 * new_sole[a]
+        times = []
+        for y in (cop_y[a:b], p_d[a:b]):
+            behind = np.flatnonzero(np.sign(y - half) != np.sign(half))  # still on the start side
+            if behind.size and behind[-1] < len(y) - 1:
+                times.append(t[a + behind[-1] + 1])
+        if len(times) == 2:
+            lags.append(times[0] - times[1])
+    return rms, float(np.median(lags)) if lags else float("nan")
 
 
 def walk_metrics(
@@ -115,7 +124,10 @@ def walk_metrics(
     saturated = (np.abs(series["ctrl"]) >= 0.999 * ctrl_limit).any(axis=1)
     rms = lag = float("nan")
     if "p_d" in series:
-        rms, lag = tracking(t, series["support"] == DOUBLE, cop_at_reference(series), series["p_d"])
+        double = series["support"] == DOUBLE
+        cop_y, new_sole = at_reference(series, "cop_in_sole"), at_reference(series, "other_sole")
+        sole = series.get("p_d_sole", np.ones(n, dtype=int))
+        rms, lag = tracking(t, double, cop_y, series["p_d"], new_sole, sole)
     return {
         "steps": len(landed),
         "distance_m": distance,

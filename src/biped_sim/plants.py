@@ -192,7 +192,8 @@ class BipedPlant(Plant):
     def truth(self, n: int) -> dict[str, np.ndarray]:
         """The torso in the floor frame, its tilt and pitch, the raw load cells, each sole's
         clearance, which soles are on the floor (`metrics.on_floor`, `metrics.support`), the true
-        CoP in each sole's frame and in the sole `metrics.frame_sole` picks, and qpos, from the
+        CoP in each sole's frame and in the sole `metrics.frame_sole` picks, each sole's centre
+        in the other's frame, and qpos, from the
         recorded body frames and the cells before noise, fault and filter."""
         r = self.rows
         xpos, xmat = r["xpos"][:n], r["xmat"][:n].reshape(n, -1, 3, 3)
@@ -209,6 +210,7 @@ class BipedPlant(Plant):
             "on_floor": floor,
             "support": support(floor),
             "cop_in_sole": cop_in_sole,
+            "other_sole": self.other_sole(xpos, xmat),
             "true_cop": cop_in_sole[np.arange(n), frame_sole(floor, self.dt)],
             "qpos": r["qpos"][:n],
         }
@@ -228,12 +230,26 @@ class BipedPlant(Plant):
         with np.errstate(invalid="ignore", divide="ignore"):
             point = np.einsum("nk,nki->ni", load_raw, cells) / total[:, None]
         point[~(total > 0.0)] = np.nan
+        return self.in_soles(xpos, xmat, point)
+
+    def other_sole(self, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
+        """[m] (n, 2, 2) the other sole's centre, x and y in the frame of each sole."""
+        centres = [self.sole_origin(xpos, xmat, foot) for foot in (0, 1)]
+        return np.stack(
+            [self.in_soles(xpos, xmat, centres[1 - foot])[:, foot] for foot in (0, 1)], axis=1
+        )
+
+    def sole_origin(self, xpos: np.ndarray, xmat: np.ndarray, foot: int) -> np.ndarray:
+        """[m] (n, 3) the centre of sole `foot` (0 left, 1 right) in the world."""
+        return self.on_foot(xpos, xmat, self.foot_bodies[foot], self.sole_pos[foot][None])[:, 0]
+
+    def in_soles(self, xpos: np.ndarray, xmat: np.ndarray, point: np.ndarray) -> np.ndarray:
+        """[m] (n, 2, 2) world points (n, 3), x and y in the frame of each sole (left, right)."""
         out = np.empty((len(point), 2, 2))
         for foot, body in enumerate(self.foot_bodies):
-            rot = xmat[:, body]
-            axes = rot @ self.sole_rot[foot].reshape(3, 3)
-            origin = self.on_foot(xpos, xmat, body, self.sole_pos[foot][None])[:, 0]
-            out[:, foot] = np.einsum("nij,ni->nj", axes, point - origin)[:, :2]
+            axes = xmat[:, body] @ self.sole_rot[foot].reshape(3, 3)
+            relative = point - self.sole_origin(xpos, xmat, foot)
+            out[:, foot] = np.einsum("nij,ni->nj", axes, relative)[:, :2]
         return out
 
     def on_foot(

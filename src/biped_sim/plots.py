@@ -14,7 +14,7 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
-from biped_sim.metrics import DOUBLE, cop_at_reference
+from biped_sim.metrics import DOUBLE, at_reference
 from biped_sim.results import SuccessGrid
 from biped_sim.run import RunResult
 
@@ -64,7 +64,7 @@ def _series(result: RunResult) -> dict[str, np.ndarray]:
     if "load" in s and s["load"].shape[1] == 8:
         s["load_left"], s["load_right"] = s["load"][:, :4].sum(axis=1), s["load"][:, 4:].sum(axis=1)
     if "p_d" in s and "cop_in_sole" in s:
-        s["judged_cop"] = cop_at_reference(s)
+        s["judged_cop"] = at_reference(s, "cop_in_sole")
     return s
 
 
@@ -203,7 +203,7 @@ def plot_cop_tracking(result: RunResult, path: str | Path, window_s: tuple[float
     t = s["time"]
     keep = (t >= window_s[0]) & (t <= window_s[1])
     fig, ax = plt.subplots(figsize=(10, 3.4))
-    ax.plot(t[keep], MM * cop_at_reference(s)[keep], lw=1.0, label="P_CoP (true cells, eq. 23)")
+    ax.plot(t[keep], MM * at_reference(s, "cop_in_sole")[keep], lw=1.0, label="P_CoP (true cells, eq. 23)")
     ax.plot(t[keep], MM * s["p_d"][keep], lw=1.0, label="P_d (quintic reference)")
     ax.fill_between(
         t[keep],
