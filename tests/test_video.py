@@ -10,8 +10,10 @@ import sys
 from pathlib import Path
 
 import imageio.v3 as iio
+import mujoco
 import numpy as np
 import pytest
+from OpenGL.error import NullFunctionError
 
 from biped_sim.cli import main
 from biped_sim.display import gl_backend
@@ -108,6 +110,44 @@ def test_a_missing_gl_backend_is_one_line_saying_what_to_install() -> None:
     assert lines[0].endswith(
         "on a CPU install Mesa's OSMesa (Debian: apt-get install libosmesa6) and set "
         "MUJOCO_GL=osmesa; on a GPU set MUJOCO_GL=egl"
+    )
+
+
+def test_a_missing_gl_library_is_one_line_naming_the_function(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # Without libOSMesa, PyOpenGL binds nothing and MuJoCo's OSMesa context fails at its first call.
+    def missing(*args: object) -> None:
+        raise NullFunctionError(
+            "Attempt to call an undefined function OSMesaCreateContextExt: the library it belongs "
+            "to was not found on this machine. Check bool(OSMesaCreateContextExt) before calling."
+        )
+
+    monkeypatch.setenv("MUJOCO_GL", "osmesa")
+    monkeypatch.setattr(mujoco, "Renderer", missing)
+    with pytest.raises(DisplayError) as caught:
+        renderer(load_scene("pendulum"), VideoSettings())
+    assert str(caught.value) == (
+        "--video: cannot open an OpenGL context with MUJOCO_GL=osmesa (its library is missing: "
+        "undefined function OSMesaCreateContextExt); on a CPU install Mesa's OSMesa (Debian: "
+        "apt-get install libosmesa6) and set MUJOCO_GL=osmesa; on a GPU set MUJOCO_GL=egl"
+    )
+
+
+def test_an_unknown_gl_backend_is_one_line_before_any_command() -> None:
+    # MuJoCo refuses an unknown MUJOCO_GL when it is imported, so no command could run.
+    out = subprocess.run(
+        [sys.executable, "-m", "biped_sim.cli", "run", "flat"]
+        + ["--seconds", "1", "--video", "x.gif"],
+        env=_env(MUJOCO_GL="banana"),
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert (out.returncode, out.stderr) == (
+        2,
+        "biped-sim: error: MUJOCO_GL: expected glfw, egl or osmesa, or unset (got 'banana')\n",
     )
 
 

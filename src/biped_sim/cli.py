@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 from typing import Any
 
+from biped_sim.display import check_gl
 from biped_sim.errors import BipedSimError, ConfigError
 from biped_sim.settings import (
     RUN_FLAGS,
@@ -473,6 +474,7 @@ def parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
+        check_gl()
         return args.func(args)
     except BipedSimError as e:
         print(f"biped-sim: error: {e}", file=sys.stderr)

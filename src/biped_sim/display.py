@@ -12,6 +12,8 @@ import os
 import warnings
 from collections.abc import Mapping, Sequence
 
+from biped_sim.errors import ConfigError
+
 INSTALL_HINT = (
     "on a CPU install Mesa's OSMesa (Debian: apt-get install libosmesa6) and set MUJOCO_GL=osmesa; "
     "on a GPU set MUJOCO_GL=egl"
@@ -45,6 +47,20 @@ def choose_gl() -> None:
     backend = gl_backend(os.environ, has_gpu())
     if backend is not None:
         os.environ.setdefault("MUJOCO_GL", backend)
+
+
+def check_gl() -> None:
+    """Import MuJoCo, which refuses a `MUJOCO_GL` it does not know (a RuntimeError on import, so
+    every command would fail): a one-line ConfigError instead."""
+    try:
+        import mujoco  # noqa: F401
+    except RuntimeError as e:
+        if "MUJOCO_GL" not in str(e):
+            raise
+        got = os.environ.get("MUJOCO_GL", "")
+        raise ConfigError(
+            "MUJOCO_GL", None, f"expected glfw, egl or osmesa, or unset (got {got!r})"
+        ) from None
 
 
 def glfw_reason(caught: Sequence[warnings.WarningMessage]) -> str | None:

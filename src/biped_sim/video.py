@@ -16,6 +16,7 @@ from typing import Any
 import imageio.v2 as imageio
 import mujoco
 import numpy as np
+from OpenGL.error import NullFunctionError  # after mujoco, which picks PyOpenGL's platform
 from PIL import Image, ImageDraw
 from tqdm import tqdm
 
@@ -85,9 +86,12 @@ def renderer(model: mujoco.MjModel, settings: VideoSettings) -> mujoco.Renderer:
         warnings.simplefilter("always")
         try:
             return mujoco.Renderer(model, settings.height, settings.width)
+        except NullFunctionError as e:  # PyOpenGL found no library to bind, as without libOSMesa
+            function = str(e).split(":")[0].removeprefix("Attempt to call an ")
+            cause = f"its library is missing: {function}"
         except (ImportError, RuntimeError, mujoco.FatalError) as e:
-            backend = os.environ.get("MUJOCO_GL", "glfw (MUJOCO_GL unset)")
             cause = " ".join((glfw_reason(caught) or str(e)).split())[:200]
+    backend = os.environ.get("MUJOCO_GL", "glfw (MUJOCO_GL unset)")
     raise DisplayError(
         f"--video: cannot open an OpenGL context with MUJOCO_GL={backend} ({cause}); {INSTALL_HINT}"
     )
