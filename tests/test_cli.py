@@ -94,6 +94,19 @@ def test_flags_and_set_override_the_files(tmp_path: Path) -> None:
     assert s["slope_deg"] == 3.0 and s["sim_s"] == pytest.approx(2.0, abs=0.01)
 
 
+def _strict(constant: str) -> None:
+    raise ValueError(f"not JSON: {constant}")
+
+
+def test_run_json_is_strict_with_undefined_values_as_null(tmp_path: Path) -> None:
+    # A walk in the default square sagittal mode has no sagittal CoP: its x is undefined.
+    out = tmp_path / "run.json"
+    main(["run", "flat", "--seconds", "1", "--quiet", "--json", str(out)])
+    s = json.loads(out.read_text(), parse_constant=_strict)
+    assert s["final"]["cop_mm"][0] is None
+    assert isinstance(s["final"]["cop_mm"][1], float)
+
+
 def test_bench_json_has_the_promised_keys(tmp_path: Path) -> None:
     """The speeds and ratios only (a benchmark states no thresholds); a short walk, twice."""
     out = tmp_path / "bench.json"

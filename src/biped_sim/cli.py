@@ -64,9 +64,21 @@ def _sets(pairs: list[str]) -> dict[str, Any]:
     return out
 
 
+def _defined(value: Any) -> Any:
+    """`value` with every NaN and infinity in it, at any depth, as None (JSON's null)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _defined(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_defined(v) for v in value]
+    return value
+
+
 def _write_json(path: str, payload: dict[str, Any]) -> None:
+    """Strict JSON (RFC 8259): an undefined number is null, never NaN or Infinity."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(json.dumps(payload, indent=2) + "\n")
+    Path(path).write_text(json.dumps(_defined(payload), indent=2, allow_nan=False) + "\n")
 
 
 def cmd_run(args: argparse.Namespace) -> int:
