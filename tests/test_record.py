@@ -31,6 +31,15 @@ def read(path: Path) -> tuple[dict[str, int], dict[str, np.ndarray]]:
     return rows, {k: np.concatenate(v) for k, v in scalars.items()}
 
 
+def series_names(path: Path) -> dict[str, list[str]]:
+    """The component names each series declares in its static style."""
+    return {
+        chunk.entity_path: chunk.to_record_batch().column("SeriesLines:names").to_pylist()[0]
+        for chunk in RrdReader(str(path)).stream()
+        if chunk.is_static and "SeriesLines:names" in chunk.to_record_batch().schema.names
+    }
+
+
 def test_a_fallen_run_is_recorded_whole(tmp_path: Path) -> None:
     scenario = load_settings("pendulum", {"balance.kf": -0.2})[0]
     result = run_scenario("pendulum", balance__kf=-0.2)
@@ -55,9 +64,9 @@ def test_a_walk_recording_matches_the_run(tmp_path: Path) -> None:
     write_rrd(result, path, scenario)
     rows, scalars = read(path)
     n = len(result.series["time"])
-    cop = scalars["/series/cop"]  # the controller's (sagittal, lateral) CoP, one row per step
-    np.testing.assert_array_equal(cop, result.series["cop"])  # NaN where it computes none
-    np.testing.assert_allclose(1000.0 * cop[-1, 1], result.summary["final"]["cop_mm"][1])
+    cop = scalars["/series/cop"]  # the controller's lateral CoP (square mode: no sagittal one)
+    np.testing.assert_array_equal(cop, result.series["cop"][:, 1:])  # NaN where it computes none
+    np.testing.assert_allclose(1000.0 * cop[-1, 0], result.summary["final"]["cop_mm"][1])
     robot = scalars["/cop/robot"]  # the whole robot's, from the load cells: on the ground once
     assert robot.shape == (n, 2) and np.isfinite(robot[10:]).all()  # the cells read after 10 ms
     for entity in ("/series/p_d", "/series/phase", "/series/load", "/joints", "/cop/robot"):
@@ -68,6 +77,23 @@ def test_a_walk_recording_matches_the_run(tmp_path: Path) -> None:
     assert np.abs(robot[10:, 1]).max() < 0.135
     assert rows["/phase"] >= 2  # phase changes as text
     assert rows["/torques/hip_sway"] == n + 1 and rows["/torques/hip_sway/limit"] == 3
+
+
+def test_a_recording_holds_no_component_undefined_for_the_whole_run(tmp_path: Path) -> None:
+    # The default `square` sagittal mode computes no sagittal CoP and no p_d_x: NaN all the walk.
+    scenario = load_settings("flat", {"seconds": 1.0})[0]
+    result = run_scenario("flat", seconds=1.0)
+    assert np.isnan(result.series["cop"][:, 0]).all() and np.isnan(result.series["p_d_x"]).all()
+    path = tmp_path / "walk.rrd"
+    write_rrd(result, path, scenario)
+    rows, scalars = read(path)
+    names = series_names(path)
+    for entity, values in scalars.items():
+        assert not np.isnan(values).all(axis=0).any(), entity
+        assert values.shape[1] == len(names[entity]), entity
+    assert "/series/p_d_x" not in rows
+    assert names["/series/cop"] == ["y"]  # the lateral CoP is still there
+    np.testing.assert_array_equal(scalars["/series/cop"][:, 0], result.series["cop"][:, 1])
 
 
 def test_the_live_viewer_gets_rows_at_its_rate(tmp_path: Path) -> None:

@@ -50,7 +50,7 @@ def write_rrd(result: RunResult, path: str | Path, scenario: Scenario) -> None:
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     rec = rr.RecordingStream(application_id="biped_sim")
     rec.save(str(path))
-    recorder = Recorder(rec, scenario)
+    recorder = Recorder(rec, scenario, whole_run=True)
     recorder.send(result.series)
     recorder.finish(result.summary)
 
@@ -74,10 +74,17 @@ def live(scenario: Scenario) -> Recorder:
 
 
 class Recorder:
-    """Sends batches of a run's series to a recording stream; the static scene on creation."""
+    """Sends batches of a run's series to a recording stream; the static scene on creation.
 
-    def __init__(self, rec: rr.RecordingStream, scenario: Scenario) -> None:
-        self.rec = rec
+    With `whole_run` the first batch is the whole run, and a component undefined (NaN) in all of
+    it is left out, its name too (the sagittal CoP and `p_d_x` in the `square` sagittal mode); a
+    live viewer's batches keep every component.
+    """
+
+    def __init__(
+        self, rec: rr.RecordingStream, scenario: Scenario, whole_run: bool = False
+    ) -> None:
+        self.rec, self.whole_run = rec, whole_run
         self.model = scene_model(scenario)
         self.data = mujoco.MjData(self.model)
         self.cells = PLANTS[scenario.model].cells
@@ -107,7 +114,7 @@ class Recorder:
         ]
         self.phase: int | None = None
         self.views: list[str] = []
-        self.styled: set[str] = set()
+        self.kept: dict[str, np.ndarray] = {}  # the components each styled entity is sent
 
     # --- time series -----------------------------------------------------------------------
 
@@ -120,12 +127,25 @@ class Recorder:
         colors: Any = None,
         view: bool = True,
     ) -> None:
-        if entity not in self.styled:
-            self.styled.add(entity)
-            if view:
-                self.views.append(entity)
-            self.rec.log(entity, rr.SeriesLines(names=names, colors=colors), static=True)
-        self.rec.send_columns(entity, indexes=[t], columns=rr.Scalars.columns(scalars=values))
+        if entity not in self.kept:  # the first batch: the style, once
+            defined = np.isfinite(values).any(axis=0) | (not self.whole_run)
+            self.kept[entity] = keep = np.flatnonzero(defined)
+            if len(keep):
+                if view:
+                    self.views.append(entity)
+                self.rec.log(
+                    entity,
+                    rr.SeriesLines(
+                        names=[names[i] for i in keep],
+                        colors=None if colors is None else [colors[i] for i in keep],
+                    ),
+                    static=True,
+                )
+        keep = self.kept[entity]
+        if len(keep):
+            self.rec.send_columns(
+                entity, indexes=[t], columns=rr.Scalars.columns(scalars=values[:, keep])
+            )
 
     def send(self, series: dict[str, np.ndarray]) -> None:
         """Send rows (one per recorded control step) of a run's series."""
@@ -147,7 +167,7 @@ class Recorder:
         if "ctrl" in series:
             for i, motor in enumerate(self.motors):
                 self._scalars(f"torques/{motor}", t, series["ctrl"][:, [i]], [motor], [BLUE])
-                if f"torques/{motor}/limit" not in self.styled:  # two rows draw the limits
+                if f"torques/{motor}/limit" not in self.kept:  # two rows draw the limits
                     ends = rr.TimeColumn(TIMELINE, duration=[times[0], times[0] + 600.0])
                     limit = np.array([[1.0, -1.0]] * 2) * self.limits[i]
                     self._scalars(
