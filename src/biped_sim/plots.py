@@ -203,7 +203,12 @@ def plot_cop_tracking(result: RunResult, path: str | Path, window_s: tuple[float
     t = s["time"]
     keep = (t >= window_s[0]) & (t <= window_s[1])
     fig, ax = plt.subplots(figsize=(10, 3.4))
-    ax.plot(t[keep], MM * at_reference(s, "cop_in_sole")[keep], lw=1.0, label="P_CoP (true cells, eq. 23)")
+    ax.plot(
+        t[keep],
+        MM * at_reference(s, "cop_in_sole")[keep],
+        lw=1.0,
+        label="P_CoP (true cells, eq. 23)",
+    )
     ax.plot(t[keep], MM * s["p_d"][keep], lw=1.0, label="P_d (quintic reference)")
     ax.fill_between(
         t[keep],
