@@ -99,12 +99,12 @@ def _strict(constant: str) -> None:
 
 
 def test_run_json_is_strict_with_undefined_values_as_null(tmp_path: Path) -> None:
-    # A walk in the default square sagittal mode has no sagittal CoP: its x is undefined.
+    # The standing controller has no lateral reference P_d: no CoP-tracking figures.
     out = tmp_path / "run.json"
-    main(["run", "flat", "--seconds", "1", "--quiet", "--json", str(out)])
+    main(["run", "stand", "--seconds", "1", "--quiet", "--json", str(out)])
     s = json.loads(out.read_text(), parse_constant=_strict)
-    assert s["final"]["cop_mm"][0] is None
-    assert isinstance(s["final"]["cop_mm"][1], float)
+    assert s["cop_ds_rms_mm"] is None and s["cop_ds_lag_ms"] is None
+    assert all(isinstance(v, float) for v in s["final"]["cop_mm"])
 
 
 def test_bench_json_has_the_promised_keys(tmp_path: Path) -> None:
