@@ -349,7 +349,7 @@ def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:
     """The walking outcomes as a Markdown table."""
 
     def num(v: Any, fmt: str) -> str:
-        return "" if v is None else format(v, fmt)
+        return "" if v is None or not math.isfinite(v) else format(v, fmt)
 
     lines = [
         (
