@@ -169,3 +169,17 @@ def test_bad_input_gives_one_line_and_exit_2(
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr
     assert expected in lines[0]
+
+
+def test_the_walking_criterion_judges_any_controller(capsys: pytest.CaptureFixture[str]) -> None:
+    """The standing controller on a walking scenario stands still: no steps, exit 1; the
+    criterion is a mean speed, so a 3 s run of the walk is judged by it too."""
+    assert main(["run", "flat", "--controller", "stand", "--seconds", "3", "--quiet"]) == 1
+    assert "criterion not met: no steps; speed 0.0 mm/s < 33.3 mm/s" in capsys.readouterr().out
+
+
+def test_a_pendulum_that_has_not_settled_is_unsettled_not_diverged(tmp_path: Path) -> None:
+    out = tmp_path / "run.json"
+    assert main(["run", "pendulum", "--seconds", "3", "--quiet", "--json", str(out)]) == 1
+    s = json.loads(out.read_text())
+    assert s["outcome"] == "unsettled" and s["warning"] is None and s["unmet"] == ["unsettled"]

@@ -1,5 +1,6 @@
 """The plants' recorded ground truth: derived after the run from the raw rows copied each step, it
-equals what MuJoCo's own arrays give at each instant."""
+equals what MuJoCo's own arrays give at each instant (the torso, the soles' clearance, the true
+CoP in each sole's frame and each sole's centre in the other's)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,10 @@ import mujoco
 import numpy as np
 import pytest
 
+from biped_sim.kinematics import CELLS
+from biped_sim.model import PendulumParams, load_scene
 from biped_sim.plants import BipedPlant
+from biped_sim.run import build
 from biped_sim.settings import load_settings
 
 
@@ -23,8 +27,11 @@ def test_biped_truth_from_the_rows_equals_mujocos_arrays(slope_deg: float) -> No
     plant.start_recording(steps)
     rng = np.random.default_rng(2)
     lo, hi = model.actuator_ctrlrange.T
-    expected: dict[str, list] = {k: [] for k in ("torso", "tilt", "pitch", "clearance")}
+    names = ("torso", "tilt", "pitch", "clearance", "cop_in_sole", "other_sole")
+    expected: dict[str, list] = {k: [] for k in names}
     floor, body = plant.floor_axes, plant.body_id
+    cells = [model.site(c).id for c in CELLS]
+    soles = [model.site(f"{side}_sole").id for side in ("left", "right")]
     for k in range(steps):
         data.ctrl[:] = 0.3 * rng.uniform(lo, hi)
         plant.record(k)
@@ -34,8 +41,23 @@ def test_biped_truth_from_the_rows_equals_mujocos_arrays(slope_deg: float) -> No
         expected["pitch"].append(math.atan2(rot[0, 2], rot[2, 2]))
         heights = data.geom_xpos[plant.sole_geoms] @ floor[:, 2]
         expected["clearance"].append(heights.min(axis=1) - plant.sole_radius)
+        force = data.sensordata[plant.sensors.cell_adr]
+        cop = force @ data.site_xpos[cells] / force.sum() if force.sum() > 0 else np.full(3, np.nan)
+        frames = [(data.site_xpos[i], data.site_xmat[i].reshape(3, 3)) for i in soles]
+        expected["cop_in_sole"].append([((cop - o) @ r)[:2] for o, r in frames])
+        expected["other_sole"].append(
+            [((frames[1 - f][0] - o) @ r)[:2] for f, (o, r) in enumerate(frames)]
+        )
         mujoco.mj_step(model, data, 2)
     truth = plant.truth(steps)
     for name, values in expected.items():
-        assert truth[name] == pytest.approx(np.array(values), abs=1e-12), name
+        assert truth[name] == pytest.approx(np.array(values), abs=1e-12, nan_ok=True), name
     assert truth["clearance"].min() < 0.01 < truth["torso"][:, 2].min()  # on the floor, standing
+
+
+def test_the_two_link_controller_is_told_its_own_model_not_the_payload() -> None:
+    scenario, controller, *_ = load_settings("pendulum", {"payload_kg": 0.5})
+    plant, ctrl = build(scenario, controller)
+    own = PendulumParams.from_model(load_scene("pendulum"))
+    assert plant.params.M == pytest.approx(own.M + 0.5)  # the world carries it
+    assert ctrl.params == own

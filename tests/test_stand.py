@@ -9,20 +9,21 @@ import pytest
 from conftest import run_scenario
 
 
-@pytest.mark.parametrize("slope_deg", [0.0, 5.0, -5.0])
+@pytest.mark.parametrize("slope_deg", [0.0, 5.0, -5.0, 15.0, -15.0])
 def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
+    """README: one controller file stands still 30 s on flat ground, +-5 and +-15 degrees."""
     result = run_scenario("stand", slope_deg=slope_deg)
     s = result.summary
     assert result.outcome == "ok" and s["sim_s"] == pytest.approx(30.0, abs=0.01)
     assert s["controller"] == "stand"
-    # The eight cells add up to the weight within 2 % (the normal load is W cos(slope)).
-    assert abs(s["load_error_pct"]) < 2.0
+    # The eight cells add up to the normal load W cos(slope) within 0.5 %.
     assert s["load_sum_n"] == pytest.approx(
         s["model"]["weight_n"] * math.cos(math.radians(slope_deg)), rel=0.005
     )
-    # Still: the torso moved under 1 mm over the last 25 s, and the CoP sits at P_d = 0.
-    assert s["torso_drift_mm"] < 1.0
-    assert np.abs(s["final"]["cop_mm"]).max() < 1.0
+    # Still: the torso moved under 0.1 mm over the last 25 s (README: 0.007 mm on +-5 degrees,
+    # 0.024 on +-15), and the true CoP sits at P_d = 0 between the soles (README: < 1e-6 mm).
+    assert s["torso_drift_mm"] < 0.1
+    assert np.abs(s["final"]["cop_mm"]).max() < 1e-3
 
 
 def test_the_posture_adapts_to_the_slope() -> None:

@@ -159,7 +159,7 @@ def one_line(summary: dict[str, Any]) -> str:
         parts.insert(0, f"MuJoCo {s['warning']['kind']}: {s['warning']['text']}")
     if s["outcome"] == "ok" and not s["success"]:
         parts.append("criterion not met: " + "; ".join(s["unmet"]))
-    if "steps" in s:
+    if s.get("steps") or "no steps" in s["unmet"]:  # a walk, or a run that should have been
         clearance = s["min_swing_clearance_mm"]
         parts += [
             f"{s['steps']} steps, {s['distance_m']:.2f} m, lateral {s['lateral_m']:+.3f} m",
@@ -231,17 +231,22 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], table: str) -> int:
-    from biped_sim.sweeps import write_between_markers
-
     if args.json:
         _write_json(args.json, {"rows": rows})
+    _readme(args, name, table)
+    return 0
+
+
+def _readme(args: argparse.Namespace, name: str, table: str) -> None:
+    """Print `table`; with `--readme`, write it between the `name` (or `--marker`) markers."""
+    from biped_sim.sweeps import write_between_markers
+
     if args.readme:
         try:
             write_between_markers(Path(args.readme), args.marker or name, table)
         except (OSError, ValueError) as e:
             raise ConfigError(args.readme, None, f"cannot update the {name} table ({e})") from None
     print(table)
-    return 0
 
 
 def cmd_ablation(args: argparse.Namespace) -> int:
@@ -258,23 +263,25 @@ def cmd_walks(args: argparse.Namespace) -> int:
     return _tables(args, "walks", rows, walks_table(rows, args.seconds))
 
 
+def cmd_departures(args: argparse.Namespace) -> int:
+    from biped_sim.departures import departures, departures_table
+
+    rows = departures(args.controller, args.seconds, args.workers, _sets(args.set))
+    return _tables(args, "departures", rows, departures_table(rows, args.seconds))
+
+
 def cmd_invariance(args: argparse.Namespace) -> int:
-    from biped_sim.sweeps import ground_invariance
+    from biped_sim.sweeps import ground_invariance, invariance_table
 
     out = ground_invariance(args.controller, args.seconds, args.workers, _sets(args.set))
+    table = invariance_table(out)
     if args.json:
         _write_json(args.json, out)
     if args.plot:
         from biped_sim.plots import plot_invariance
 
         plot_invariance(out, args.plot)
-    rng = out["range_flat"]
-    for key in ("rms_vs_flat_-5", "rms_vs_flat_+5"):
-        diffs = ", ".join(
-            f"{name} {value:.2f} {'mm' if name.endswith('mm') else 'deg'} ({100 * value / rng[name]:.0f} % of its range)"
-            for name, value in out[key].items()
-        )
-        print(f"{key}: {diffs}")
+    _readme(args, "invariance", table)
     return 0
 
 
@@ -472,15 +479,21 @@ def parser() -> argparse.ArgumentParser:
         "flat, +5 and -5 degrees without and with load-cell noise and filter",
         cmd_walks,
     )
-    for sp, name in ((ab, "ablation"), (wk, "walks")):
-        sp.add_argument(
-            "--readme", metavar="FILE", help=f"replace the table between the {name} markers"
-        )
-        sp.add_argument("--marker", help=f"the markers' name (default: {name})")
+    dp = _sweep(
+        sub,
+        "departures",
+        "where the simulation departs from the paper, each switched off on -5, 0 and +5 degrees",
+        cmd_departures,
+    )
     iv = _sweep(
         sub, "invariance", "Fig. 1: lateral CoP and joint angles over a gait cycle", cmd_invariance
     )
     iv.add_argument("--plot", metavar="FILE", help="write a PNG of the profiles")
+    for sp, name in ((ab, "ablation"), (wk, "walks"), (dp, "departures"), (iv, "invariance")):
+        sp.add_argument(
+            "--readme", metavar="FILE", help=f"replace the table between the {name} markers"
+        )
+        sp.add_argument("--marker", help=f"the markers' name (default: {name})")
     rp = sub.add_parser(
         "report", help="the paper's figures from fresh runs, and DIR/report.md with the numbers"
     )

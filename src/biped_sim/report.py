@@ -31,6 +31,7 @@ from biped_sim.sweeps import (
     ablation_row,
     ablation_table,
     invariance,
+    invariance_table,
     pool_size,
     posture_job,
     posture_row,
@@ -235,26 +236,12 @@ def _invariance(inv: dict[str, Any] | None, fallen: dict[float, RunResult]) -> l
             )
             + "."
         ]
-    names = list(inv["range_flat"])
-    unit = {n: "mm" if n.endswith("_mm") else "deg" for n in names}
-    head = " | ".join(n.removesuffix("_mm").replace("_", " ") for n in names)
-    rows = [
-        f"| {slope} deg | "
-        + " | ".join(
-            f"{inv[key][n]:.2f} {unit[n]} ({100 * inv[key][n] / inv['range_flat'][n]:.0f} %)"
-            for n in names
-        )
-        + " |"
-        for slope, key in (("-5", "rms_vs_flat_-5"), ("+5", "rms_vs_flat_+5"))
-    ]
     return [
         f"![Fig. 1]({FIGURES['fig1']})",
         "",
         "RMS difference of the cycle-averaged profiles from flat ground's (in % of its range):",
         "",
-        f"| ground | {head} |",
-        "|---" * (len(names) + 1) + "|",
-        *rows,
+        invariance_table(inv),
     ]
 
 

@@ -260,7 +260,7 @@ def unmet(summary: dict[str, Any], scenario: Scenario) -> list[str]:
             f"speed {1000 * summary['speed_mps']:.1f} mm/s < {1000 * c.min_speed_mps:.1f} mm/s "
             f"({distance:.2f} m in {summary['sim_s']:g} s)"
         )
-    if abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0.0):
+    if summary["steps"] and abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0):
         out.append(
             f"lateral drift {summary['lateral_m']:.3f} m > {c.max_lateral_fraction:.0%} of the distance"
         )

@@ -312,15 +312,21 @@ def walks(
     sets: dict[str, Any] | None = None,
 ) -> list[dict[str, Any]]:
     """The three grounds under each sensing variant: the walking outcomes of issue 3."""
-    jobs = [
-        (name, (sets or {}) | {"seconds": seconds} | overrides, controller)
-        for name, _ in GROUNDS
-        for _, overrides in SENSING_VARIANTS
-    ]
-    labels = [(slope, label) for _, slope in GROUNDS for label, _ in SENSING_VARIANTS]
+    labelled = walk_jobs(controller, seconds, sets)
+    results = run_many([job for _, job in labelled], workers)
     return [
-        walk_row(slope, label, r)
-        for (slope, label), r in zip(labels, run_many(jobs, workers), strict=True)
+        walk_row(slope, label, r) for ((slope, label), _), r in zip(labelled, results, strict=True)
+    ]
+
+
+def walk_jobs(
+    controller: str | None, seconds: float, sets: dict[str, Any] | None = None
+) -> list[tuple[tuple[float, str], Job]]:
+    """The walks' runs, each with its (slope, sensing variant's label): grounds x variants."""
+    return [
+        ((slope, label), (name, (sets or {}) | {"seconds": seconds} | overrides, controller))
+        for name, slope in GROUNDS
+        for label, overrides in SENSING_VARIANTS
     ]
 
 
@@ -442,6 +448,26 @@ def invariance(walks_by_slope: dict[float, RunResult], skip_s: float = 10.0) -> 
         }
     out["range_flat"] = {n: float(np.ptp(v)) for n, v in flat.items()}
     return out
+
+
+def invariance_table(inv: dict[str, Any]) -> str:
+    """`invariance`'s RMS differences from flat ground as a Markdown table, each in % of its
+    range on flat ground."""
+    names = list(inv["range_flat"])
+    unit = {n: "mm" if n.endswith("_mm") else "deg" for n in names}
+    head = " | ".join(n.removesuffix("_mm").replace("_", " ") for n in names)
+    rows = [
+        f"| {slope} deg | "
+        + " | ".join(
+            f"{inv[key][n]:.2f} {unit[n]} ({100 * inv[key][n] / inv['range_flat'][n]:.0f} %)"
+            for n in names
+        )
+        + " |"
+        for slope, key in (("-5", "rms_vs_flat_-5"), ("+5", "rms_vs_flat_+5"))
+    ]
+    return "\n".join(
+        [f"| RMS difference from flat | {head} |", "|---" * (len(names) + 1) + "|", *rows]
+    )
 
 
 # --- the two-link model: eq. (15) over forces, Routh-Hurwitz over gains --------------------------

@@ -1,0 +1,228 @@
+"""Where the simulation departs from the paper, why, and what switching each departure off
+measures: `biped-sim departures` runs every switch on the three grounds and writes the table."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from biped_sim.run import RunResult
+from biped_sim.sweeps import GROUNDS, Job, run_many
+
+
+@dataclass(frozen=True)
+class Departure:
+    """One place where the model or the controller is not the paper's."""
+
+    topic: str
+    paper: str
+    here: str
+    why: str
+    switch: dict[str, Any] = field(default_factory=dict)
+    """`--set` overrides that switch it off (or to the paper's form); empty: built in."""
+
+
+DEPARTURES = (
+    Departure(
+        "gravity term on slopes",
+        "`M g P_CoP` from the measured CoP (eq. 24's slope form)",
+        '`gravity = "model"`: `-dV/dphi` (double support) and `M g L sin(theta)` (single) from '
+        "the encoders and the model's masses, in the sole's frame",
+        "the raw `M g P_CoP` feeds the ankle torque back through the CoP and falls (README, the "
+        "ablation); the model's term needs no slope, which the controller never learns",
+        {"gravity": "cop"},
+    ),
+    Departure(
+        "single-support law",
+        "eq. (2) (force feedback) on the support ankle, the CoP at the foot's centre",
+        "eq. (24) on the support ankle roll with `P_d` 20 mm inward of the foot's centre, 20 mm "
+        "more after 0.3 s (the paper's slant that promotes landing)",
+        "eq. (24) is eq. (2) with the CoP as the feedback variable (the paper offers both); the "
+        "inward `P_d` keeps the CoM over the support foot while the other swings",
+        {"single_support.p_d_m": 0.0},
+    ),
+    Departure(
+        "the slant late in single support",
+        "the support ankle slants the body toward the swing side late in the phase",
+        "the same, as a 20 mm step of `P_d` after 0.3 s (`single_support.slant_m`)",
+        "the paper gives no size or timing",
+        {"single_support.slant_m": 0.0},
+    ),
+    Departure(
+        "kp, kd reference in double support",
+        "eq. (24) on phi with `theta_d` (not given for double support)",
+        "kp, kd act on a CoM quintic (the same 0.8 s and end point as `P_d(t)`), seen through "
+        "`dCoM/dphi`",
+        "a fixed `phi_d` would hold the body back while `P_d` moves; built in, not switchable",
+    ),
+    Departure(
+        "ankle pitches",
+        "not stated for walking (the sagittal hip motor gives zero output in double support)",
+        '`sagittal.mode = "square"`: each support sole held square to the torso by a PD',
+        "the gait controls the lateral plane only, as the paper's does; `cop` runs eq. (24) on "
+        "the sagittal CoP instead (README, the option)",
+        {"sagittal.mode": "cop"},
+    ),
+    Departure(
+        "swing ankle",
+        "not stated",
+        "a PD holds the swing sole parallel to the support sole, softened to 0.3 after 0.3 s",
+        "without it the swing foot hangs at whatever angle its ankle's inertia leaves",
+        {"swing_ankle.kp": 0.0, "swing_ankle.kd": 0.0},
+    ),
+    Departure(
+        "hip sway in single support",
+        "PD trajectory tracking without gravity compensation",
+        "the same (`hips.sway_feedforward = false`), on the torso's roll relative to the "
+        "support sole, with a 0.15 rad sin^2 lift bump over 0.4 s",
+        "the lift bump is the trajectory that lifts the swing foot; with the swing leg's weight "
+        "held by a feed-forward (`true`, the default before issue 9) the gait needed less bump",
+        {"hips.sway_feedforward": True},
+    ),
+    Departure(
+        "the lift bump",
+        "a trajectory (its shape not given)",
+        "0.15 rad of torso roll, sin^2 over 0.4 s",
+        "without it the swing foot drags (below: no clearance)",
+        {"hips.lift_rad": 0.0},
+    ),
+    Departure(
+        "load-cell filter",
+        '"the integral operation as the low-pass filter" against high-frequency noise',
+        "a 25 Hz second-order Butterworth on each cell (`filter.cutoff_hz`)",
+        "the paper does not give its filter; without noise the filter changes little (below); "
+        "with 1 N of noise it is what walks (README, the walks table)",
+        {"filter.cutoff_hz": 0.0},
+    ),
+    Departure(
+        "switching CoP",
+        "double -> single support when the monitored CoP reaches a threshold",
+        "the CoP low-passed at 10 Hz (`double_support.switch_cutoff_hz`), within 20 mm of the new "
+        "foot's centre",
+        "right after landing the CoP chatters across the threshold",
+        {"double_support.switch_cutoff_hz": 200.0},
+    ),
+    Departure(
+        "dwell times",
+        "none stated",
+        "0.15 s in each phase before it may switch (`min_dwell_s`)",
+        "landing transients would switch straight back",
+        {"double_support.min_dwell_s": 0.0, "single_support.min_dwell_s": 0.0},
+    ),
+    Departure(
+        "touchdown",
+        "single -> double support when the swing foot's force is non-zero",
+        "above 0.075 W (3.0 N) after it first fell below 0.0125 W (0.5 N)",
+        "a threshold above the cells' noise, with hysteresis; built in",
+    ),
+    Departure(
+        "P_d's start",
+        "the CoP at the start of double support",
+        "the support sole's CoP low-passed at 10 Hz (`double_support.start_cutoff_hz`)",
+        "the landing's impact throws the CoP across at touchdown",
+        {"double_support.start_cutoff_hz": 200.0},
+    ),
+    Departure(
+        "FALLEN",
+        "none",
+        "total load below 0.25 W for 0.2 s: the controller's motors go to zero",
+        "a safe stop; never reached while walking, and the judge takes falls from the simulated "
+        "torso, never from this phase; built in",
+    ),
+    Departure(
+        "soles and cells",
+        '160 mm long, "square-shaped" soles, a load cell at each corner',
+        "160 x 130 mm, the cells (and the contacts, 4 mm spheres) at (+-70, +-55) mm: 10 mm in "
+        "from the corners",
+        "the width is not given (models/biped/README.md); built in",
+    ),
+    Departure(
+        "actuators and sensing",
+        "DC servo motors on current drivers, encoders, load cells on a PC loop (rate not given)",
+        "ideal torque sources within +-8 N m (hips) and +-4 N m (ankles), 1 kHz control, exact "
+        "encoders, no latency",
+        "the paper gives no motor data; built in",
+    ),
+)
+
+
+def departure_jobs(
+    controller: str | None, seconds: float, sets: dict[str, Any] | None = None
+) -> list[Job]:
+    """Every switchable departure switched off, on each ground."""
+    return [
+        (name, (sets or {}) | d.switch | {"seconds": seconds}, controller)
+        for d in DEPARTURES
+        if d.switch
+        for name, _ in GROUNDS
+    ]
+
+
+def departures(
+    controller: str | None,
+    seconds: float,
+    workers: int | None = None,
+    sets: dict[str, Any] | None = None,
+) -> list[dict[str, Any]]:
+    """Each departure with, where it can be switched off, the summaries on the three grounds."""
+    results = iter(run_many(departure_jobs(controller, seconds, sets), workers))
+    rows = []
+    for d in DEPARTURES:
+        runs = [next(results) for _ in GROUNDS] if d.switch else []
+        rows.append(
+            {
+                "topic": d.topic,
+                "switch": d.switch,
+                "runs": [
+                    {"slope_deg": s} | outcome_row(r)
+                    for (_, s), r in zip(GROUNDS, runs, strict=False)
+                ],
+            }
+        )
+    return rows
+
+
+def outcome_row(result: RunResult) -> dict[str, Any]:
+    """What the table shows of a run."""
+    s = result.summary
+    keys = ("outcome", "fell_at_s", "success", "unmet", "steps", "distance_m")
+    return {k: s[k] for k in keys} | {"clearance_mm": s["min_swing_clearance_mm"]}
+
+
+def measured(run: dict[str, Any]) -> str:
+    """One ground's run in a few words: walks (distance, clearance), fell (when), or no fall
+    with the part of the criterion it first missed (no steps, speed, lateral, swing clearance,
+    saturation)."""
+    if run["outcome"] == "fell":
+        return f"fell at {run['fell_at_s']:.1f} s"
+    if run["outcome"] != "ok":
+        return run["outcome"]
+    clearance = run["clearance_mm"]
+    what = f"{run['distance_m']:.2f} m" + ("" if clearance is None else f", {clearance:.1f} mm")
+    if run["success"]:
+        return f"walks {what}"
+    missed = run["unmet"][0]
+    return f"no fall ({missed if missed == 'no steps' else missed.split()[0]}) {what}"
+
+
+def departures_table(rows: list[dict[str, Any]], seconds: float) -> str:
+    """The departures as a Markdown table, the measured effect of each switch on -5, 0, +5 deg."""
+    lines = [
+        (
+            "| | the paper | here (the default) | why | switch (`--set`) | "
+            f"measured, {seconds:g} s: -5 / 0 / +5 deg |"
+        ),
+        "|---|---|---|---|---|---|",
+    ]
+    for d, row in zip(DEPARTURES, rows, strict=True):
+        switch = " ".join(f"`{k}={_toml(v)}`" for k, v in d.switch.items()) or "built in"
+        effect = " / ".join(measured(r) for r in row["runs"])
+        lines.append(f"| {d.topic} | {d.paper} | {d.here} | {d.why} | {switch} | {effect} |")
+    return "\n".join(lines)
+
+
+def _toml(value: Any) -> str:
+    """A `--set` value as typed at the command line."""
+    if isinstance(value, bool):
+        return str(value).lower()
+    return value if isinstance(value, str) else f"{value:g}"
