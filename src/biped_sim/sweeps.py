@@ -404,7 +404,9 @@ def cycle_profiles(
             for a, b in itertools.pairwise(starts)
         ]
         out[name] = (
-            np.mean(cycles, axis=0) if cycles else np.full((CYCLE_SAMPLES, values.shape[1]), np.nan)
+            np.nanmean(cycles, axis=0)
+            if cycles
+            else np.full((CYCLE_SAMPLES, values.shape[1]), np.nan)
         )
     return out
 
@@ -435,7 +437,7 @@ def invariance(walks_by_slope: dict[float, RunResult], skip_s: float = 10.0) -> 
             )
         p = cycle_profiles(result, ("true_cop", "qpos"), skip_s)
         adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
-        profiles[slope] = {"cop_y_mm": 1000.0 * p["true_cop"][:, 1]} | {
+        profiles[slope] = {"lateral_CoP_mm": 1000.0 * p["true_cop"][:, 1]} | {
             j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
         }
     flat = profiles[0.0]
