@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from biped_sim.gait import Phase, PhaseMachine
-from biped_sim.kinematics import MOTORS, load_robot
+from biped_sim.kinematics import CELLS, MOTORS, load_robot
 from biped_sim.sensing import Observation
 from biped_sim.settings import CONTROLLER_DIR, ControllerSettings, read_toml, validate
 from biped_sim.walk import WalkBalance
@@ -78,3 +78,27 @@ def test_controller_needs_only_an_observation(settings) -> None:
     assert np.isfinite(u).all()
     limits = robot.actuator_ctrlrange[:, 1]
     assert (np.abs(u) <= limits).all()
+
+
+@pytest.mark.parametrize("reset", [False, True])
+def test_sagittal_integral_resets_at_phase_changes_only_when_asked(settings, reset: bool) -> None:
+    """`sagittal.mode = "cop"`: the integral of P_x - p_d_m runs on over the switch to single
+    support by default, and with `sagittal.reset_integral` restarts there, as the lateral one
+    does (hand-built loads, front cells carrying 3/4: P_x = +35 mm on the home pose)."""
+    sg = settings.sagittal.model_copy(update={"mode": "cop", "reset_integral": reset})
+    ctrl = WalkBalance(settings.model_copy(update={"sagittal": sg}), load_robot())
+    w, dt = ctrl.weight, ctrl.dt
+    front = np.array([1.5 if "front" in c else 0.5 for c in CELLS])
+    both, left = w / 8 * front, w / 4 * front * np.array([c.startswith("left") for c in CELLS])
+    t, steps = 0.0, 0
+    for loads in [both] * 200 + [left] * 100:
+        before = ctrl.sag_integral
+        ctrl.step(Observation(t, np.zeros(6), np.zeros(6), loads))
+        t, steps = t + dt, steps + 1
+        if ctrl.machine.phase is not Phase.DOUBLE_SUPPORT:
+            break
+    assert ctrl.machine.phase is Phase.LEFT_SUPPORT and steps < 300
+    p_x = 0.035  # [m] each step adds (P_x - p_d_m) dt
+    assert before == pytest.approx(p_x * (steps - 1) * dt, rel=1e-6)
+    expected = p_x * dt if reset else p_x * steps * dt  # the switching step itself counts
+    assert ctrl.sag_integral == pytest.approx(expected, rel=1e-6)

@@ -98,8 +98,9 @@ class Sagittal(_Settings):
 
     `square` holds each sole square to the torso (hip pitch + ankle pitch = 0, the phases'
     `pitch_kp`, `pitch_kd`): the robot tilts with the floor. `cop` is eq. (24) on the sagittal CoP
-    (x in the sole frame) with the selected gravity term, in both phases, its integral carried
-    over phase changes: the posture finds the slope.
+    (x in the sole frame) with the selected gravity term, in both phases: the posture finds the
+    slope. Its integral is carried over phase changes, or with `reset_integral` reset at each,
+    as the lateral one is.
     """
 
     mode: Literal["square", "cop"]
@@ -107,6 +108,7 @@ class Sagittal(_Settings):
         Gains  # kp, kd on the torso's lean on the soles, -(hip + ankle pitch); kf on P_x - p_d_m
     )
     p_d_m: float = Field(ge=-0.06, le=0.06)  # [m] desired CoP x from the sole's centre
+    reset_integral: bool = False  # for "cop": the integral of P_x - p_d_m reset at phase changes
 
 
 class DoubleSupport(_Settings):

@@ -70,7 +70,8 @@ class WalkBalance:
         self.dt = 1.0 / settings.rate_hz
         self.cop_filter = LowPass(settings.gravity_cop_cutoff_hz, settings.rate_hz, 1)
         self.cop_x_filter = LowPass(settings.gravity_cop_cutoff_hz, settings.rate_hz, 1)
-        self.sag_integral = 0.0  # of P_CoP,x - P_d,x, eq. (24) on the ankle pitches; never reset
+        self.sag_integral = 0.0  # of P_CoP,x - P_d,x, eq. (24) on the ankle pitches
+        # (reset at phase changes only with sagittal.reset_integral)
         self.integral = 0.0  # of P_CoP - P_d, eq. (24); reset at every phase change
         self.frame = "right"  # double support's frame: the sole the CoP leaves
         self.switch_cop: float | None = None  # low-passed lateral CoP for the switching rule
@@ -130,6 +131,8 @@ class WalkBalance:
         cop_y = self.switch_cop or 0.0  # read in double support only
         if machine.update(obs.time, left, right, cop_y, target_y):
             self.integral = 0.0
+            if s.sagittal.reset_integral:
+                self.sag_integral = 0.0
             if machine.phase is Phase.DOUBLE_SUPPORT:
                 self.frame = "left" if before is Phase.LEFT_SUPPORT else "right"
                 self.switch_cop, self.ds_start = None, None
