@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from biped_sim.errors import ConfigError
-from biped_sim.plots import plot_success
-from biped_sim.results import ResultsFile, axis, read_rows, success_grid
+from biped_sim.plots import plot_success, plot_success_facets
+from biped_sim.results import ResultsFile, axis, facet_grids, read_rows, success_grid
 from biped_sim.settings import SWEEP_DIR
 from biped_sim.stability import kf_window
 from biped_sim.sweep_spec import load_spec
@@ -212,9 +212,40 @@ def test_the_success_grid_counts_runs_ok_per_cell_and_plots(tmp_path: Path) -> N
     ]
     grid = success_grid(rows, "slope", "push")
     assert grid.labels == ("slope", "push y") and grid.x_values == [0.0, 5.0]
-    assert grid.ok.tolist() == [[1, 1], [0, 1]] and grid.runs.tolist() == [[2, 1], [1, 1]]
+    assert grid.hits.tolist() == [[1, 1], [0, 1]] and grid.runs.tolist() == [[2, 1], [1, 1]]
     plot_success(grid, tmp_path / "map.png", "test")
     assert (tmp_path / "map.png").stat().st_size > 10_000
+
+
+def test_the_grid_counts_by_the_success_criterion_and_splits_into_facets(tmp_path: Path) -> None:
+    """`success`: runs that met the criterion, not runs that merely did not fall; facets: one
+    grid per value of a third parameter, all on the values of the whole sweep."""
+    rows = [
+        {"slope": s, "kf": k, "form": f, "outcome": o, "success": ok}
+        for s, k, f, o, ok in [
+            (0, 1, "model", "ok", True),
+            (5, 1, "model", "ok", False),  # walked too slowly: ok, not a success
+            (0, 2, "model", "fell", False),
+            (0, 1, "none", "ok", True),
+            (5, 2, "none", "ok", True),
+        ]
+    ]
+    assert success_grid(rows, "slope", "kf").hits.tolist() == [[2, 1], [0, 1]]
+    grid = success_grid(rows, "slope", "kf", "success")
+    assert grid.hits.tolist() == [[2, 0], [0, 1]] and grid.measure == "success"
+    assert grid.ended_ok.tolist() == [[2, 1], [0, 1]]  # the cell at +5 holds a run that walked
+    panels = facet_grids(rows, "slope", "kf", "form", "success")
+    assert [label for label, _ in panels] == ["form = model", "form = none"]
+    (_, model), (_, none) = panels
+    assert model.x_values == none.x_values == [0.0, 5.0] and model.y_values == [1.0, 2.0]
+    assert model.hits.tolist() == [[1, 0], [0, 0]] and model.runs.tolist() == [[1, 1], [1, 0]]
+    assert none.hits.tolist() == [[1, 0], [0, 1]] and none.runs.tolist() == [[1, 0], [0, 1]]
+    assert [label for label, _ in facet_grids(rows, "form", "kf", "slope")] == [
+        "slope = 0",
+        "slope = 5",
+    ]
+    plot_success_facets(panels, tmp_path / "facets.png", "test")
+    assert (tmp_path / "facets.png").stat().st_size > 10_000
 
 
 def test_a_pendulum_gains_sweep_gets_the_routh_hurwitz_window(tmp_path, pendulum_params) -> None:
@@ -250,3 +281,45 @@ def test_an_unreachable_scheduler_is_bad_input(tmp_path: Path) -> None:
     spec = load_spec(write(tmp_path, PENDULUM))
     with pytest.raises(ConfigError, match="--scheduler: nowhere: expected a Dask scheduler"):
         run_sweep(spec, tmp_path / "out", scheduler="nowhere", progress=False)
+
+
+@pytest.mark.parametrize(
+    "flags, expected",
+    [
+        (["--measure", "walks"], "--measure: walks: expected one of ok, success"),
+        (["--facet", "balance.kd"], "--facet: balance.kd: expected with --plot FILE"),
+        (["--measure", "success"], "--measure: success: expected with --plot FILE"),
+        (
+            ["--plot", "m.png", "--facet", "balance.kp"],
+            (
+                "--facet: balance.kp: expected a swept parameter other than the heat map's axes "
+                "(balance.kd)"
+            ),
+        ),
+        (
+            ["--plot", "m.png", "--facet", "noise"],
+            "--facet: noise: expected a swept parameter other than the heat map's axes",
+        ),
+    ],
+)
+def test_bad_measure_or_facet_is_one_line_and_exit_2_before_any_run(
+    tmp_path: Path, capsys, flags: list[str], expected: str
+) -> None:
+    from biped_sim.cli import main
+
+    spec = write(tmp_path, PENDULUM + '"balance.kd" = [1.0, 1.5]\n', "gains.toml")
+    out = tmp_path / "out"
+    assert main(["sweep", str(spec), "--out", str(out), "--quiet", *flags]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"biped-sim: error: {expected}")
+    assert len(err.strip().splitlines()) == 1 and not out.exists()  # before any run
+
+
+def test_the_sweep_command_maps_success_in_facets(tmp_path: Path) -> None:
+    from biped_sim.cli import main
+
+    spec = write(tmp_path, PENDULUM + '"balance.kd" = [1.0, 1.5]\n', "gains.toml")
+    png = tmp_path / "map.png"
+    argv = ["sweep", str(spec), "--out", str(tmp_path / "out"), "--workers", "2", "--quiet"]
+    assert main([*argv, "--plot", str(png), "--measure", "success", "--facet", "balance.kd"]) == 0
+    assert len(read_rows(tmp_path / "out" / "gains.csv")) == 8 and png.stat().st_size > 10_000

@@ -294,7 +294,7 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from biped_sim.results import read_rows
+    from biped_sim.results import MEASURES, read_rows
     from biped_sim.settings import SWEEP_DIR, resolve
     from biped_sim.sweep_spec import load_spec, run_key
     from biped_sim.sweeps import run_sweep
@@ -309,6 +309,20 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         raise ConfigError(
             "--axes", args.axes, f"expected two of the swept parameters {', '.join(spec.axes)}"
         )
+    measure = args.measure or "ok"
+    if measure not in MEASURES:
+        raise ConfigError("--measure", measure, f"expected one of {', '.join(MEASURES)}")
+    for flag in ("measure", "facet"):
+        if getattr(args, flag) is not None and not args.plot:
+            raise ConfigError(f"--{flag}", getattr(args, flag), "expected with --plot FILE")
+    others = [a for a in spec.axes if a not in axes]
+    if args.facet is not None and args.facet not in others:
+        raise ConfigError(
+            "--facet",
+            args.facet,
+            "expected a swept parameter other than the heat map's axes"
+            f" ({', '.join(others) or 'the spec sweeps no other'})",
+        )
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
     keys = {r.key for r in spec.runs()}
     rows = [r for r in read_rows(path) if run_key(r["overrides"]) in keys]
@@ -318,14 +332,19 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     counts = ", ".join(f"{o} {outcomes.count(o)}" for o in (*OUTCOMES, "failed"))
     print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
     if args.plot:
-        from biped_sim.plots import plot_success
-        from biped_sim.results import success_grid
+        from biped_sim.plots import plot_success, plot_success_facets
+        from biped_sim.results import facet_grids, success_grid
         from biped_sim.sweeps import stability_boundary
 
-        grid = success_grid(rows, axes[0], axes[1])
+        title = f"{spec.path.stem}: {spec.scenario}"
+        if args.facet is not None:
+            panels = facet_grids(rows, axes[0], axes[1], args.facet, measure)
+            plot_success_facets(panels, args.plot, title)
+            return 0
+        grid = success_grid(rows, axes[0], axes[1], measure)
         kp = grid.x_values if axes[0] == "balance.kp" else grid.y_values
         curves = stability_boundary(spec, axes[0], axes[1], kp)
-        plot_success(grid, args.plot, f"{spec.path.stem}: {spec.scenario}", curves)
+        plot_success(grid, args.plot, title, curves)
     return 0
 
 
@@ -448,9 +467,20 @@ def parser() -> argparse.ArgumentParser:
     sw.add_argument(
         "--samples", type=int, help="random draws (default: the spec's [random] samples)"
     )
-    sw.add_argument("--plot", metavar="FILE", help="write a PNG heat map of the runs ended ok")
+    sw.add_argument(
+        "--plot", metavar="FILE", help="write a PNG heat map of the runs ended ok (--measure)"
+    )
     sw.add_argument(
         "--axes", metavar="X,Y", help="the heat map's parameters (default: the first two)"
+    )
+    sw.add_argument(
+        "--measure",
+        metavar="ok|success",
+        help="what the map counts: runs ended ok (did not fall; the default) or runs that met "
+        "the scenario's success criterion",
+    )
+    sw.add_argument(
+        "--facet", metavar="KEY", help="one heat-map panel per value of this swept parameter"
     )
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep)

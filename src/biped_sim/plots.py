@@ -10,12 +10,13 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
+import matplotlib.collections
 import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
 from biped_sim.metrics import DOUBLE, at_reference
-from biped_sim.results import SuccessGrid
+from biped_sim.results import MEASURES, SuccessGrid
 from biped_sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
@@ -150,12 +151,55 @@ Curve2D = tuple[str, np.ndarray, np.ndarray]
 def plot_success(
     grid: SuccessGrid, path: str | Path, title: str, curves: tuple[Curve2D, ...] = ()
 ) -> None:
-    """Heat map of the fraction of runs that ended ok at each pair of parameter values (equal
-    cells, the values on the ticks), the counts when cells pool several runs, and `curves`
-    (label, x, y) in parameter values over it (numeric axes only)."""
+    """Heat map of the fraction of runs that count under the grid's measure (ended ok, or met
+    the success criterion) at each pair of parameter values (equal cells, the values on the
+    ticks), the counts when cells pool several runs, and `curves` (label, x, y) in parameter
+    values over it (numeric axes only)."""
     fig, ax = plt.subplots(figsize=(7.5, 5))
+    mesh = _success_panel(ax, grid, curves)
+    fig.colorbar(mesh, ax=ax, label=f"fraction of runs {MEASURES[grid.measure]}")
+    ax.set_title(title)
+    _save(fig, path)
+
+
+def plot_success_facets(
+    panels: list[tuple[str, SuccessGrid]], path: str | Path, title: str, columns: int = 4
+) -> None:
+    """`plot_success` for several grids on the same axes (a sweep's runs split by one swept
+    parameter), one panel each with its title, `columns` to a row, one colour bar."""
+    n = len(panels)
+    cols = min(n, columns)
+    rows = math.ceil(n / cols)
+    fig, axes = plt.subplots(
+        rows,
+        cols,
+        figsize=(3.4 * cols + 1.2, 3.2 * rows + 0.5),
+        squeeze=False,
+        layout="constrained",
+    )
+    mesh = None
+    for k, (ax, (label, grid)) in enumerate(zip(axes.flat, panels, strict=False)):
+        mesh = _success_panel(ax, grid)
+        ax.set_title(label, fontsize=9)
+        if k % cols:
+            ax.set_ylabel("")
+    for ax in axes.flat[n:]:
+        ax.set_visible(False)
+    if mesh is not None:
+        measure = MEASURES[panels[0][1].measure]
+        fig.colorbar(mesh, ax=axes.ravel().tolist(), label=f"fraction of runs {measure}")
+    fig.suptitle(title, fontsize=10)
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)  # constrained layout, not _save's tight_layout: one colour bar
+    plt.close(fig)
+
+
+def _success_panel(
+    ax: plt.Axes, grid: SuccessGrid, curves: tuple[Curve2D, ...] = ()
+) -> matplotlib.collections.QuadMesh:
+    """Draw one success heat map into `ax`; returns its mesh for a colour bar."""
     ny, nx = grid.runs.shape
-    fraction = np.where(grid.runs > 0, grid.ok / np.maximum(grid.runs, 1), np.nan)
+    fraction = np.where(grid.runs > 0, grid.hits / np.maximum(grid.runs, 1), np.nan)
     mesh = ax.pcolormesh(
         np.arange(nx + 1) - 0.5,
         np.arange(ny + 1) - 0.5,
@@ -165,12 +209,15 @@ def plot_success(
         vmax=1.0,
         edgecolors="w",
     )
-    fig.colorbar(mesh, ax=ax, label="fraction of runs ended ok")
-    if grid.runs.max() > 1:
-        for j, i in itertools.product(range(ny), range(nx)):
-            if grid.runs[j, i]:
-                text = f"{grid.ok[j, i]}/{grid.runs[j, i]}"
-                ax.text(i, j, text, ha="center", va="center", fontsize=7)
+    pooled = grid.runs.max() > 1
+    for j, i in itertools.product(range(ny), range(nx)):
+        # By the criterion, the runs that did not fall but missed it are told apart from falls.
+        missed = 0 if grid.ended_ok is None else grid.ended_ok[j, i] - grid.hits[j, i]
+        texts = [f"{grid.hits[j, i]}/{grid.runs[j, i]}"] if pooled and grid.runs[j, i] else []
+        if grid.measure != "ok" and missed > 0:
+            texts.append(f"{missed} no fall" if pooled else "no fall")
+        if texts:
+            ax.text(i, j, "\n".join(texts), ha="center", va="center", fontsize=7)
     for axis, values, numeric in (
         (ax.xaxis, grid.x_values, grid.numeric[0]),
         (ax.yaxis, grid.y_values, grid.numeric[1]),
@@ -185,8 +232,7 @@ def plot_success(
         ax.legend(fontsize=8, loc="upper right")
     ax.set_xlabel(grid.labels[0])
     ax.set_ylabel(grid.labels[1])
-    ax.set_title(title)
-    _save(fig, path)
+    return mesh
 
 
 def _save(fig: plt.Figure, path: str | Path) -> None:
