@@ -60,6 +60,26 @@ def test_a_spec_expands_to_the_grid_times_the_random_draws(tmp_path: Path) -> No
     assert [r.key for r in load_spec(spec.path).runs()] == [r.key for r in runs]  # seeded
 
 
+VARIANTS = """
+[variants]
+raw = { gravity = "model", "filter.cutoff_hz" = 0.0 }
+"low-passed" = { gravity = "model", "filter.cutoff_hz" = 25.0 }
+none = { gravity = "none" }
+"""
+
+
+def test_variants_multiply_the_grid_with_keys_that_change_together(tmp_path: Path) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM + VARIANTS))
+    runs = spec.runs()
+    assert spec.axes == ["balance.kp", "balance.kf", "variant"]
+    assert len(runs) == 4 * 3 and len({r.key for r in runs}) == 12
+    assert [r.params["variant"] for r in runs[:3]] == ["raw", "low-passed", "none"]
+    low = runs[1].overrides
+    assert low["gravity"] == "model" and low["filter.cutoff_hz"] == 25.0 and low["seconds"] == 2.5
+    assert "filter.cutoff_hz" not in runs[2].overrides  # none: the file's value
+    assert {r.params["balance.kf"] for r in runs if r.params["variant"] == "none"} == {-0.2, 0.14}
+
+
 @pytest.mark.parametrize(
     "text, expected",
     [
@@ -78,6 +98,20 @@ def test_a_spec_expands_to_the_grid_times_the_random_draws(tmp_path: Path) -> No
         ),
         ('scenario = "pendulum"\n[random]\nnoise = [0.0, 1.0]\n', "random.samples: expected >= 1"),
         ('scenario = "pendulum"\n[set]\nnoise = -1.0\n', "set.noise: "),
+        ('scenario = "pendulum"\n[variants]\na = {}\n', "variants.a: expected a table of one"),
+        ('scenario = "pendulum"\n[variants]\na = 3\n', "variants.a: expected a valid dict"),
+        (
+            'scenario = "pendulum"\n[variants]\na = { gravity = "sideways" }\n',
+            "spec.toml: variants.a: ",  # ...gravity: expected 'model', 'cop' or 'none'
+        ),
+        (
+            'scenario = "pendulum"\n[grid]\nnoise = [0.0]\n[variants]\na = { noise = 1.0 }\n',
+            "variants.a.noise_n: expected a key not in [set], [grid] or [random]",
+        ),
+        (
+            'scenario = "pendulum"\n[variants]\na = { noise = 1.0 }\nb = { noise_n = 1.0 }\n',
+            "variants.b: expected settings unlike variant 'a''s",
+        ),
     ],
 )
 def test_bad_specs_give_one_line_errors(tmp_path: Path, text: str, expected: str) -> None:
@@ -318,8 +352,9 @@ def test_bad_measure_or_facet_is_one_line_and_exit_2_before_any_run(
 def test_the_sweep_command_maps_success_in_facets(tmp_path: Path) -> None:
     from biped_sim.cli import main
 
-    spec = write(tmp_path, PENDULUM + '"balance.kd" = [1.0, 1.5]\n', "gains.toml")
-    png = tmp_path / "map.png"
+    spec, png = write(tmp_path, PENDULUM + VARIANTS, "gains.toml"), tmp_path / "map.png"
     argv = ["sweep", str(spec), "--out", str(tmp_path / "out"), "--workers", "2", "--quiet"]
-    assert main([*argv, "--plot", str(png), "--measure", "success", "--facet", "balance.kd"]) == 0
-    assert len(read_rows(tmp_path / "out" / "gains.csv")) == 8 and png.stat().st_size > 10_000
+    assert main([*argv, "--plot", str(png), "--measure", "success", "--facet", "variant"]) == 0
+    rows = read_rows(tmp_path / "out" / "gains.csv")
+    assert [r["variant"] for r in rows].count("none") == 4 and len(rows) == 12
+    assert png.stat().st_size > 10_000

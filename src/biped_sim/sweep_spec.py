@@ -8,16 +8,22 @@ into runs. At its simplest:
     "double_support.balance.kf" = [-20.0, -10.0]   # or the dotted names --set takes
 
 Optional: `controller` (default: the scenario's), a `[set]` table of values fixed in every run,
-and a `[random]` table of `[low, high]` ranges drawn uniformly (integers when both ends are;
+a `[random]` table of `[low, high]` ranges drawn uniformly (integers when both ends are;
 componentwise for three-number keys) `samples` times from `draw_seed` (default 0): the same
-draws at every grid point.
+draws at every grid point, and a `[variants]` table of named override sets, for keys that change
+together; every grid point runs under each, its name swept as `variant`:
+
+    [variants]
+    model = { gravity = "model" }
+    "cop 0.5 Hz" = { gravity = "cop", gravity_cop_cutoff_hz = 0.5 }
 """
 
 from __future__ import annotations
 
 import itertools
 import json
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +50,11 @@ class SpecFile(_Settings):
     set: dict[str, Any] = Field(default_factory=dict)
     grid: dict[str, list[Any]] = Field(default_factory=dict)
     random: dict[str, Any] = Field(default_factory=dict)
+    variants: dict[str, dict[str, Any]] = Field(default_factory=dict)
+
+
+VARIANT = "variant"
+"""The swept parameter that names a run's `[variants]` entry."""
 
 
 def override_key(name: str) -> str:
@@ -80,14 +91,16 @@ class SweepSpec:
     ranges: dict[str, tuple[Any, Any]]  # spec name -> (low, high)
     samples: int
     seed: int
+    variants: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
 
     @property
     def axes(self) -> list[str]:
-        """The swept parameters' names, grid first."""
-        return [*self.grid, *self.ranges]
+        """The swept parameters' names, grid first, then the ranges and `variant`."""
+        return [*self.grid, *self.ranges, *([VARIANT] if self.variants else [])]
 
     def runs(self) -> list[Run]:
-        """Every grid point with every random draw (the grid alone without draws)."""
+        """Every grid point under every variant with every random draw (the grid alone without
+        draws or variants)."""
         rng = np.random.default_rng(self.seed)
         draws = [
             {name: _draw(rng, lo, hi) for name, (lo, hi) in self.ranges.items()}
@@ -97,12 +110,14 @@ class SweepSpec:
             dict(zip(self.grid, combo, strict=True))
             for combo in itertools.product(*self.grid.values())
         ]
+        variants: list[tuple[str | None, dict[str, Any]]] = [*self.variants.items()] or [(None, {})]
         runs = []
         for point in points:
-            for draw in draws:
-                params = point | draw
-                overrides = self.fixed | {override_key(k): v for k, v in params.items()}
-                runs.append(Run(params, overrides))
+            for name, sets in variants:
+                for draw in draws:
+                    params = point | draw | ({} if name is None else {VARIANT: name})
+                    swept = {override_key(k): v for k, v in (point | draw).items()}
+                    runs.append(Run(params, self.fixed | sets | swept))
         return runs
 
 
@@ -176,6 +191,36 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
     for name, (lo, hi) in ranges.items():
         for value in (lo, hi):
             check(f"random.{name}", fixed | {override_key(name): value})
+    variants = _variants(source, data, ranges, check, fixed)
     return SweepSpec(
-        path, data.scenario, data.controller, fixed, dict(data.grid), ranges, count, seed
+        path, data.scenario, data.controller, fixed, dict(data.grid), ranges, count, seed, variants
     )
+
+
+def _variants(
+    source: str,
+    data: SpecFile,
+    ranges: dict[str, tuple[Any, Any]],
+    check: Callable[[str, dict[str, Any]], None],
+    fixed: dict[str, Any],
+) -> dict[str, dict[str, Any]]:
+    """The `[variants]` table as settings keys: each a non-empty set of keys swept nowhere
+    else, valid with the fixed values, and no two alike."""
+    swept = {override_key(k) for k in (*data.grid, *ranges, *data.set)}
+    out: dict[str, dict[str, Any]] = {}
+    for name, sets in data.variants.items():
+        where = f"variants.{name}"
+        if not sets:
+            raise ConfigError(source, where, "expected a table of one or more settings")
+        overrides = {override_key(k): v for k, v in sets.items()}
+        clash = sorted(overrides.keys() & swept)
+        if clash:
+            raise ConfigError(
+                source, f"{where}.{clash[0]}", "expected a key not in [set], [grid] or [random]"
+            )
+        check(where, fixed | overrides)
+        same = [other for other, o in out.items() if o == overrides]
+        if same:
+            raise ConfigError(source, where, f"expected settings unlike variant {same[0]!r}'s")
+        out[name] = overrides
+    return out
