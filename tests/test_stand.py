@@ -20,10 +20,10 @@ def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
     assert s["load_sum_n"] == pytest.approx(
         s["model"]["weight_n"] * math.cos(math.radians(slope_deg)), rel=0.005
     )
-    # Still: the torso moved under 0.1 mm over the last 25 s (README: 0.007 mm on +-5 degrees,
-    # 0.024 on +-15), and the true CoP sits at P_d = 0 between the soles (README: < 1e-6 mm).
-    assert s["torso_drift_mm"] < 0.1
-    assert np.abs(s["final"]["cop_mm"]).max() < 1e-3
+    # Still: the torso moved under 0.05 mm over the last 25 s (README: 0.007 mm on +-5 degrees,
+    # 0.024 on +-15), and the true CoP sits at P_d = 0 between the soles (README: 1e-5 mm).
+    assert s["torso_drift_mm"] < 0.05
+    assert np.abs(s["final"]["cop_mm"]).max() < 1e-4
 
 
 def test_the_posture_adapts_to_the_slope() -> None:

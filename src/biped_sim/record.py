@@ -39,8 +39,12 @@ SKIP = {"time", "qpos", "ctrl", "load"}
 BLUE, ORANGE, GREY = (31, 119, 180), (255, 127, 14), (128, 128, 128)
 NAMES = {
     "cop": ["x", "y"],
+    "true_cop": ["x", "y"],
+    "cop_in_sole": ["left x", "left y", "right x", "right y"],
+    "other_sole": ["left x", "left y", "right x", "right y"],
     "torso": ["along", "across", "up"],
     "clearance": ["left", "right"],
+    "on_floor": ["left", "right"],
 }
 
 
@@ -284,7 +288,7 @@ def blueprint(series: list[str]) -> rrb.Blueprint:
     """The 3-D view beside the CoP against P_d, the load cells and the phase; every series in a
     second tab."""
     have = set(series)
-    cop = [f"/series/{n}" for n in ("cop", "p_d", "p_d_x") if f"series/{n}" in have]
+    cop = [f"/series/{n}" for n in ("cop", "true_cop", "p_d", "p_d_x") if f"series/{n}" in have]
     window = rrb.VisibleTimeRange(  # 3 s either side of the time cursor
         TIMELINE,
         start=rrb.TimeRangeBoundary.cursor_relative(seconds=-3.0),
@@ -294,8 +298,9 @@ def blueprint(series: list[str]) -> rrb.Blueprint:
         ("CoP against P_d [m]", cop),
         ("load cells [N] (left blue, right red)", ["/series/load"]),
     ]
-    if "series/phase" in have:
-        views.append(("phase (0 double, 1 left, 2 right)", ["/series/phase"]))
+    phases = [f"/series/{n}" for n in ("phase", "support") if f"series/{n}" in have]
+    if phases:
+        views.append(("phase and true support (0 double, 1 left, 2 right)", phases))
     balance = [
         rrb.TimeSeriesView(
             name=name,

@@ -1,0 +1,218 @@
+"""The README's walking numbers, each held within a stated band (issue 9).
+
+The tables are read from the README between their markers and the same runs are made once per
+module, in one process pool: a number that moves out of its band fails here. The ablation table
+must be exactly what `biped-sim ablation` writes.
+
+Bands, for runs that walked: steps +-2, distance and speed within 5 %, lateral drift within 1
+percentage point of the distance, swing clearance +-1 mm, saturation +-0.05 points, the
+double-support CoP RMS error +-1.5 mm and its lag +-10 ms; for runs that fell, the outcome word
+(the moment of a fall with noise and the filter off is chance: README, Walking), elsewhere the
+moment within 0.5 s; Fig. 1's RMS differences: the CoP's +-1 mm, the joints' +-0.2 degree.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from biped_sim.departures import DEPARTURES, departure_jobs, measured, outcome_row
+from biped_sim.kinematics import MOTORS
+from biped_sim.metrics import LEFT, RIGHT
+from biped_sim.settings import SWEEP_DIR
+from biped_sim.sweep_spec import load_spec
+from biped_sim.sweeps import (
+    GRAVITY_VARIANTS,
+    GROUNDS,
+    SENSING_VARIANTS,
+    ablation_jobs,
+    ablation_row,
+    ablation_table,
+    invariance,
+    run_job,
+    run_many,
+    walk_jobs,
+    walk_row,
+)
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+SECONDS = 60.0
+STEEP = (-9.0, -8.0, -7.0, -6.0, 12.0, 14.0, 16.0)  # [deg] the README's steep-slope table
+NUMBER = r"[-+]?\d+\.\d+"
+
+
+def readme_block(marker: str) -> str:
+    """The README's text between `marker`'s markers."""
+    pattern = rf"<!-- {marker}:start -->\n(.*?)\n<!-- {marker}:end -->"
+    block = re.search(pattern, README.read_text(), re.DOTALL)
+    assert block, f"README has no {marker} markers"
+    return block.group(1)
+
+
+def table(marker: str) -> list[list[str]]:
+    """The body rows of the README's table between `marker`'s markers, as cells."""
+    lines = readme_block(marker).strip().splitlines()[2:]
+    return [[c.strip() for c in line.strip("|").split("|")] for line in lines]
+
+
+@pytest.fixture(scope="module")
+def runs() -> dict[str, Any]:
+    """Every run of the walks, ablation and invariance tables (the default and `sagittal.mode =
+    cop`) and of the departures table, once."""
+    jobs: dict[str, list[Any]] = {}
+    for mode in ("square", "cop"):
+        sets = {"sagittal.mode": mode}
+        jobs[f"walks-{mode}"] = [job for _, job in walk_jobs(None, SECONDS, sets)]
+        jobs[f"ablation-{mode}"] = [job for _, job in ablation_jobs("flat", None, SECONDS, sets)]
+    jobs["departures"] = departure_jobs(None, SECONDS)
+    faults = load_spec(SWEEP_DIR / "faults.toml")
+    jobs["faults"] = [(faults.scenario, r.overrides, faults.controller) for r in faults.runs()]
+    jobs["steep"] = [("flat", {"slope_deg": slope, "seconds": 30.0}, None) for slope in STEEP]
+    flat = [job for group in jobs.values() for job in group]
+    results = iter(run_many(flat, None))
+    return {name: [next(results) for _ in group] for name, group in jobs.items()}
+
+
+def within(readme: str, value: float | None, band: float, rel: bool = False) -> bool:
+    if readme == "":
+        return value is None
+    expected = float(readme)
+    return value is not None and abs(value - expected) <= (band * abs(expected) if rel else band)
+
+
+@pytest.mark.parametrize("mode, marker", [("square", "walks"), ("cop", "walks-sagittal")])
+def test_the_walks_table_holds(runs: dict[str, Any], mode: str, marker: str) -> None:
+    rows = table(marker)
+    labelled = walk_jobs(None, SECONDS, {"sagittal.mode": mode})
+    assert len(rows) == len(labelled)
+    for cells, result, ((slope, label), _) in zip(
+        rows, runs[f"walks-{mode}"], labelled, strict=True
+    ):
+        assert (float(cells[0]), cells[1]) == (slope, label), cells
+        r = walk_row(slope, label, result)
+        where = f"{marker}: {cells[:2]}"
+        assert cells[2].split()[0] == r["outcome"], (where, r)
+        if r["outcome"] != "ok":
+            continue
+        lateral = 100 * abs(r["lateral_m"]) / r["distance_m"]
+        checks = {
+            "steps": within(cells[3], r["steps"], 2),
+            "distance": within(cells[4], r["distance_m"], 0.05, rel=True),
+            "lateral": within(cells[5], lateral, 1.0),
+            "speed": within(cells[6], 1000 * r["speed_mps"], 0.05, rel=True),
+            "clearance": within(cells[7], r["min_swing_clearance_mm"], 1.0),
+            "saturation": within(cells[8], 100 * r["saturation"], 0.05),
+            "CoP RMS": within(cells[9], r["cop_ds_rms_mm"], 1.5),
+            "CoP lag": within(cells[10], r["cop_ds_lag_ms"], 10.0),
+        }
+        assert all(checks.values()), (where, [k for k, ok in checks.items() if not ok], r)
+
+
+@pytest.mark.parametrize("mode, marker", [("square", "ablation"), ("cop", "ablation-sagittal")])
+def test_the_ablation_table_is_what_the_command_writes(
+    runs: dict[str, Any], mode: str, marker: str
+) -> None:
+    labelled = ablation_jobs("flat", None, SECONDS, {"sagittal.mode": mode})
+    rows = [
+        ablation_row(label, job, result)
+        for (label, job), result in zip(labelled, runs[f"ablation-{mode}"], strict=True)
+    ]
+    assert len(rows) == len(GROUNDS) * len(GRAVITY_VARIANTS)
+    expected = ablation_table(rows, SECONDS)
+    assert readme_block(marker) == expected, (
+        f"README's {marker} table differs from the runs: regenerate it with `biped-sim ablation"
+        f"{' --set sagittal.mode=cop' if mode == 'cop' else ''} --readme README.md"
+        f"{' --marker ' + marker if marker != 'ablation' else ''}`"
+    )
+
+
+@pytest.mark.parametrize("mode, marker", [("square", "invariance"), ("cop", "invariance-sagittal")])
+def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str) -> None:
+    """Fig. 1's figures from the walks table's three runs without noise."""
+    plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
+    walks = runs[f"walks-{mode}"][plain :: len(SENSING_VARIANTS)]
+    out = invariance(dict(zip((slope for _, slope in GROUNDS), walks, strict=True)))
+    rows = table(marker)
+    names = list(out["range_flat"])
+    for cells, key in zip(rows, ("rms_vs_flat_-5", "rms_vs_flat_+5"), strict=True):
+        for cell, name in zip(cells[1:], names, strict=True):
+            value = float(cell.split()[0])
+            band = 1.0 if name.endswith("_mm") else 0.2
+            assert abs(out[key][name] - value) <= band, (marker, cells[0], name, out[key][name])
+
+
+def test_the_departures_table_holds(runs: dict[str, Any]) -> None:
+    """Each switch's outcome on each ground: its words exactly, and for a walk its distance
+    within 5 % and its clearance +-1 mm, for a fall its moment within 0.5 s."""
+    rows = table("departures")
+    assert [cells[0] for cells in rows] == [d.topic for d in DEPARTURES]
+    results = iter(runs["departures"])
+    for d, cells in zip(DEPARTURES, rows, strict=True):
+        if not d.switch:
+            assert cells[-1] == "", d.topic
+            continue
+        for text, result in zip(cells[-1].split(" / "), [next(results) for _ in GROUNDS]):
+            now = measured(outcome_row(result))
+            words = [re.sub(NUMBER, "#", x) for x in (text, now)]
+            assert words[0] == words[1], (d.topic, text, now)
+            was, got = ([float(n) for n in re.findall(NUMBER, x)] for x in (text, now))
+            bands = [0.5] if text.startswith("fell") else [0.05 * abs(was[0]), 1.0]
+            assert all(abs(a - b) <= band for a, b, band in zip(was, got, bands)), (text, now)
+
+
+def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
+    """README, the ablation: in single support `W P_y = 1.05 (-tau) + c` on the true cells
+    (r^2 0.95-0.97), 1.03 through the filter (r^2 0.86-0.88); a 20 s flat walk. Bands: the slope
+    +-0.03, r^2 +-0.03."""
+    result = run_job(("flat", {"seconds": 20.0}, None))
+    s = result.series
+    weight = result.summary["model"]["weight_n"]
+    for foot, support in ((0, LEFT), (1, RIGHT)):
+        single = (s["support"] == support) & (s["phase"] == support)
+        tau = -s["ctrl"][single, MOTORS.index(f"{('left', 'right')[foot]}_ankle_roll")]
+        for p_y, (slope, r2) in (
+            (s["cop_in_sole"][single, foot, 1], (1.05, 0.96)),
+            (s["cop"][single, 1], (1.03, 0.87)),
+        ):
+            fit = np.polyfit(tau, weight * p_y, 1)[0]
+            assert fit == pytest.approx(slope, abs=0.03)
+            assert np.corrcoef(tau, weight * p_y)[0, 1] ** 2 == pytest.approx(r2, abs=0.03)
+
+
+def section_table(heading: str) -> list[list[str]]:
+    """The body rows of the first table after `heading` in the README."""
+    text = README.read_text()
+    lines = text[text.index(heading) :].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    end = next(i for i in range(start, len(lines)) if not lines[i].startswith("|"))
+    return [[c.strip() for c in line.strip("|").split("|")] for line in lines[start + 2 : end]]
+
+
+def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
+    """README, Faults: each fault's outcome word, its steps +-2 and distance within 5 %; the
+    first run of the spec is the walk without a fault."""
+    rows = section_table("### Faults")
+    results = runs["faults"][1:]
+    assert len(rows) == len(results)
+    for cells, result in zip(rows, results, strict=True):
+        s = result.summary
+        assert cells[1] == s["outcome"], (cells[0], s["outcome"])
+        assert abs(s["steps"] - int(cells[2])) <= 2, (cells[0], s["steps"])
+        assert within(cells[3], s["distance_m"], 0.05, rel=True), (cells[0], s["distance_m"])
+
+
+def test_the_steep_slopes_hold_with_the_models_term(runs: dict[str, Any]) -> None:
+    """README, claim 6: the default (`model`) row of the steep-slope table, 30 s walks: 'walks'
+    with its distance within 5 %, or 'fell' within 0.5 s."""
+    rows = section_table("**Steeper slopes at the default gains**")
+    model = next(cells for cells in rows if cells[0] == "model")
+    for text, result in zip(model[1:], runs["steep"], strict=True):
+        s, value = result.summary, float(re.findall(NUMBER, text)[0])
+        if text.startswith("fell"):
+            assert s["outcome"] == "fell" and abs(s["fell_at_s"] - value) <= 0.5, (text, s)
+        else:
+            assert s["success"] and within(str(value), s["distance_m"], 0.05, rel=True), (text, s)
