@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from biped_sim.departures import DEPARTURES, departure_jobs, measured, outcome_row
-from biped_sim.kinematics import MOTORS
+from biped_sim.kinematics import HINGES, MOTORS
 from biped_sim.metrics import LEFT, RIGHT
 from biped_sim.settings import SWEEP_DIR
 from biped_sim.sweep_spec import load_spec
@@ -216,3 +216,24 @@ def test_the_steep_slopes_hold_with_the_models_term(runs: dict[str, Any]) -> Non
             assert s["outcome"] == "fell" and abs(s["fell_at_s"] - value) <= 0.5, (text, s)
         else:
             assert s["success"] and within(str(value), s["distance_m"], 0.05, rel=True), (text, s)
+
+
+def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:
+    """README, the option: from 10 s on, with `square` soles the torso leans 5.7-6.4 degrees
+    downhill on +-5 degrees; with `cop` it is within 0.9-1.1 degree of the vertical on all three
+    grounds and the mean left ankle pitch is +3.95, -1.11 and -6.35 degrees on -5, 0 and +5
+    (bands: +-0.5 degree)."""
+    plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
+    ankle = 7 + HINGES.index("left_ankle_pitch")  # the scene's qpos: free joint, then HINGES
+    for mode in ("square", "cop"):
+        walks = runs[f"walks-{mode}"][plain :: len(SENSING_VARIANTS)]
+        for (_, slope), result, pitch_deg in zip(GROUNDS, walks, (3.95, -1.11, -6.35), strict=True):
+            s = result.series
+            late = s["time"] >= 10.0
+            downhill = -np.sign(slope) * np.degrees(s["pitch"][late].mean())
+            if mode == "square" and slope:
+                assert 5.2 <= downhill <= 6.9, (slope, downhill)
+            if mode == "cop":
+                assert abs(np.degrees(s["pitch"][late].mean())) <= 1.6, slope
+                got = np.degrees(s["qpos"][late, ankle].mean())
+                assert got == pytest.approx(pitch_deg, abs=0.5), slope

@@ -23,7 +23,7 @@ from biped_sim.errors import ConfigError
 from biped_sim.sweep_spec import is_number, run_key
 
 FIGURES = (
-    "outcome",  # ok, fell, diverged, or failed (the run raised, or its worker died)
+    "outcome",  # run.OUTCOMES, or failed (the run raised, or its worker died)
     "success",
     "sim_s",
     "fell_at_s",
