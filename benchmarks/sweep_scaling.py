@@ -17,7 +17,7 @@ import argparse
 import statistics
 import time
 
-from biped_sim.sweeps import Failed, run_each, run_figures
+from biped_sim.experiments.sweeps import Failed, run_each, run_figures
 
 
 def measure(jobs: list, workers: int) -> tuple[float, float, float]:

@@ -6,9 +6,9 @@ from typing import Any
 
 import pytest
 
-from biped_sim.model import PendulumParams, load_scene
-from biped_sim.run import RunResult
-from biped_sim.sweeps import run_job
+from biped_sim.experiments.sweeps import run_job
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.run import RunResult
 
 
 def run_scenario(name: str, controller: str | None = None, **overrides: Any) -> RunResult:

@@ -14,11 +14,11 @@ from conftest import run_scenario
 from test_record import read
 
 from biped_sim.cli import main
-from biped_sim.kinematics import CELLS
-from biped_sim.model import G, home_state, load_scene, slope_quat
-from biped_sim.run import build
-from biped_sim.sensing import LoadCellFaults
+from biped_sim.control.kinematics import CELLS
 from biped_sim.settings import Fault, load_settings
+from biped_sim.sim.model import G, home_state, load_scene, slope_quat
+from biped_sim.sim.run import build
+from biped_sim.sim.sensing import LoadCellFaults
 
 
 def floor_axes(slope_deg: float, cross_slope_deg: float) -> np.ndarray:

@@ -7,8 +7,8 @@ import math
 import pytest
 from conftest import run_scenario
 
-from biped_sim.model import G, PendulumParams
-from biped_sim.sweeps import posture_job, posture_row, run_job
+from biped_sim.experiments.sweeps import posture_job, posture_row, run_job
+from biped_sim.sim.model import G, PendulumParams
 
 # (F_x, F_z) [N]: horizontal and vertical parts both varied.
 FORCES = [(3.0, 0.0), (-4.0, 0.0), (2.0, -10.0), (-3.0, 8.0), (5.0, 5.0), (-1.5, -15.0)]

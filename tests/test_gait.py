@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped_sim.gait import Phase, PhaseMachine
-from biped_sim.kinematics import CELLS, MOTORS, load_robot
-from biped_sim.sensing import Observation
+from biped_sim.control.gait import Phase, PhaseMachine
+from biped_sim.control.kinematics import CELLS, MOTORS, load_robot
+from biped_sim.control.walk import WalkBalance
 from biped_sim.settings import CONTROLLER_DIR, ControllerSettings, read_toml, validate
-from biped_sim.walk import WalkBalance
+from biped_sim.sim.sensing import Observation
 
 W = 40.0  # [N]
 

@@ -7,8 +7,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_sim.metrics import DOUBLE, LEFT, RIGHT, flights, frame_sole, on_floor, support, tracking
-from biped_sim.sweeps import ablation_table, write_between_markers
+from biped_sim.experiments.sweeps import ablation_table, write_between_markers
+from biped_sim.sim.metrics import (
+    DOUBLE,
+    LEFT,
+    RIGHT,
+    flights,
+    frame_sole,
+    on_floor,
+    support,
+    tracking,
+)
 
 DT = 0.001
 

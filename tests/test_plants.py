@@ -10,11 +10,11 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_sim.kinematics import CELLS
-from biped_sim.model import PendulumParams, load_scene
-from biped_sim.plants import BipedPlant
-from biped_sim.run import build
+from biped_sim.control.kinematics import CELLS
 from biped_sim.settings import load_settings
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.plants import BipedPlant
+from biped_sim.sim.run import build
 
 
 @pytest.mark.parametrize("slope_deg", [0.0, 5.0])

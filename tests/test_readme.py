@@ -20,12 +20,10 @@ from typing import Any
 import numpy as np
 import pytest
 
-from biped_sim.departures import DEPARTURES, departure_jobs, measured, outcome_row
-from biped_sim.kinematics import HINGES, MOTORS
-from biped_sim.metrics import LEFT, RIGHT
-from biped_sim.settings import SWEEP_DIR
-from biped_sim.sweep_spec import load_spec
-from biped_sim.sweeps import (
+from biped_sim.control.kinematics import HINGES, MOTORS
+from biped_sim.experiments.departures import DEPARTURES, departure_jobs, measured, outcome_row
+from biped_sim.experiments.sweep_spec import load_spec
+from biped_sim.experiments.sweeps import (
     GRAVITY_VARIANTS,
     GROUNDS,
     SENSING_VARIANTS,
@@ -38,6 +36,8 @@ from biped_sim.sweeps import (
     walk_jobs,
     walk_row,
 )
+from biped_sim.settings import SWEEP_DIR
+from biped_sim.sim.metrics import LEFT, RIGHT
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 SECONDS = 60.0

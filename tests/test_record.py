@@ -11,10 +11,10 @@ from conftest import run_scenario
 from rerun.chunk import RrdReader
 
 from biped_sim.cli import main
-from biped_sim.plots import plot_run
-from biped_sim.record import LIVE_HZ, Recorder, support_polygon, write_rrd
-from biped_sim.run import simulate
 from biped_sim.settings import load_settings
+from biped_sim.show.plots import plot_run
+from biped_sim.show.record import LIVE_HZ, Recorder, support_polygon, write_rrd
+from biped_sim.sim.run import simulate
 
 
 def read(path: Path) -> tuple[dict[str, int], dict[str, np.ndarray]]:

@@ -7,7 +7,7 @@ import re
 from pathlib import Path
 from typing import Any
 
-from biped_sim.report import FIGURES, Plan, write_report
+from biped_sim.experiments.report import FIGURES, Plan, write_report
 
 SMALL = Plan(
     walk_s=6.0,

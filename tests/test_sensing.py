@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from biped_sim.sensing import LoadCellNoise, LowPass, Observation, butterworth2, cop, cop_1d
+from biped_sim.sim.sensing import LoadCellNoise, LowPass, Observation, butterworth2, cop, cop_1d
 
 
 def test_cop_1d_is_eq23() -> None:

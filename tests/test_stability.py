@@ -8,9 +8,7 @@ import numpy as np
 import pytest
 from conftest import run_scenario
 
-from biped_sim.model import PendulumParams
-from biped_sim.settings import Gains
-from biped_sim.stability import (
+from biped_sim.control.stability import (
     analyse,
     characteristic,
     equilibrium_angle,
@@ -19,7 +17,9 @@ from biped_sim.stability import (
     linearisation,
     routh_hurwitz,
 )
-from biped_sim.sweeps import RH_FRACTIONS, rh_job, rh_point, rh_row, run_job
+from biped_sim.experiments.sweeps import RH_FRACTIONS, rh_job, rh_point, rh_row, run_job
+from biped_sim.settings import Gains
+from biped_sim.sim.model import PendulumParams
 
 FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]
 

@@ -11,13 +11,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
-from biped_sim.plots import plot_success, plot_success_facets
-from biped_sim.results import ResultsFile, axis, facet_grids, read_rows, success_grid
+from biped_sim.experiments.results import ResultsFile, axis, facet_grids, read_rows, success_grid
+from biped_sim.experiments.sweep_spec import load_spec
+from biped_sim.experiments.sweeps import Failed, run_each, run_sweep, stability_boundary
 from biped_sim.settings import SWEEP_DIR
-from biped_sim.stability import kf_window
-from biped_sim.sweep_spec import load_spec
-from biped_sim.sweeps import Failed, run_each, run_sweep, stability_boundary
+from biped_sim.show.plots import plot_success, plot_success_facets
 
 # kf -0.2 falls (outside the Routh-Hurwitz window, a slow lean), 0.14 stands; 2.5 s runs with
 # the settling criterion off, so that standing is "ok".

@@ -16,10 +16,10 @@ import pytest
 from OpenGL.error import NullFunctionError
 
 from biped_sim.cli import main
-from biped_sim.display import gl_backend
 from biped_sim.errors import DisplayError
-from biped_sim.model import load_scene
-from biped_sim.video import VideoSettings, frame_rows, renderer
+from biped_sim.show.display import gl_backend
+from biped_sim.show.video import VideoSettings, frame_rows, renderer
+from biped_sim.sim.model import load_scene
 
 LABEL_ROWS = 14  # [px] the time stamp's strip at the top of each frame
 

@@ -15,7 +15,6 @@ import time
 from pathlib import Path
 from typing import Any
 
-from biped_sim.display import check_gl
 from biped_sim.errors import BipedSimError, ConfigError
 from biped_sim.settings import (
     RUN_FLAGS,
@@ -25,6 +24,7 @@ from biped_sim.settings import (
     load_settings,
     parse_set_value,
 )
+from biped_sim.show.display import check_gl
 
 VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
 
@@ -83,7 +83,7 @@ def _write_json(path: str, payload: dict[str, Any]) -> None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    from biped_sim.run import simulate
+    from biped_sim.sim.run import simulate
 
     overrides = _sets(args.set)
     for flag, key in RUN_FLAGS.items():
@@ -94,13 +94,13 @@ def cmd_run(args: argparse.Namespace) -> int:
             overrides[key] = _force(getattr(args, flag), flag)
     scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
     if args.video:
-        from biped_sim.video import VideoSettings, check_video
+        from biped_sim.show.video import VideoSettings, check_video
 
         video = VideoSettings.from_flags(args.fps, args.size)
         check_video(args.video, video, scenario)
     viewer = None
     if args.spawn:
-        from biped_sim.record import LIVE_HZ, live
+        from biped_sim.show.record import LIVE_HZ, live
 
         viewer = live(scenario)
     result = simulate(
@@ -115,15 +115,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.json:
         _write_json(args.json, result.summary)
     if args.rrd:
-        from biped_sim.record import write_rrd
+        from biped_sim.show.record import write_rrd
 
         write_rrd(result, args.rrd, scenario)
     if args.plot:
-        from biped_sim.plots import plot_run
+        from biped_sim.show.plots import plot_run
 
         plot_run(result, args.plot, _window(args.plot_window))
     if args.video:
-        from biped_sim.video import write_video
+        from biped_sim.show.video import write_video
 
         wall0 = time.perf_counter()
         frames = write_video(result, scenario, args.video, video, progress=not args.quiet)
@@ -136,7 +136,7 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
-    from biped_sim.view import view
+    from biped_sim.show.view import view
 
     scenario, controller, spath, cpath = load_settings(
         args.scenario, _sets(args.set), args.controller
@@ -184,8 +184,8 @@ def one_line(summary: dict[str, Any]) -> str:
 
 
 def cmd_stability(args: argparse.Namespace) -> int:
-    from biped_sim.model import PendulumParams, load_scene
-    from biped_sim.stability import analyse
+    from biped_sim.control.stability import analyse
+    from biped_sim.sim.model import PendulumParams, load_scene
 
     gains = {k: getattr(args, k) for k in ("kp", "kd", "kf") if getattr(args, k) is not None}
     overrides: dict[str, Any] = {f"balance.{k}": v for k, v in gains.items()}
@@ -217,7 +217,7 @@ def cmd_stability(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from biped_sim.bench import bench, report
+    from biped_sim.experiments.bench import bench, report
 
     if not args.seconds > 0:
         raise ConfigError("--seconds", None, f"expected a positive duration (got {args.seconds})")
@@ -239,7 +239,7 @@ def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], tab
 
 def _readme(args: argparse.Namespace, name: str, table: str) -> None:
     """Print `table`; with `--readme`, write it between the `name` (or `--marker`) markers."""
-    from biped_sim.sweeps import write_between_markers
+    from biped_sim.experiments.sweeps import write_between_markers
 
     if args.readme:
         try:
@@ -250,35 +250,35 @@ def _readme(args: argparse.Namespace, name: str, table: str) -> None:
 
 
 def cmd_ablation(args: argparse.Namespace) -> int:
-    from biped_sim.sweeps import ablation, ablation_table
+    from biped_sim.experiments.sweeps import ablation, ablation_table
 
     rows = ablation(args.scenario, args.controller, args.seconds, args.workers, _sets(args.set))
     return _tables(args, "ablation", rows, ablation_table(rows, args.seconds))
 
 
 def cmd_walks(args: argparse.Namespace) -> int:
-    from biped_sim.sweeps import walks, walks_table
+    from biped_sim.experiments.sweeps import walks, walks_table
 
     rows = walks(args.controller, args.seconds, args.workers, _sets(args.set))
     return _tables(args, "walks", rows, walks_table(rows, args.seconds))
 
 
 def cmd_departures(args: argparse.Namespace) -> int:
-    from biped_sim.departures import departures, departures_table
+    from biped_sim.experiments.departures import departures, departures_table
 
     rows = departures(args.controller, args.seconds, args.workers, _sets(args.set))
     return _tables(args, "departures", rows, departures_table(rows, args.seconds))
 
 
 def cmd_invariance(args: argparse.Namespace) -> int:
-    from biped_sim.sweeps import ground_invariance, invariance_table
+    from biped_sim.experiments.sweeps import ground_invariance, invariance_table
 
     out = ground_invariance(args.controller, args.seconds, args.workers, _sets(args.set))
     table = invariance_table(out)
     if args.json:
         _write_json(args.json, out)
     if args.plot:
-        from biped_sim.plots import plot_invariance
+        from biped_sim.show.plots import plot_invariance
 
         plot_invariance(out, args.plot)
     _readme(args, "invariance", table)
@@ -286,7 +286,7 @@ def cmd_invariance(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from biped_sim.report import write_report
+    from biped_sim.experiments.report import write_report
 
     n = write_report(Path(args.out), workers=args.workers)
     print(f"wrote {Path(args.out) / 'report.md'}: {n['runs']} runs in {n['wall_s']:.0f} s wall")
@@ -294,10 +294,10 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from biped_sim.results import MEASURES, read_rows
+    from biped_sim.experiments.results import MEASURES, read_rows
+    from biped_sim.experiments.sweep_spec import load_spec, run_key
+    from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.settings import SWEEP_DIR, resolve
-    from biped_sim.sweep_spec import load_spec, run_key
-    from biped_sim.sweeps import run_sweep
 
     for flag, least in (("workers", 1), ("samples", 0)):
         value = getattr(args, flag)
@@ -326,15 +326,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
     keys = {r.key for r in spec.runs()}
     rows = [r for r in read_rows(path) if run_key(r["overrides"]) in keys]
-    from biped_sim.run import OUTCOMES
+    from biped_sim.sim.run import OUTCOMES
 
     outcomes = [r["outcome"] for r in rows]
     counts = ", ".join(f"{o} {outcomes.count(o)}" for o in (*OUTCOMES, "failed"))
     print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
     if args.plot:
-        from biped_sim.plots import plot_success, plot_success_facets
-        from biped_sim.results import facet_grids, success_grid
-        from biped_sim.sweeps import stability_boundary
+        from biped_sim.experiments.results import facet_grids, success_grid
+        from biped_sim.experiments.sweeps import stability_boundary
+        from biped_sim.show.plots import plot_success, plot_success_facets
 
         title = f"{spec.path.stem}: {spec.scenario}"
         if args.facet is not None:

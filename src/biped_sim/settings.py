@@ -396,7 +396,7 @@ def load_settings(
 
 def check_scenario(scenario: Scenario, source: str) -> None:
     """What the field types cannot say: the model's own cells, the pendulum's plane."""
-    from biped_sim.plants import PLANTS  # the plants compile models: import them only here
+    from biped_sim.sim.plants import PLANTS  # the plants compile models: import them only here
 
     if scenario.model == "pendulum" and scenario.cross_slope_deg:
         raise ConfigError(

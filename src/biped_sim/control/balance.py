@@ -4,11 +4,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from biped_sim.laws import balance_torque, cop_error, force_error, gravity_cop, gravity_pendulum
-from biped_sim.model import PendulumParams
-from biped_sim.sensing import Observation, cop_1d, first_order
+from biped_sim.control.laws import (
+    balance_torque,
+    cop_error,
+    force_error,
+    gravity_cop,
+    gravity_pendulum,
+)
+from biped_sim.control.stability import external_force, tuned_gains
 from biped_sim.settings import Gains, PendulumController
-from biped_sim.stability import external_force, tuned_gains
+from biped_sim.sim.model import PendulumParams
+from biped_sim.sim.sensing import Observation, cop_1d, first_order
 
 
 class PendulumBalance:

@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import math
 
-from biped_sim.model import G
 from biped_sim.settings import Gains
+from biped_sim.sim.model import G
 
 
 def balance_torque(

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from biped_sim.model import G, PendulumParams
 from biped_sim.settings import Gains, GravityTerm
+from biped_sim.sim.model import G, PendulumParams
 
 
 def equilibrium_angle(p: PendulumParams, fx: float, fy: float) -> float:

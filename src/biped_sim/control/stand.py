@@ -11,10 +11,10 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from biped_sim.kinematics import MOTORS, Kinematics, SoleFrame
-from biped_sim.laws import balance_torque, cop_error, gravity_cop, gravity_model
-from biped_sim.sensing import Observation, cop
+from biped_sim.control.kinematics import MOTORS, Kinematics, SoleFrame
+from biped_sim.control.laws import balance_torque, cop_error, gravity_cop, gravity_model
 from biped_sim.settings import StandController
+from biped_sim.sim.sensing import Observation, cop
 
 PITCH = [MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch")]
 FEET = ("left", "right")  # the mass above the ankles is the robot without its feet

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from biped_sim.kinematics import MOTORS, Kinematics
+from biped_sim.control.kinematics import MOTORS, Kinematics
 
 ROLLS = ("left_hip_roll", "right_hip_roll", "left_ankle_roll", "right_ankle_roll")
 """Theta of eq. (25), in this order."""

@@ -24,14 +24,14 @@ import math
 import mujoco
 import numpy as np
 
-from biped_sim.gait import OTHER, Phase, PhaseMachine
-from biped_sim.kinematics import HINGES, MOTORS, Kinematics, SoleFrame, Vec, joint_angles
-from biped_sim.laws import balance_torque, gravity_cop
-from biped_sim.model import G
-from biped_sim.references import blend, quintic_from
-from biped_sim.sensing import LowPass, Observation, cop, first_order
+from biped_sim.control.gait import OTHER, Phase, PhaseMachine
+from biped_sim.control.kinematics import HINGES, MOTORS, Kinematics, SoleFrame, Vec, joint_angles
+from biped_sim.control.laws import balance_torque, gravity_cop
+from biped_sim.control.references import blend, quintic_from
+from biped_sim.control.sway import ROLLS, dot4, sway_actuators, sway_direction, sway_torques
 from biped_sim.settings import WalkController
-from biped_sim.sway import ROLLS, dot4, sway_actuators, sway_direction, sway_torques
+from biped_sim.sim.model import G
+from biped_sim.sim.sensing import LowPass, Observation, cop, first_order
 
 # Indices into the eight hinge angles (see kinematics.joint_angles).
 HIP_ROLL = {"left": 0, "right": 4}

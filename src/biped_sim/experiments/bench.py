@@ -28,8 +28,8 @@ from typing import Any
 
 import mujoco
 
-from biped_sim.run import build, simulate, substeps
 from biped_sim.settings import load_settings
+from biped_sim.sim.run import build, simulate, substeps
 
 
 def raw_seconds(scenario: Any, controller: Any, seconds: float) -> tuple[float, int]:
@@ -54,7 +54,7 @@ def run_seconds(
     start = time.perf_counter()
     result = simulate(scenario, controller)
     if rrd is not None:
-        from biped_sim.record import write_rrd
+        from biped_sim.show.record import write_rrd
 
         write_rrd(result, rrd, scenario)
     wall = time.perf_counter() - start

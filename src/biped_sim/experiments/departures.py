@@ -6,8 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from biped_sim.run import RunResult
-from biped_sim.sweeps import GROUNDS, Job, run_many
+from biped_sim.experiments.sweeps import GROUNDS, Job, run_many
+from biped_sim.sim.run import RunResult
 
 
 @dataclass(frozen=True)

@@ -16,12 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim import plots
-from biped_sim.model import PendulumParams, load_scene
-from biped_sim.run import RunResult
-from biped_sim.settings import load_settings
-from biped_sim.stability import kf_window
-from biped_sim.sweeps import (
+from biped_sim.control.stability import kf_window
+from biped_sim.experiments.sweeps import (
     GRAVITY_VARIANTS,
     POSTURE_S,
     RH_FRACTIONS,
@@ -42,6 +38,10 @@ from biped_sim.sweeps import (
     walk_row,
     walks_table,
 )
+from biped_sim.settings import load_settings
+from biped_sim.show import plots
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.run import RunResult
 
 FIGURES = {
     "fig5": "fig5.png",

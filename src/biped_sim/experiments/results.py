@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from biped_sim.errors import ConfigError
-from biped_sim.sweep_spec import is_number, run_key
+from biped_sim.experiments.sweep_spec import is_number, run_key
 
 FIGURES = (
     "outcome",  # run.OUTCOMES, or failed (the run raised, or its worker died)

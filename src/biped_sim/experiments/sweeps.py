@@ -4,7 +4,7 @@ gravity term), Fig. 1's invariance of the CoP across grounds, and on the two-lin
 posture over forces and the Routh-Hurwitz grid of gains.
 
 Each sweep is built from jobs (scenario, overrides, controller) and rows made from their results,
-so that a caller can run several sweeps' jobs in one pool (`biped_sim.report`)."""
+so that a caller can run several sweeps' jobs in one pool (`biped_sim.experiments.report`)."""
 
 from __future__ import annotations
 
@@ -23,15 +23,15 @@ from typing import Any
 import numpy as np
 from tqdm import tqdm
 
+from biped_sim.control.kinematics import HINGES
+from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
 from biped_sim.errors import ConfigError
-from biped_sim.kinematics import HINGES
-from biped_sim.metrics import LEFT
-from biped_sim.model import PendulumParams, load_scene
-from biped_sim.results import FIGURES, ResultsFile
-from biped_sim.run import RunResult, simulate
+from biped_sim.experiments.results import FIGURES, ResultsFile
+from biped_sim.experiments.sweep_spec import SweepSpec
 from biped_sim.settings import Gains, PendulumController, load_settings
-from biped_sim.stability import analyse, equilibrium_angle, kf_window
-from biped_sim.sweep_spec import SweepSpec
+from biped_sim.sim.metrics import LEFT
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.run import RunResult, simulate
 
 Job = tuple[str, dict[str, Any], str | None]
 """A run: scenario name or path, dotted-key overrides, controller (None: the scenario's)."""

@@ -15,9 +15,9 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
-from biped_sim.metrics import DOUBLE, at_reference
-from biped_sim.results import MEASURES, SuccessGrid
-from biped_sim.run import RunResult
+from biped_sim.experiments.results import MEASURES, SuccessGrid
+from biped_sim.sim.metrics import DOUBLE, at_reference
+from biped_sim.sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
 DEFAULT_WINDOW_S = 5.0  # [s] runs longer than twice this are plotted over their last 5 s

@@ -17,12 +17,12 @@ import rerun as rr
 import rerun.blueprint as rrb
 import trimesh
 
-from biped_sim.display import has_display
+from biped_sim.control.gait import Phase
 from biped_sim.errors import DisplayError
-from biped_sim.gait import Phase
-from biped_sim.plants import PLANTS, scene_model
-from biped_sim.run import RunResult
 from biped_sim.settings import Scenario
+from biped_sim.show.display import has_display
+from biped_sim.sim.plants import PLANTS, scene_model
+from biped_sim.sim.run import RunResult
 
 TIMELINE = "sim_time"
 LIVE_HZ = 30.0  # [Hz] what a live viewer is sent

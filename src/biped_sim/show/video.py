@@ -20,12 +20,12 @@ from OpenGL.error import NullFunctionError  # after mujoco, which picks PyOpenGL
 from PIL import Image, ImageDraw
 from tqdm import tqdm
 
-from biped_sim.display import INSTALL_HINT, glfw_reason
 from biped_sim.errors import ConfigError, DisplayError
-from biped_sim.model import BODY
-from biped_sim.plants import scene_model
-from biped_sim.run import RunResult
 from biped_sim.settings import Scenario
+from biped_sim.show.display import INSTALL_HINT, glfw_reason
+from biped_sim.sim.model import BODY
+from biped_sim.sim.plants import scene_model
+from biped_sim.sim.run import RunResult
 
 SUFFIXES = (".gif", ".mp4")
 MAX_FPS = 100.0  # [1/s] a GIF's shortest delay is one centisecond

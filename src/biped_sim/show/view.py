@@ -20,10 +20,10 @@ import mujoco
 import mujoco.viewer
 import numpy as np
 
-from biped_sim.display import glfw_reason, has_display
 from biped_sim.errors import DisplayError
-from biped_sim.run import build, control, substeps
 from biped_sim.settings import Scenario
+from biped_sim.show.display import glfw_reason, has_display
+from biped_sim.sim.run import build, control, substeps
 
 SYNC_HZ = 60.0  # [1/s] how often the viewer takes the state and the mouse's push
 

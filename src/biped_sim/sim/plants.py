@@ -12,11 +12,11 @@ import math
 import mujoco
 import numpy as np
 
-from biped_sim.kinematics import CELLS, MOTORS
-from biped_sim.metrics import frame_sole, on_floor, support
-from biped_sim.model import BODY, G, PendulumParams, home_state, load_scene, slope_quat
-from biped_sim.sensing import LoadCellFaults, LoadCellNoise, LowPass, Sensors, cop_1d
+from biped_sim.control.kinematics import CELLS, MOTORS
 from biped_sim.settings import Scenario
+from biped_sim.sim.metrics import frame_sole, on_floor, support
+from biped_sim.sim.model import BODY, G, PendulumParams, home_state, load_scene, slope_quat
+from biped_sim.sim.sensing import LoadCellFaults, LoadCellNoise, LowPass, Sensors, cop_1d
 
 TIPPED_RAD = 0.05  # [rad] the pendulum's foot has tipped over its heel or toe
 FALLEN_RAD = 0.6  # [rad] body (pendulum) or torso (biped) tilt from the floor's normal: fallen

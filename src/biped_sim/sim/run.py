@@ -11,15 +11,15 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biped_sim.balance import PendulumBalance
-from biped_sim.kinematics import load_robot
-from biped_sim.metrics import walk_metrics
-from biped_sim.model import PendulumParams, load_scene
-from biped_sim.plants import BipedPlant, PendulumPlant, Plant
-from biped_sim.sensing import Observation
+from biped_sim.control.balance import PendulumBalance
+from biped_sim.control.kinematics import load_robot
+from biped_sim.control.stand import StandBalance
+from biped_sim.control.walk import WalkBalance
 from biped_sim.settings import PendulumController, Scenario, StandController
-from biped_sim.stand import StandBalance
-from biped_sim.walk import WalkBalance
+from biped_sim.sim.metrics import walk_metrics
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.plants import BipedPlant, PendulumPlant, Plant
+from biped_sim.sim.sensing import Observation
 
 OUTCOMES = {
     "ok": "ran its whole time without falling (and, where the scenario asks, settled)",

@@ -1,0 +1,1 @@
+"""Experiments over many runs: sweeps, the report, the benchmark, the departures table."""

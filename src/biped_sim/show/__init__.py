@@ -1,0 +1,1 @@
+"""Looking at runs: rerun recordings, plots, videos, the interactive viewer, the display."""

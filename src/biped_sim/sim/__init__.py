@@ -1,0 +1,1 @@
+"""The simulated world: the scenes, the plants, the sensors, the run loop and the judge."""
