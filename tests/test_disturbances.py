@@ -14,9 +14,8 @@ from conftest import run_scenario
 from test_record import read
 
 from biped_sim.cli import main
-from biped_sim.control.kinematics import CELLS
 from biped_sim.settings import Fault, load_settings
-from biped_sim.sim.model import G, home_state, load_scene, slope_quat
+from biped_sim.sim.model import CELLS, G, home_state, load_scene, slope_quat
 from biped_sim.sim.run import build
 from biped_sim.sim.sensing import LoadCellFaults
 
@@ -68,7 +67,7 @@ def test_the_push_delivers_its_impulse_exactly(start: float, duration: float) ->
     impulse = [1.5, -2.0, 0.5]
     sets = {"push.impulse_ns": impulse, "push.start_s": start, "push.duration_s": duration}
     scenario, settings, _, _ = load_settings("pendulum", sets | {"force_n": [0.0, 0.0, 0.0]})
-    plant, _ = build(scenario, settings)
+    plant, *_ = build(scenario, settings)
     rate, applied = settings.rate_hz, []
     for k in range(round(2.0 * rate)):
         plant.data.time = k / rate

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from biped_sim.control.gait import Phase, PhaseMachine
-from biped_sim.control.kinematics import CELLS, MOTORS, load_robot
 from biped_sim.control.walk import WalkBalance
 from biped_sim.settings import CONTROLLER_DIR, ControllerSettings, read_toml, validate
+from biped_sim.sim.model import CELLS, MOTORS
+from biped_sim.sim.plants import describe
 from biped_sim.sim.sensing import Observation
 
 W = 40.0  # [N]
@@ -67,17 +68,17 @@ def test_fallen_when_the_load_vanishes(settings) -> None:
 def test_controller_needs_only_an_observation(settings) -> None:
     """Hand-built observation of the home pose, weight on both feet: double support, the
     sagittal hip motor at zero output, torques finite and within the motors' ranges."""
-    robot = load_robot()
-    assert not any(robot.geom(i).name == "floor" for i in range(robot.ngeom))  # no floor, no slope
-    ctrl = WalkBalance(settings, robot)
+    robot = describe("biped", settings.rate_hz)
+    assert not any(robot.model.geom(i).name == "floor" for i in range(robot.model.ngeom))
+    ctrl = WalkBalance(settings)
+    ctrl.reset(robot)
     weight = ctrl.weight
     obs = Observation(0.0, np.zeros(6), np.zeros(6), np.full(8, weight / 8))
     u = ctrl.step(obs)
     assert ctrl.machine.phase is Phase.DOUBLE_SUPPORT
     assert u[MOTORS.index("hip_swing")] == 0.0
     assert np.isfinite(u).all()
-    limits = robot.actuator_ctrlrange[:, 1]
-    assert (np.abs(u) <= limits).all()
+    assert (np.abs(u) <= robot.torque_limits).all()
 
 
 @pytest.mark.parametrize("reset", [False, True])
@@ -86,7 +87,8 @@ def test_sagittal_integral_resets_at_phase_changes_only_when_asked(settings, res
     support by default, and with `sagittal.reset_integral` restarts there, as the lateral one
     does (hand-built loads, front cells carrying 3/4: P_x = +35 mm on the home pose)."""
     sg = settings.sagittal.model_copy(update={"mode": "cop", "reset_integral": reset})
-    ctrl = WalkBalance(settings.model_copy(update={"sagittal": sg}), load_robot())
+    ctrl = WalkBalance(settings.model_copy(update={"sagittal": sg}))
+    ctrl.reset(describe("biped", settings.rate_hz))
     w, dt = ctrl.weight, ctrl.dt
     front = np.array([1.5 if "front" in c else 0.5 for c in CELLS])
     both, left = w / 8 * front, w / 4 * front * np.array([c.startswith("left") for c in CELLS])

@@ -7,9 +7,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_sim.control.kinematics import HINGES, Kinematics, joint_angles, load_robot
+from biped_sim.control.kinematics import HINGES, Kinematics, joint_angles
 from biped_sim.control.sway import ROLLS, frontal_closure
-from biped_sim.sim.model import G
+from biped_sim.sim.model import G, load_robot
 
 POSES = [
     np.zeros(6),

@@ -10,9 +10,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_sim.control.kinematics import CELLS
 from biped_sim.settings import load_settings
-from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.model import CELLS, PendulumParams, load_scene
 from biped_sim.sim.plants import BipedPlant
 from biped_sim.sim.run import build
 
@@ -57,7 +56,7 @@ def test_biped_truth_from_the_rows_equals_mujocos_arrays(slope_deg: float) -> No
 
 def test_the_two_link_controller_is_told_its_own_model_not_the_payload() -> None:
     scenario, controller, *_ = load_settings("pendulum", {"payload_kg": 0.5})
-    plant, ctrl = build(scenario, controller)
+    plant, ctrl, _ = build(scenario, controller)
     own = PendulumParams.from_model(load_scene("pendulum"))
     assert plant.params.M == pytest.approx(own.M + 0.5)  # the world carries it
     assert ctrl.params == own

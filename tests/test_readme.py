@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from biped_sim.control.kinematics import HINGES, MOTORS
+from biped_sim.control.kinematics import HINGES
 from biped_sim.experiments.departures import DEPARTURES, departure_jobs, measured, outcome_row
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.experiments.sweeps import (
@@ -38,6 +38,7 @@ from biped_sim.experiments.sweeps import (
 )
 from biped_sim.settings import SWEEP_DIR
 from biped_sim.sim.metrics import LEFT, RIGHT
+from biped_sim.sim.model import MOTORS
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 SECONDS = 60.0

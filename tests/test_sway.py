@@ -6,8 +6,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_sim.control.kinematics import MOTORS, Kinematics, load_robot
+from biped_sim.control.kinematics import Kinematics
 from biped_sim.control.sway import ROLLS, sway_actuators, sway_jacobian, sway_torques
+from biped_sim.sim.model import MOTORS, load_robot
 
 POSES = [
     np.zeros(6),

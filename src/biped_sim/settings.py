@@ -14,6 +14,7 @@ from typing import Annotated, Any, Literal, get_args
 from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
 from biped_sim.errors import ConfigError
+from biped_sim.plugins import absolute, load_class
 
 ROOT = Path(__file__).resolve().parents[2]
 SCENARIO_DIR = ROOT / "scenarios"
@@ -192,12 +193,29 @@ class WalkController(_Settings):
     filter: Filter = Filter()
 
 
-_CONTROLLERS = (PendulumController, StandController, WalkController)
+class PythonController(_Settings):
+    """A controller of one's own: `class` names it, `module:Class` (importable) or
+    `file.py:Class` (relative to the controller file), built as `Class(**params)`; it implements
+    `sim.controller.Controller`. Loading such a file runs that code."""
+
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, strict=True, allow_inf_nan=False, populate_by_name=True
+    )
+
+    type: Literal["python"]
+    class_: str = Field(alias="class", min_length=1)
+    params: dict[str, Any] = {}
+    rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz] control rate
+    filter: Filter = Filter()
+
+
+_CONTROLLERS = (PendulumController, StandController, WalkController, PythonController)
 ControllerSettings = Annotated[
-    PendulumController | StandController | WalkController, Field(discriminator="type")
+    PendulumController | StandController | WalkController | PythonController,
+    Field(discriminator="type"),
 ]
 CONTROLLER_TYPES = tuple(get_args(c.model_fields["type"].annotation)[0] for c in _CONTROLLERS)
-FITS = {"pendulum": ("pendulum",), "biped": ("stand", "walk")}
+FITS = {"pendulum": ("pendulum", "python"), "biped": ("stand", "walk", "python")}
 """The controller types each model can run."""
 
 
@@ -383,7 +401,7 @@ def load_settings(
     check_scenario(scenario, str(scenario_path))
     controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_toml(controller_path), theirs, str(controller_path))
-    controller = validate(ControllerSettings, data, str(controller_path))
+    controller = checked(validate(ControllerSettings, data, str(controller_path)), controller_path)
     if controller.type not in FITS[scenario.model]:
         kinds = " or ".join(map(repr, FITS[scenario.model]))
         raise ConfigError(
@@ -431,4 +449,13 @@ def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
     """Read and validate a controller file alone, with dotted-key overrides applied."""
     path = resolve(name, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_toml(path), overrides, str(path))
-    return validate(ControllerSettings, data, str(path)), path
+    return checked(validate(ControllerSettings, data, str(path)), path), path
+
+
+def checked(controller: Any, path: Path) -> Any:
+    """A `python` controller's class found now (one line if not), its file made absolute."""
+    if controller.type != "python":
+        return controller
+    spec = absolute(controller.class_, path.parent)
+    load_class(spec, str(path))
+    return controller.model_copy(update={"class_": spec})

@@ -1,1 +1,1 @@
-"""The controllers: the paper's laws, their stability, the gait, the robot's kinematics."""
+"""The paper's controllers, their laws and stability, the gait, the robot's kinematics."""

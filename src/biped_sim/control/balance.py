@@ -13,6 +13,7 @@ from biped_sim.control.laws import (
 )
 from biped_sim.control.stability import external_force, tuned_gains
 from biped_sim.settings import Gains, PendulumController
+from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import PendulumParams
 from biped_sim.sim.sensing import Observation, cop_1d, first_order
 
@@ -24,8 +25,14 @@ class PendulumBalance:
     `tuning` on it estimates the force from its own sensing and keeps its gains stable there.
     """
 
-    def __init__(self, settings: PendulumController, params: PendulumParams) -> None:
-        self.settings, self.params = settings, params
+    def __init__(self, settings: PendulumController) -> None:
+        self.settings = settings
+
+    def reset(self, robot: Robot) -> None:
+        """At rest, the integral empty; the parameters of `robot`'s own model (never the
+        scene's payload)."""
+        settings = self.settings
+        self.params = PendulumParams.from_model(robot.model)
         self.dt = 1.0 / settings.rate_hz
         self.tau_f = 0.0  # eq. (9): the integral term, kf times the integrand, accumulated
         self.gains: Gains = settings.balance

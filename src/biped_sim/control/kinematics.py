@@ -19,27 +19,9 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from biped_sim.settings import MODEL_DIR
+from biped_sim.sim.model import CELLS
 
 Vec = tuple[float, float, float]
-
-MOTORS = (
-    "left_ankle_roll",
-    "left_ankle_pitch",
-    "right_ankle_roll",
-    "right_ankle_pitch",
-    "hip_swing",
-    "hip_sway",
-)
-"""The six motors, in actuator order; their encoders are the controller's joint angles."""
-
-CELLS = tuple(
-    f"{side}_sole_{end}_{edge}"
-    for side in ("left", "right")
-    for end in ("front", "rear")
-    for edge in ("outer", "inner")
-)
-"""The eight load cells, left foot first."""
 
 HINGES = (
     "left_hip_roll",
@@ -52,11 +34,6 @@ HINGES = (
     "right_ankle_roll",
 )
 """The eight hinges in qpos order (after the free joint)."""
-
-
-def load_robot() -> mujoco.MjModel:
-    """The robot alone (`models/biped/biped.xml`): no floor, no slope, no payload."""
-    return mujoco.MjModel.from_xml_path(str(MODEL_DIR / "biped" / "biped.xml"))
 
 
 def joint_angles(motor_q: Sequence[float]) -> list[float]:

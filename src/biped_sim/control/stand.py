@@ -8,12 +8,13 @@ coordinate of eqs. 25-26, which the gait uses).
 
 from __future__ import annotations
 
-import mujoco
 import numpy as np
 
-from biped_sim.control.kinematics import MOTORS, Kinematics, SoleFrame
+from biped_sim.control.kinematics import Kinematics, SoleFrame
 from biped_sim.control.laws import balance_torque, cop_error, gravity_cop, gravity_model
 from biped_sim.settings import StandController
+from biped_sim.sim.controller import Robot
+from biped_sim.sim.model import MOTORS
 from biped_sim.sim.sensing import Observation, cop
 
 PITCH = [MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch")]
@@ -24,9 +25,13 @@ HELD = [MOTORS.index(m) for m in ("left_ankle_roll", "right_ankle_roll", "hip_sw
 class StandBalance:
     """`step(obs) -> ctrl` for the six motors, from the encoders and the eight load cells."""
 
-    def __init__(self, settings: StandController, robot: mujoco.MjModel) -> None:
+    def __init__(self, settings: StandController) -> None:
         self.settings = settings
-        self.kin = Kinematics(robot)
+
+    def reset(self, robot: Robot) -> None:
+        """At rest, the integral empty, for `robot`."""
+        settings = self.settings
+        self.kin = Kinematics(robot.model)
         self.dt = 1.0 / settings.rate_hz
         self.integral = 0.0  # of P_CoP - P_d, eq. (24)
         self.cop: tuple[float, ...] = (0.0, 0.0)  # [m] last measured CoP in the soles' frame

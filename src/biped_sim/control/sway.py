@@ -13,7 +13,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from biped_sim.control.kinematics import MOTORS, Kinematics
+from biped_sim.control.kinematics import Kinematics
+from biped_sim.sim.model import MOTORS
 
 ROLLS = ("left_hip_roll", "right_hip_roll", "left_ankle_roll", "right_ankle_roll")
 """Theta of eq. (25), in this order."""

@@ -21,16 +21,16 @@ from __future__ import annotations
 
 import math
 
-import mujoco
 import numpy as np
 
 from biped_sim.control.gait import OTHER, Phase, PhaseMachine
-from biped_sim.control.kinematics import HINGES, MOTORS, Kinematics, SoleFrame, Vec, joint_angles
+from biped_sim.control.kinematics import HINGES, Kinematics, SoleFrame, Vec, joint_angles
 from biped_sim.control.laws import balance_torque, gravity_cop
 from biped_sim.control.references import blend, quintic_from
 from biped_sim.control.sway import ROLLS, dot4, sway_actuators, sway_direction, sway_torques
 from biped_sim.settings import WalkController
-from biped_sim.sim.model import G
+from biped_sim.sim.controller import Robot
+from biped_sim.sim.model import MOTORS, G
 from biped_sim.sim.sensing import LowPass, Observation, cop, first_order
 
 # Indices into the eight hinge angles (see kinematics.joint_angles).
@@ -62,9 +62,13 @@ SOLE_INDEX = {"left": 0, "right": 1}
 class WalkBalance:
     """`step(obs) -> ctrl` for the six motors; `probe()` its internal state for recording."""
 
-    def __init__(self, settings: WalkController, robot: mujoco.MjModel) -> None:
+    def __init__(self, settings: WalkController) -> None:
         self.settings = settings
-        self.kin = Kinematics(robot)
+
+    def reset(self, robot: Robot) -> None:
+        """A fresh gait, in double support shifting toward the left foot, for `robot`."""
+        settings = self.settings
+        self.kin = Kinematics(robot.model)
         self.weight = self.kin.total_mass * G
         self.machine = PhaseMachine(settings, self.weight)
         self.dt = 1.0 / settings.rate_hz

@@ -35,11 +35,11 @@ from biped_sim.sim.run import build, simulate, substeps
 def raw_seconds(scenario: Any, controller: Any, seconds: float) -> tuple[float, int]:
     """[s] wall time of `seconds` of bare physics on the scenario's scene from its home state,
     `mj_step` called with the run loop's substeps; and the physics steps taken."""
-    plant, _ = build(scenario, controller)
+    plant, _, robot = build(scenario, controller)
     plant.reset()
     model, data = plant.model, plant.data
-    nsub = substeps(plant, controller.rate_hz)
-    calls = round(seconds * controller.rate_hz)
+    nsub = substeps(plant, robot.rate_hz)
+    calls = round(seconds * robot.rate_hz)
     start = time.perf_counter()
     for _ in range(calls):
         mujoco.mj_step(model, data, nsub)

@@ -45,11 +45,11 @@ def view(scenario: Scenario, controller: Any, seconds: float | None = None) -> V
             "view: no display (DISPLAY and WAYLAND_DISPLAY are unset): run it on a desktop or "
             "under xvfb-run, or render a video instead with biped-sim run SCENARIO --video FILE"
         )
-    plant, ctrl = build(scenario, controller)
+    plant, ctrl, robot = build(scenario, controller)
     model, data = plant.model, plant.data
     plant.reset()
-    nsub = substeps(plant, controller.rate_hz)
-    steps_per_sync = max(1, round(controller.rate_hz / SYNC_HZ))
+    nsub = substeps(plant, robot.rate_hz)
+    steps_per_sync = max(1, round(robot.rate_hz / SYNC_HZ))
     force = np.array(scenario.force_n, dtype=float)
     with warnings.catch_warnings(record=True) as caught:  # GLFW warns why it cannot start
         warnings.simplefilter("always")

@@ -20,6 +20,35 @@ BODY = {"pendulum": "body", "biped": "torso"}
 """The segment that carries the external force and the payload in each model."""
 
 
+ROBOT_FILES = {"pendulum": "pendulum/pendulum.xml", "biped": "biped/biped.xml"}
+"""Each model's robot alone, without the scene's floor."""
+
+
+def load_robot(kind: str = "biped") -> mujoco.MjModel:
+    """The robot alone (`models/<kind>/<kind>.xml`): no floor, no slope, no payload."""
+    return mujoco.MjModel.from_xml_path(str(MODEL_DIR / ROBOT_FILES[kind]))
+
+
+def motor_names(model: mujoco.MjModel) -> tuple[str, ...]:
+    """The actuators' names in actuator (command) order."""
+    return tuple(model.actuator(i).name for i in range(model.nu))
+
+
+def cell_names(model: mujoco.MjModel) -> tuple[str, ...]:
+    """The load cells (the `touch` sensors) in sensor order."""
+    touch = mujoco.mjtSensor.mjSENS_TOUCH
+    return tuple(
+        model.sensor(i).name for i in range(model.nsensor) if model.sensor_type[i] == touch
+    )
+
+
+_BIPED = load_robot("biped")
+MOTORS = motor_names(_BIPED)
+"""The biped's six motors, in actuator order; their encoders are the controller's joint angles."""
+CELLS = cell_names(_BIPED)
+"""The biped's eight load cells, left foot first."""
+
+
 def slope_quat(slope_deg: float, cross_slope_deg: float = 0.0) -> np.ndarray:
     """MuJoCo (w, x, y, z) rotation of the floor: about +y by -slope, so + rises toward +x, then
     about the slope's own x axis (the walking direction) by the cross-slope, + rises toward +y."""

@@ -12,10 +12,20 @@ import math
 import mujoco
 import numpy as np
 
-from biped_sim.control.kinematics import CELLS, MOTORS
 from biped_sim.settings import Scenario
+from biped_sim.sim.controller import Robot
 from biped_sim.sim.metrics import frame_sole, on_floor, support
-from biped_sim.sim.model import BODY, G, PendulumParams, home_state, load_scene, slope_quat
+from biped_sim.sim.model import (
+    BODY,
+    CELLS,
+    MOTORS,
+    G,
+    PendulumParams,
+    home_state,
+    load_robot,
+    load_scene,
+    slope_quat,
+)
 from biped_sim.sim.sensing import LoadCellFaults, LoadCellNoise, LowPass, Sensors, cop_1d
 
 TIPPED_RAD = 0.05  # [rad] the pendulum's foot has tipped over its heel or toe
@@ -75,6 +85,10 @@ class Plant:
         start, stop, push = self.push
         force = self.force if self.data.time >= self.scenario.force_start_s else NO_FORCE
         self.data.xfrc_applied[self.body_id, :3] = force + push if start <= k < stop else force
+
+    def robot(self, rate_hz: float) -> Robot:
+        """What the robot's programmer knows (`describe`)."""
+        return describe(self.kind, rate_hz)
 
     def reset(self) -> None:
         raise NotImplementedError
@@ -273,3 +287,18 @@ class BipedPlant(Plant):
 
 
 PLANTS: dict[str, type[Plant]] = {"pendulum": PendulumPlant, "biped": BipedPlant}
+
+
+def describe(kind: str, rate_hz: float) -> Robot:
+    """What the programmer of robot `kind` knows, from its robot-only model (no floor, no
+    payload): the motors and their limits, the cells and their positions on the feet, the rate."""
+    plant, model = PLANTS[kind], load_robot(kind)
+    sites = [model.site(model.sensor(c).objid[0]) for c in plant.cells]
+    return Robot(
+        motors=plant.joints,
+        torque_limits=model.actuator_ctrlrange[:, 1].copy(),
+        cells=plant.cells,
+        cell_positions=np.array([site.pos for site in sites]),
+        rate_hz=rate_hz,
+        model=model,
+    )

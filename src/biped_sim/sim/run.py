@@ -11,14 +11,11 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biped_sim.control.balance import PendulumBalance
-from biped_sim.control.kinematics import load_robot
-from biped_sim.control.stand import StandBalance
-from biped_sim.control.walk import WalkBalance
-from biped_sim.settings import PendulumController, Scenario, StandController
+from biped_sim.settings import Scenario
+from biped_sim.sim.controller import Controller, Robot, make
+from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.metrics import walk_metrics
-from biped_sim.sim.model import PendulumParams, load_scene
-from biped_sim.sim.plants import BipedPlant, PendulumPlant, Plant
+from biped_sim.sim.plants import PLANTS, Plant
 from biped_sim.sim.sensing import Observation
 
 OUTCOMES = {
@@ -32,6 +29,9 @@ SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be sti
 SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
 
 
+DEFAULT_RATE_HZ = 1000.0  # [Hz] a controller object's control rate when it states none
+
+
 @dataclass
 class RunResult:
     """A finished (or fallen) run: its outcome, the recorded series and the summary."""
@@ -42,22 +42,25 @@ class RunResult:
     fell_at_s: float | None
     series: dict[str, np.ndarray]
     summary: dict[str, Any] = field(default_factory=dict)
+    settings: Scenario | None = None  # what was simulated
+
+    @property
+    def success(self) -> bool:
+        """The run met its scenario's success criterion."""
+        return bool(self.summary["success"])
 
 
-Controller = PendulumBalance | StandBalance | WalkBalance
-
-
-def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller]:
-    """The plant of the scenario's model and the controller of the settings' type."""
-    plant: Plant
-    if isinstance(controller, PendulumController):
-        plant = PendulumPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
-        # The robot's own parameters, as its programmer knows them: never the scene's payload.
-        return plant, PendulumBalance(controller, PendulumParams.from_model(load_scene("pendulum")))
-    plant = BipedPlant(scenario, controller.filter.cutoff_hz, controller.rate_hz)
-    if isinstance(controller, StandController):
-        return plant, StandBalance(controller, load_robot())
-    return plant, WalkBalance(controller, load_robot())
+def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot]:
+    """The plant of the scenario's model, the controller (from a controller file's settings,
+    through the registry, or a `Controller` object as it is) reset for the robot it runs."""
+    ctrl = controller if isinstance(controller, Controller) else make(controller)
+    settings = None if ctrl is controller else controller
+    rate_hz = float(getattr(settings or ctrl, "rate_hz", DEFAULT_RATE_HZ))
+    cutoff_hz = settings.filter.cutoff_hz if settings else getattr(ctrl, "filter_cutoff_hz", 0.0)
+    plant = PLANTS[scenario.model](scenario, cutoff_hz, rate_hz)
+    robot = plant.robot(rate_hz)
+    ctrl.reset(robot)
+    return plant, ctrl, robot
 
 
 def substeps(plant: Plant, rate_hz: float) -> int:
@@ -87,23 +90,23 @@ def simulate(
     """Run `scenario` under `controller` settings; a fall or divergence ends the run early.
 
     `monitor` (callback, rate [Hz]) is sent the latest row at that rate while the run goes."""
-    plant, ctrl = build(scenario, controller)
+    plant, ctrl, robot = build(scenario, controller)
+    rate_hz, spec = robot.rate_hz, probes_of(ctrl)
+    probe = getattr(ctrl, "probe", None) if spec else None
     model, data = plant.model, plant.data
     plant.reset()
-    nsub = substeps(plant, controller.rate_hz)
-    nsteps = math.ceil(scenario.seconds * controller.rate_hz)
+    nsub = substeps(plant, rate_hz)
+    nsteps = math.ceil(scenario.seconds * rate_hz)
     # Preallocated rows, filled in place each control step (`k` rows by the end).
     times = np.empty(nsteps)
     applied = np.empty((nsteps, model.nu))
     loads = np.empty((nsteps, len(plant.cells)))
-    probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in ctrl.probes)))
+    probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in spec)))
     buffers = {"time": times, "ctrl": applied, "load": loads}
     plant.start_recording(nsteps)
     forces_out, warnings = data.actuator_force, data.warning.number  # views, read in place
     outcome, fell_at, warning = "ok", None, None
-    watch, every = (
-        (None, 0) if monitor is None else (monitor[0], round(controller.rate_hz / monitor[1]))
-    )
+    watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
     wall0 = time.perf_counter()
     bar = progress_bar(scenario.seconds, names) if progress else None
     k = -1
@@ -114,10 +117,11 @@ def simulate(
         applied[k] = forces_out if k else u
         loads[k] = obs.load
         plant.record(k)
-        probes[k] = ctrl.probe()
+        if probe is not None:
+            probes[k] = probe()
         if watch is not None and k % every == 0:
             row = slice(k, k + 1)
-            watch(columns(buffers, probes, ctrl.probes, row) | {"qpos": plant.rows["qpos"][row]})
+            watch(columns(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
         start = data.time
         mujoco.mj_step(model, data, nsub)
         if warnings.any():  # MuJoCo resets the state on a bad qpos, qvel or qacc
@@ -127,12 +131,12 @@ def simulate(
             outcome, fell_at = "fell", data.time
             break
         if bar is not None and k % 100 == 0:
-            bar.update(round(min(100, nsteps - k) / controller.rate_hz, 3))
+            bar.update(round(min(100, nsteps - k) / rate_hz, 3))
     if bar is not None:
         bar.close()
     n = k + 1
-    series = columns(buffers, probes, ctrl.probes, slice(0, n)) | plant.truth(n)
-    result = RunResult(names[0], names[1], outcome, fell_at, series)
+    series = columns(buffers, probes, spec, slice(0, n)) | plant.truth(n)
+    result = RunResult(names[0], names[1], outcome, fell_at, series, settings=scenario)
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
     result.summary["warning"] = warning
     return result

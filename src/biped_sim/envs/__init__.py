@@ -1,0 +1,1 @@
+"""Gymnasium environments (the `gym` extra): `gymnasium.make("biped_sim/Walk-v0")`."""

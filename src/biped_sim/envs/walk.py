@@ -1,0 +1,113 @@
+"""`biped_sim/Walk-v0`: the biped on a scenario's floor as a Gymnasium environment.
+
+Observation: the six motor encoders [rad], their velocities [rad/s] and the eight load cells [N],
+as a controller reads them (after noise, faults and the scenario's controller file's filter);
+`info["time"]` [s] is the robot's clock. Action: the six motor torques [N m] (a `Box` of their
+limits; clipped to it). Reward: the torso's forward progress along the floor this control step
+[m], and FALL_PENALTY once when it falls. `terminated` on a fall or a MuJoCo warning (the judge's
+`fell` or `diverged`), `truncated` at the scenario's `seconds`. `render_mode="rgb_array"`
+renders MuJoCo's offscreen view, the video's tracking camera.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import gymnasium
+import mujoco
+import numpy as np
+
+from biped_sim.api import load_controller, load_scenario
+from biped_sim.sim.controller import Robot
+from biped_sim.sim.model import BODY
+from biped_sim.sim.plants import BipedPlant, describe
+from biped_sim.sim.run import substeps
+from biped_sim.sim.sensing import Observation
+
+FALL_PENALTY = -1.0  # [m-equivalent] added to the reward of the step that falls
+
+
+class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
+    """The biped walking scenario `scenario` (a name or path; `overrides` as `--set`)."""
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 25}  # noqa: RUF012 (Gymnasium's)
+
+    def __init__(
+        self,
+        scenario: str = "flat",
+        overrides: dict[str, Any] | None = None,
+        render_mode: str | None = None,
+        size: tuple[int, int] = (320, 240),
+    ) -> None:
+        self.scenario = load_scenario(scenario, overrides)
+        if self.scenario.model != "biped":
+            raise ValueError(f"biped_sim/Walk-v0 needs a biped scenario (got {scenario!r})")
+        settings = load_controller(self.scenario.controller)
+        self.rate_hz, self.cutoff_hz = settings.rate_hz, settings.filter.cutoff_hz
+        self.render_mode, self.size = render_mode, size
+        self.robot: Robot = describe("biped", self.rate_hz)
+        n = len(self.robot.motors)
+        limits = self.robot.torque_limits.astype(np.float32)
+        self.action_space = gymnasium.spaces.Box(-limits, limits, dtype=np.float32)
+        self.observation_space = gymnasium.spaces.Box(
+            -np.inf, np.inf, (2 * n + len(self.robot.cells),), dtype=np.float64
+        )
+        self.nsteps = math.ceil(self.scenario.seconds * self.rate_hz)
+        self._renderer: mujoco.Renderer | None = None
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """A fresh plant (the scenario's noise seed, or `seed`) at the home pose."""
+        super().reset(seed=seed)
+        scenario = (
+            self.scenario if seed is None else self.scenario.model_copy(update={"seed": seed})
+        )
+        self.plant = BipedPlant(scenario, self.cutoff_hz, self.rate_hz)
+        self.plant.reset()
+        self.k, self.nsub = 0, substeps(self.plant, self.rate_hz)
+        self.x = self._forward()
+        return self._observe()
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        plant, data = self.plant, self.plant.data
+        limits = self.robot.torque_limits
+        data.ctrl[:] = np.clip(np.asarray(action, dtype=float), -limits, limits)
+        mujoco.mj_step(plant.model, data, self.nsub)
+        self.k += 1
+        diverged = bool(data.warning.number.any())
+        fell = not diverged and plant.fallen()
+        x, self.x = self.x, self._forward()
+        reward = self.x - x + (FALL_PENALTY if fell else 0.0)
+        obs, info = self._observe()
+        info["outcome"] = "diverged" if diverged else "fell" if fell else "ok"
+        return obs, reward, diverged or fell, self.k >= self.nsteps, info
+
+    def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
+        """The sensors now, after the external force of this control step is set."""
+        self.plant.apply_forces(self.k)
+        obs: Observation = self.plant.sensors.observe(self.plant.data)
+        return np.concatenate([obs.q, obs.qd, obs.load]), {"time": obs.time}
+
+    def _forward(self) -> float:
+        """[m] the torso along the floor."""
+        plant = self.plant
+        return float(plant.data.xpos[plant.body_id] @ plant.floor_axes[:, 0])
+
+    def render(self) -> np.ndarray | None:
+        if self.render_mode != "rgb_array":
+            return None
+        from biped_sim.show.video import VideoSettings, renderer, tracking_camera
+
+        if self._renderer is None:
+            model = self.plant.model
+            self._renderer = renderer(model, VideoSettings(25.0, *self.size))
+            self._camera = tracking_camera(model, model.body(BODY["biped"]).id)
+        self._renderer.update_scene(self.plant.data, self._camera)
+        return self._renderer.render()
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None

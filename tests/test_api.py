@@ -1,0 +1,98 @@
+"""The public API and the one controller interface: the README's snippet, a controller object of
+one's own, controller files that name code, the registry."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import mujoco
+import numpy as np
+import pytest
+
+import biped_sim
+from biped_sim.cli import main
+
+EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
+
+
+def test_the_readme_snippet_runs() -> None:
+    scenario = biped_sim.load_scenario("uphill_5deg", seconds=20.0)
+    paper = biped_sim.load_controller("walk", {"double_support.balance.kf": -120.0})
+    result = biped_sim.simulate(scenario, paper)
+    assert scenario.slope_deg == 5.0 and paper.double_support.balance.kf == -120.0
+    assert result.outcome == "ok" and result.success is result.summary["success"]
+    assert result.summary["steps"] > 15 and len(result.series["time"]) == 20000
+
+
+def test_overrides_are_checked_as_the_clis_set_is(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(biped_sim.ConfigError) as api:
+        biped_sim.load_controller("walk", {"double_support.balance.kf": "stiff"})
+    assert main(["run", "flat", "--set", "double_support.balance.kf=stiff"]) == 2
+    assert str(api.value) in capsys.readouterr().err
+    with pytest.raises(biped_sim.ConfigError, match="slope_deg"):
+        biped_sim.load_scenario("flat", slope=90.0)
+
+
+class Still:
+    """A controller of one's own: every motor at zero torque; it records the load sum."""
+
+    probes = (("load_sum", 0, float),)
+
+    def reset(self, robot: biped_sim.Robot) -> None:
+        self.robot, self.total = robot, 0.0
+
+    def step(self, obs: biped_sim.Observation) -> np.ndarray:
+        assert len(obs.q) == len(obs.qd) == len(self.robot.motors)
+        self.total = float(obs.load.sum())
+        return np.zeros(len(self.robot.motors))
+
+    def probe(self) -> tuple[float, ...]:
+        return (self.total,)
+
+
+def test_any_object_with_the_interface_runs_and_is_judged_as_the_papers() -> None:
+    still = Still()
+    result = biped_sim.simulate(biped_sim.load_scenario("flat", seconds=2.0), still)
+    robot = still.robot
+    assert robot.motors == biped_sim.sim.model.MOTORS and robot.rate_hz == 1000.0
+    assert robot.torque_limits.tolist() == [4.0, 4.0, 4.0, 4.0, 8.0, 8.0]
+    assert robot.cell_positions.shape == (8, 3)
+    assert mujoco.mjtGeom.mjGEOM_PLANE not in robot.model.geom_type  # the robot alone, no floor
+    assert "load_sum" in result.series and result.summary["unmet"][0] in ("fell", "no steps")
+    assert not result.success
+
+
+def test_a_controller_file_that_names_code_runs_from_the_cli_and_the_api(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["run", "flat", "--controller", str(EXAMPLE), "--seconds", "2", "--quiet"]) == 1
+    assert "cop_stepper" in capsys.readouterr().out
+    settings = biped_sim.load_controller(EXAMPLE, {"params.k_cop": 10.0})
+    assert settings.type == "python" and settings.params["k_cop"] == 10.0
+    result = biped_sim.simulate(biped_sim.load_scenario("flat", seconds=1.0), settings)
+    assert "cop_y" in result.series and result.outcome == "ok"
+
+
+@pytest.mark.parametrize(
+    "spec, expected",
+    [
+        ("nosuch.py:Thing", "class: no such file"),
+        ("cop_stepper.py:Nothing", "has no class Nothing"),
+        ("json:nothing", "json has no class nothing"),
+        ("no_such_module_here:X", "cannot import no_such_module_here (ModuleNotFoundError"),
+        ("Thing", "expected 'module:Class' or 'file.py:Class'"),
+    ],
+)
+def test_code_that_cannot_be_found_is_one_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], spec: str, expected: str
+) -> None:
+    (tmp_path / "cop_stepper.py").write_text(EXAMPLE.with_suffix(".py").read_text())
+    toml = tmp_path / "mine.toml"
+    toml.write_text(f'type = "python"\nclass = "{spec}"\n')
+    assert main(["run", "flat", "--controller", str(toml), "--seconds", "1", "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert expected in err and str(toml) in err and len(err.splitlines()) == 1
+
+
+def test_the_papers_controllers_are_found_by_their_type() -> None:
+    assert {"pendulum", "stand", "walk", "python"} <= set(biped_sim.REGISTRY)

@@ -1,0 +1,54 @@
+"""The Gymnasium environment `biped_sim/Walk-v0` (the `gym` extra)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import biped_sim
+from biped_sim.sim.sensing import Observation
+
+gymnasium = pytest.importorskip("gymnasium", reason="the gym extra: pip install -e '.[gym]'")
+
+
+def test_the_environment_passes_gymnasiums_checker() -> None:
+    from gymnasium.utils.env_checker import check_env
+
+    env = gymnasium.make("biped_sim/Walk-v0", scenario="flat", overrides={"seconds": 0.5})
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.observation_space.shape == (20,) and env.action_space.shape == (6,)
+    assert env.action_space.high.tolist() == [4.0, 4.0, 4.0, 4.0, 8.0, 8.0]
+
+
+def test_the_papers_walk_as_the_policy_gives_the_walk_of_simulate() -> None:
+    """The same 3 s walk, step for step: the environment's states equal `simulate`'s, its reward
+    sums to the torso's progress, and it ends truncated at the scenario's time."""
+    scenario = biped_sim.load_scenario("uphill_5deg", seconds=3.0, noise=1.0)
+    settings = biped_sim.load_controller("walk")
+    expected = biped_sim.simulate(scenario, settings).series["qpos"]
+    env = gymnasium.make(
+        "biped_sim/Walk-v0", scenario="uphill_5deg", overrides={"seconds": 3.0, "noise_n": 1.0}
+    ).unwrapped
+    policy = biped_sim.control.walk.WalkBalance(settings)
+    policy.reset(env.robot)
+    obs, info = env.reset()
+    start = env.x  # [m] the torso along the floor
+    qpos, total, done = [], 0.0, False
+    while not done:
+        qpos.append(env.plant.data.qpos.copy())
+        o = Observation(info["time"], obs[:6], obs[6:12], obs[12:])
+        obs, reward, terminated, truncated, info = env.step(policy.step(o))
+        total, done = total + reward, terminated or truncated
+    assert truncated and not terminated and info["outcome"] == "ok"
+    np.testing.assert_array_equal(np.array(qpos), expected)
+    assert total == pytest.approx(env.x - start, abs=1e-12) and total > 0.05
+
+
+def test_a_fall_terminates_with_the_penalty() -> None:
+    env = gymnasium.make("biped_sim/Walk-v0", overrides={"seconds": 5.0}).unwrapped
+    env.reset(seed=0)
+    done, reward = False, 0.0
+    while not done:  # no torque: the biped folds and falls
+        _, reward, terminated, truncated, info = env.step(np.zeros(6))
+        done = terminated or truncated
+    assert terminated and info["outcome"] == "fell" and reward < -0.9
