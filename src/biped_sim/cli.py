@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from biped_sim.errors import BipedSimError, ConfigError
+from biped_sim.outputs import STDOUT, check_output, plot_suffixes
 from biped_sim.settings import (
     RUN_FLAGS,
     VECTOR_FLAGS,
@@ -77,9 +78,38 @@ def _defined(value: Any) -> Any:
 
 
 def _write_json(path: str, payload: dict[str, Any]) -> None:
-    """Strict JSON (RFC 8259): an undefined number is null, never NaN or Infinity."""
+    """Strict JSON (RFC 8259): an undefined number is null, never NaN or Infinity. To standard
+    output for `-`."""
+    text = json.dumps(_defined(payload), indent=2, allow_nan=False) + "\n"
+    if path == STDOUT:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(json.dumps(_defined(payload), indent=2, allow_nan=False) + "\n")
+    Path(path).write_text(text)
+
+
+def _say(args: argparse.Namespace, text: str) -> None:
+    """Print `text` for the user: on standard error when `--json -` has standard output."""
+    print(text, file=sys.stderr if getattr(args, "json", None) == STDOUT else sys.stdout)
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Before any work: every file or folder the command will write can be written (the
+    command's own flags among --json, --rrd, --plot, --out, --readme); --video is checked with
+    its renderer (`video.check_video`)."""
+    if getattr(args, "json", None) != STDOUT:
+        check_output("--json", getattr(args, "json", None))
+    check_output("--rrd", getattr(args, "rrd", None))
+    if getattr(args, "plot", None) is not None:
+        check_output("--plot", args.plot, plot_suffixes())
+    if getattr(args, "out", None) is not None:
+        check_output("--out", args.out, directory=True)
+    if getattr(args, "readme", None) is not None:
+        from biped_sim.experiments.sweeps import check_markers
+
+        check_output("--readme", args.readme)
+        check_markers("--readme", Path(args.readme), args.marker or args.command)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -128,10 +158,11 @@ def cmd_run(args: argparse.Namespace) -> int:
         wall0 = time.perf_counter()
         frames = write_video(result, scenario, args.video, video, progress=not args.quiet)
         wall_s = time.perf_counter() - wall0
-        print(
-            f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame"
+        _say(
+            args,
+            f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame",
         )
-    print(one_line(result.summary))
+    _say(args, one_line(result.summary))
     return 0 if result.summary["success"] else 1
 
 
@@ -208,10 +239,11 @@ def cmd_stability(args: argparse.Namespace) -> int:
     if args.json:
         _write_json(args.json, payload)
     lo, hi = report.kf_window
-    print(
+    _say(
+        args,
         f"{path.stem} ({controller.gravity}): p2 {report.p2:.4g}, p1 {report.p1:.4g}, p0 {report.p0:.4g}: "
         f"{'stable' if report.stable else 'UNSTABLE'} (stable kf window {lo:.4g} .. {hi:.4g} m/s), "
-        f"theta_f {math.degrees(report.theta_f):+.3f} deg"
+        f"theta_f {math.degrees(report.theta_f):+.3f} deg",
     )
     return 0
 
@@ -226,7 +258,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     result = bench(args.scenario, args.seconds, args.repeats)
     if args.json:
         _write_json(args.json, result)
-    print(report(result))
+    _say(args, report(result))
     return 0
 
 
@@ -246,7 +278,7 @@ def _readme(args: argparse.Namespace, name: str, table: str) -> None:
             write_between_markers(Path(args.readme), args.marker or name, table)
         except (OSError, ValueError) as e:
             raise ConfigError(args.readme, None, f"cannot update the {name} table ({e})") from None
-    print(table)
+    _say(args, table)
 
 
 def cmd_ablation(args: argparse.Namespace) -> int:
@@ -304,6 +336,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         if value is not None and value < least:
             raise ConfigError(f"--{flag}", None, f"expected at least {least} (got {value})")
     spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
+    check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
     axes = args.axes.split(",") if args.axes else spec.axes[:2]
     if args.plot and (len(axes) != 2 or not set(axes) <= set(spec.axes)):
         raise ConfigError(
@@ -537,6 +570,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         check_gl()
+        check_outputs(args)
         return args.func(args)
     except BipedSimError as e:
         print(f"biped-sim: error: {e}", file=sys.stderr)

@@ -21,6 +21,7 @@ from PIL import Image, ImageDraw
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError, DisplayError
+from biped_sim.outputs import check_output
 from biped_sim.settings import Scenario
 from biped_sim.show.display import INSTALL_HINT, glfw_reason
 from biped_sim.sim.model import BODY
@@ -99,8 +100,7 @@ def renderer(model: mujoco.MjModel, settings: VideoSettings) -> mujoco.Renderer:
 
 def check_video(path: str | Path, settings: VideoSettings, scenario: Scenario) -> None:
     """Before the run: the file's type and an OpenGL context to render with."""
-    if Path(path).suffix not in SUFFIXES:
-        raise ConfigError("--video", None, f"expected a .gif or .mp4 file (got {str(path)!r})")
+    check_output("--video", path, SUFFIXES)
     renderer(scene_model(scenario), settings).close()
 
 

@@ -1,0 +1,238 @@
+"""Bad input of every kind is one line on stderr naming the flag or file, exit 2, before any long
+work: unwritable outputs, non-UTF-8 files, numbers out of range (issue 10, point 6)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from biped_sim.cli import main
+from biped_sim.outputs import plot_suffixes
+
+PLOT_TYPES = ", ".join(plot_suffixes()[:-1]) + f" or {plot_suffixes()[-1]}"
+
+
+class Started(Exception):
+    """A run, sweep, benchmark or report started: the error came too late."""
+
+
+@pytest.fixture
+def no_run(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Any long work fails the test: the error must come before it."""
+
+    def started(*args: object, **kwargs: object) -> None:
+        raise Started
+
+    from biped_sim.experiments import bench, report, sweeps
+    from biped_sim.sim import run
+
+    monkeypatch.setattr(run, "simulate", started)
+    monkeypatch.setattr(sweeps, "run_each", started)
+    monkeypatch.setattr(sweeps, "run_many", started)
+    monkeypatch.setattr(bench, "bench", started)
+    monkeypatch.setattr(report, "write_report", started)
+
+
+@pytest.fixture
+def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
+    """Work in `tmp_path`, with a file `afile`, a folder `adir` and a README with markers."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "adir").mkdir()
+    (tmp_path / "R.md").write_text("<!-- walks:start -->\n<!-- walks:end -->\n")
+    (tmp_path / "latin1.md").write_bytes("caf\xe9\n".encode("latin-1"))
+    yield tmp_path
+
+
+def error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    """The one line `biped-sim argv` prints on stderr, asserting exit 2 and nothing on stdout."""
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1, err
+    return err.removeprefix("biped-sim: error: ").removesuffix("\n")
+
+
+RUN = ["run", "pendulum", "--seconds", "0.05", "--quiet"]
+
+OUTPUTS = [
+    (["--json", "adir"], "--json: expected a file, not a directory (got 'adir')"),
+    (
+        ["--json", "afile/x.json"],
+        "--json: expected a path in a directory (got 'afile/x.json': 'afile' is a file)",
+    ),
+    (
+        ["--json", "afile/sub/x.json"],
+        "--json: expected a path in a directory (got 'afile/sub/x.json': 'afile' is a file)",
+    ),
+    (
+        ["--json", "/proc/biped.json"],
+        "--json: expected a writable path (got '/proc/biped.json': No such file or directory)",
+    ),
+    (["--rrd", "adir"], "--rrd: expected a file, not a directory (got 'adir')"),
+    (["--plot", "x.txt"], f"--plot: expected a {PLOT_TYPES} file (got 'x.txt')"),
+    (["--plot", "adir"], f"--plot: expected a {PLOT_TYPES} file (got 'adir')"),
+    (
+        ["--plot", "afile/p.png"],
+        "--plot: expected a path in a directory (got 'afile/p.png': 'afile' is a file)",
+    ),
+    (["--video", "x.avi"], "--video: expected a .gif or .mp4 file (got 'x.avi')"),
+    (
+        ["--video", "afile/x.gif"],
+        "--video: expected a path in a directory (got 'afile/x.gif': 'afile' is a file)",
+    ),
+]
+
+
+@pytest.mark.parametrize("flags, expected", OUTPUTS, ids=lambda v: " ".join(v)[:40])
+def test_run_checks_its_outputs_before_the_run(
+    here: Path, no_run: None, capsys: pytest.CaptureFixture[str], flags: list[str], expected: str
+) -> None:
+    assert error(capsys, [*RUN, *flags]) == expected
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["stability", "--json", "adir"], "--json: expected a file, not a directory (got 'adir')"),
+        (
+            ["bench", "--seconds", "0.1", "--json", "afile/b.json"],
+            "--json: expected a path in a directory (got 'afile/b.json': 'afile' is a file)",
+        ),
+        (["report", "--out", "afile"], "--out: expected a directory, not a file (got 'afile')"),
+        (
+            ["report", "--out", "afile/r"],
+            "--out: expected a path in a directory (got 'afile/r': 'afile' is a file)",
+        ),
+        (
+            ["sweep", "gains_pendulum", "--out", "afile"],
+            "--out: expected a directory, not a file (got 'afile')",
+        ),
+        (
+            ["sweep", "gains_pendulum", "--out", "adir", "--plot", "m.txt"],
+            f"--plot: expected a {PLOT_TYPES} file (got 'm.txt')",
+        ),
+        (
+            ["sweep", "gains_pendulum", "--out", "/proc/out"],
+            "--out: expected a writable path (got '/proc/out': No such file or directory)",
+        ),
+        (
+            ["walks", "--json", "adir", "--readme", "R.md"],
+            "--json: expected a file, not a directory (got 'adir')",
+        ),
+        (
+            ["walks", "--readme", "afile"],
+            "--readme: expected <!-- walks:start --> ... <!-- walks:end --> markers in 'afile'",
+        ),
+        (
+            ["walks", "--readme", "R.md", "--marker", "ablation"],
+            (
+                "--readme: expected <!-- ablation:start --> ... <!-- ablation:end --> markers in "
+                "'R.md'"
+            ),
+        ),
+        (
+            ["ablation", "--readme", "adir"],
+            "--readme: expected a file, not a directory (got 'adir')",
+        ),
+        (
+            ["departures", "--readme", "latin1.md"],
+            "--readme: expected a UTF-8 text file (got 'latin1.md')",
+        ),
+        (
+            ["departures", "--readme", "none.md"],
+            "--readme: cannot read 'none.md' (No such file or directory)",
+        ),
+        (
+            ["invariance", "--plot", "afile/p.png"],
+            "--plot: expected a path in a directory (got 'afile/p.png': 'afile' is a file)",
+        ),
+        (
+            ["invariance", "--plot", "p.jpeg2"],
+            f"--plot: expected a {PLOT_TYPES} file (got 'p.jpeg2')",
+        ),
+    ],
+    ids=lambda v: " ".join(v)[:50] if isinstance(v, list) else None,
+)
+def test_every_command_checks_its_outputs_before_any_work(
+    here: Path, no_run: None, capsys: pytest.CaptureFixture[str], argv: list[str], expected: str
+) -> None:
+    assert error(capsys, argv) == expected
+    assert sorted(p.name for p in here.iterdir()) == ["R.md", "adir", "afile", "latin1.md"]
+    assert list((here / "adir").iterdir()) == []
+
+
+def test_a_sweep_whose_results_file_is_a_directory_is_bad_input(
+    here: Path, no_run: None, capsys: pytest.CaptureFixture[str]
+) -> None:
+    (here / "adir" / "gains_pendulum.csv").mkdir()
+    assert error(capsys, ["sweep", "gains_pendulum", "--out", "adir"]) == (
+        "--out: expected a file, not a directory (got 'adir/gains_pendulum.csv')"
+    )
+
+
+def test_an_existing_output_is_checked_but_not_touched(
+    here: Path, no_run: None, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """The check opens an existing file for appending only: its content stays until the run
+    writes it."""
+    with pytest.raises(Started):
+        main([*RUN, "--json", "afile", "--plot", "adir/new/p.png"])
+    assert (here / "afile").read_text() == "x" and not (here / "adir" / "new").exists()
+
+
+def _as_unprivileged(argv: list[str]) -> tuple[int, str]:
+    """`main(argv)` in a forked child that runs as `nobody` when the tests run as root (root
+    writes anywhere); its exit code and stderr."""
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: never back into pytest
+        code = 99
+        try:
+            os.close(read)
+            signal.alarm(30)  # should the check fail, the run it lets start is cut short
+            if os.geteuid() == 0:
+                os.setgid(65534)
+                os.setuid(65534)
+            sys.stderr = open(write, "w", closefd=False)  # noqa: SIM115
+            code = main(argv)
+            sys.stderr.flush()
+        finally:
+            os._exit(code)
+    os.close(write)
+    with open(read) as f:
+        err = f.read()
+    return os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]), err
+
+
+def test_a_read_only_folder_is_bad_input_before_the_run() -> None:
+    root = Path(tempfile.mkdtemp())  # not under pytest's tmp_path, which only its owner enters
+    try:
+        (root / "ro").mkdir()
+        root.chmod(0o755)
+        (root / "ro").chmod(0o555)
+        target = root / "ro" / "s.json"
+        assert _as_unprivileged([*RUN, "--json", str(target)]) == (
+            2,
+            (
+                f"biped-sim: error: --json: expected a writable path (got '{target}': "
+                "Permission denied)\n"
+            ),
+        )
+        assert _as_unprivileged(["report", "--out", str(root / "ro" / "r")]) == (
+            2,
+            (
+                f"biped-sim: error: --out: expected a writable path (got '{root}/ro/r': "
+                "Permission denied)\n"
+            ),
+        )
+        assert list((root / "ro").iterdir()) == []
+    finally:
+        (root / "ro").chmod(0o755)
+        (root / "ro").rmdir()
+        root.rmdir()
