@@ -3,6 +3,7 @@ work: unwritable outputs, non-UTF-8 files, numbers out of range (issue 10, point
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import sys
@@ -236,3 +237,27 @@ def test_a_read_only_folder_is_bad_input_before_the_run() -> None:
         (root / "ro").chmod(0o755)
         (root / "ro").rmdir()
         root.rmdir()
+
+
+def test_json_to_stdout_is_the_json_alone(here: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """`--json -`: standard output holds the JSON and nothing else; the summary line goes to
+    standard error, and no file named `-` is made."""
+    assert main(["stability", "--kf", "0.1", "--json", "-"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["stable"] is True and err.startswith("pendulum (model): p2 ")
+    assert main([*RUN, "--set", "success.settle=false", "--json", "-"]) == 0
+    out, err = capsys.readouterr()
+    assert json.loads(out)["sim_s"] == pytest.approx(0.05)
+    assert err.startswith("pendulum / pendulum: slope +0.0 deg, ok")
+    assert not (here / "-").exists()
+
+
+@pytest.mark.parametrize("command", ["run", "sweep"])
+def test_a_toml_file_not_in_utf8_is_one_line(
+    here: Path, no_run: None, capsys: pytest.CaptureFixture[str], command: str
+) -> None:
+    bad = here / "latin1.toml"
+    bad.write_bytes('model = "pendulum"\n# caf\xe9\n'.encode("latin-1"))
+    assert error(capsys, [command, str(bad)]) == (
+        f"{bad}: expected a UTF-8 text file (byte 0xe9 at offset 24)"
+    )

@@ -306,6 +306,12 @@ def read_toml(path: Path) -> dict[str, Any]:
             return tomllib.load(f)
     except tomllib.TOMLDecodeError as e:
         raise ConfigError(str(path), None, f"malformed TOML ({e})") from None
+    except UnicodeDecodeError as e:
+        raise ConfigError(
+            str(path),
+            None,
+            f"expected a UTF-8 text file (byte {e.object[e.start]:#04x} at offset {e.start})",
+        ) from None
     except OSError as e:
         raise ConfigError(str(path), None, f"cannot read ({e.strerror})") from None
 
