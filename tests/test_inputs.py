@@ -261,3 +261,117 @@ def test_a_toml_file_not_in_utf8_is_one_line(
     assert error(capsys, [command, str(bad)]) == (
         f"{bad}: expected a UTF-8 text file (byte 0xe9 at offset 24)"
     )
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["report", "--workers", "0"], "--workers: expected at least 1 (got 0)"),
+        (["report", "--workers", "-1"], "--workers: expected at least 1 (got -1)"),
+        (["walks", "--workers", "0"], "--workers: expected at least 1 (got 0)"),
+        (["sweep", "gains_pendulum", "--samples", "-1"], "--samples: expected at least 0 (got -1)"),
+        (
+            ["view", "pendulum", "--seconds", "-1"],
+            "--seconds: expected a positive duration (got -1)",
+        ),
+        (
+            ["view", "pendulum", "--seconds", "nan"],
+            "--seconds: expected a positive duration (got nan)",
+        ),
+        (["view", "pendulum", "--seconds", "0"], "--seconds: expected a positive duration (got 0)"),
+        (
+            ["run", "pendulum", "--seconds", "inf"],
+            "--seconds: expected a positive duration (got inf)",
+        ),
+        (["departures", "--seconds", "0"], "--seconds: expected a positive duration (got 0)"),
+        (
+            ["bench", "--seconds", "1e-9"],
+            "--seconds: expected at least one control step, 0.001 s at 1000 Hz (got 1e-09)",
+        ),
+        (["bench", "--seconds", "inf"], "--seconds: expected a positive duration (got inf)"),
+        (["bench", "--repeats", "-2"], "--repeats: expected at least 1 (got -2)"),
+        (
+            ["run", "pendulum", "--plot", "p.png", "--plot-window", "25,30"],
+            (
+                "--plot-window: expected START,END in seconds with 0 <= START < END <= 20, the run's "
+                "length (got '25,30')"
+            ),
+        ),
+        (
+            ["run", "pendulum", "--plot", "p.png", "--plot-window", "2,1"],
+            (
+                "--plot-window: expected START,END in seconds with 0 <= START < END <= 20, the run's "
+                "length (got '2,1')"
+            ),
+        ),
+        (
+            ["run", "pendulum", "--seconds", "3", "--plot", "p.png", "--plot-window=-1,nan"],
+            (
+                "--plot-window: expected START,END in seconds with 0 <= START < END <= 3, the run's "
+                "length (got '-1,nan')"
+            ),
+        ),
+        (
+            ["run", "pendulum", "--plot-window", "1,2"],
+            "--plot-window: 1,2: expected with --plot FILE",
+        ),
+        (
+            ["stability", "--kp", "1e308", "--kd", "1e308", "--kf", "1e308"],
+            (
+                "controllers/pendulum.toml: balance: expected gains and a force small enough for a "
+                "finite polynomial, eqs. (19)-(22) (got kp 1e+308, kd 1e+308, kf 1e+308, force 0,0,0: "
+                "p2 -inf, p1 inf, p0 inf)"
+            ),
+        ),
+        (
+            ["stability", "--force", "1e308,0,1e308"],
+            (
+                "controllers/pendulum.toml: balance: expected gains and a force small enough for a "
+                "finite polynomial, eqs. (19)-(22) (got kp 10, kd 1, kf 0.14, force 1e+308,0,1e+308: "
+                "p2 4.23774, p1 -inf, p0 inf)"
+            ),
+        ),
+    ],
+    ids=lambda v: " ".join(v)[:50] if isinstance(v, list) else None,
+)
+def test_numbers_out_of_range_are_one_line_before_any_work(
+    here: Path, no_run: None, capsys: pytest.CaptureFixture[str], argv: list[str], expected: str
+) -> None:
+    assert error(capsys, argv).endswith(expected)
+    assert sorted(p.name for p in here.iterdir()) == ["R.md", "adir", "afile", "latin1.md"]
+
+
+def test_huge_but_finite_gains_get_a_finite_answer(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["stability", "--kp", "1e300", "--kd", "1e300", "--kf", "1e300"]) == 0
+    assert "UNSTABLE" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (
+            ["run", "pendulum", "--seconds", "x"],
+            (
+                "biped-sim run: error: argument --seconds: invalid float value: 'x' "
+                "(see biped-sim run --help)"
+            ),
+        ),
+        (
+            ["bench", "--repeats", "1.5"],
+            (
+                "biped-sim bench: error: argument --repeats: invalid int value: '1.5' "
+                "(see biped-sim bench --help)"
+            ),
+        ),
+        (
+            ["run", "pendulum", "--wat"],
+            "biped-sim: error: unrecognized arguments: --wat (see biped-sim --help)",
+        ),
+    ],
+)
+def test_argparse_errors_are_one_line_too(
+    capsys: pytest.CaptureFixture[str], argv: list[str], expected: str
+) -> None:
+    with pytest.raises(SystemExit) as caught:
+        main(argv)
+    assert caught.value.code == 2 and capsys.readouterr() == ("", expected + "\n")

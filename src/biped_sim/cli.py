@@ -13,7 +13,7 @@ import math
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from biped_sim.errors import BipedSimError, ConfigError
 from biped_sim.outputs import STDOUT, check_output, plot_suffixes
@@ -42,15 +42,21 @@ def _force(text: str, flag: str = "force") -> list[float]:
     return values
 
 
-def _window(text: str | None) -> tuple[float, float] | None:
+def _window(text: str | None, seconds: float) -> tuple[float, float] | None:
+    """`--plot-window START,END`: a window inside the run's `seconds`."""
     if text is None:
         return None
     try:
         start, end = (float(v) for v in text.split(","))
     except ValueError:
+        start = end = math.nan
+    if not 0.0 <= start < end <= seconds:
         raise ConfigError(
-            "--plot-window", None, f"expected START,END in seconds (got {text!r})"
-        ) from None
+            "--plot-window",
+            None,
+            f"expected START,END in seconds with 0 <= START < END <= {seconds:g}, the run's "
+            f"length (got {text!r})",
+        )
     return start, end
 
 
@@ -94,6 +100,21 @@ def _say(args: argparse.Namespace, text: str) -> None:
     print(text, file=sys.stderr if getattr(args, "json", None) == STDOUT else sys.stdout)
 
 
+LEAST = {"workers": 1, "repeats": 1, "samples": 0}
+"""The least value of each whole-number flag, whichever command takes it."""
+
+
+def check_numbers(args: argparse.Namespace) -> None:
+    """Before any work: every count at least its LEAST, every --seconds a positive duration."""
+    for flag, least in LEAST.items():
+        value = getattr(args, flag, None)
+        if value is not None and value < least:
+            raise ConfigError(f"--{flag}", None, f"expected at least {least} (got {value})")
+    seconds = getattr(args, "seconds", None)
+    if seconds is not None and not (math.isfinite(seconds) and seconds > 0):
+        raise ConfigError("--seconds", None, f"expected a positive duration (got {seconds:g})")
+
+
 def check_outputs(args: argparse.Namespace) -> None:
     """Before any work: every file or folder the command will write can be written (the
     command's own flags among --json, --rrd, --plot, --out, --readme); --video is checked with
@@ -123,6 +144,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         if getattr(args, flag) is not None:
             overrides[key] = _force(getattr(args, flag), flag)
     scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
+    if args.plot_window is not None and not args.plot:
+        raise ConfigError("--plot-window", args.plot_window, "expected with --plot FILE")
+    window = _window(args.plot_window, scenario.seconds)
     if args.video:
         from biped_sim.show.video import VideoSettings, check_video
 
@@ -151,7 +175,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.plot:
         from biped_sim.show.plots import plot_run
 
-        plot_run(result, args.plot, _window(args.plot_window))
+        plot_run(result, args.plot, window)
     if args.video:
         from biped_sim.show.video import write_video
 
@@ -215,7 +239,7 @@ def one_line(summary: dict[str, Any]) -> str:
 
 
 def cmd_stability(args: argparse.Namespace) -> int:
-    from biped_sim.control.stability import analyse
+    from biped_sim.control.stability import analyse, characteristic
     from biped_sim.sim.model import PendulumParams, load_scene
 
     gains = {k: getattr(args, k) for k in ("kp", "kd", "kf") if getattr(args, k) is not None}
@@ -229,6 +253,16 @@ def cmd_stability(args: argparse.Namespace) -> int:
         )
     fx, _, fz = _force(args.force) if args.force else (0.0, 0.0, 0.0)
     params = PendulumParams.from_model(load_scene("pendulum"))
+    coefficients = characteristic(params, controller.balance, fx, fz, controller.gravity)
+    if not all(math.isfinite(c) for c in coefficients):
+        g = controller.balance
+        raise ConfigError(
+            str(path),
+            "balance",
+            "expected gains and a force small enough for a finite polynomial, eqs. (19)-(22) "
+            f"(got kp {g.kp:g}, kd {g.kd:g}, kf {g.kf:g}, force {fx:g},0,{fz:g}: "
+            f"p2 {coefficients[0]:g}, p1 {coefficients[1]:g}, p0 {coefficients[2]:g})",
+        )
     report = analyse(params, controller.balance, fx, fz, controller.gravity)
     payload = report.as_dict(params) | {
         "controller": path.stem,
@@ -251,10 +285,14 @@ def cmd_stability(args: argparse.Namespace) -> int:
 def cmd_bench(args: argparse.Namespace) -> int:
     from biped_sim.experiments.bench import bench, report
 
-    if not args.seconds > 0:
-        raise ConfigError("--seconds", None, f"expected a positive duration (got {args.seconds})")
-    if args.repeats < 1:
-        raise ConfigError("--repeats", None, f"expected at least 1 (got {args.repeats})")
+    rate_hz = load_settings(args.scenario, {"seconds": args.seconds})[1].rate_hz
+    if args.seconds * rate_hz < 1.0:
+        raise ConfigError(
+            "--seconds",
+            None,
+            f"expected at least one control step, {1 / rate_hz:g} s at {rate_hz:g} Hz "
+            f"(got {args.seconds:g})",
+        )
     result = bench(args.scenario, args.seconds, args.repeats)
     if args.json:
         _write_json(args.json, result)
@@ -331,10 +369,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.settings import SWEEP_DIR, resolve
 
-    for flag, least in (("workers", 1), ("samples", 0)):
-        value = getattr(args, flag)
-        if value is not None and value < least:
-            raise ConfigError(f"--{flag}", None, f"expected at least {least} (got {value})")
     spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
     check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
     axes = args.axes.split(",") if args.axes else spec.axes[:2]
@@ -415,8 +449,15 @@ def _sweep(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParse
     return sp
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse's parser with its errors on one line, as every other bad input (exit 2)."""
+
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog="biped-sim", description=__doc__.splitlines()[0])
+    ap = _Parser(prog="biped-sim", description=__doc__.splitlines()[0])
     sub = ap.add_subparsers(dest="command", required=True)
 
     run = _scenario_command(sub, "run", "run a scenario", cmd_run)
@@ -570,6 +611,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
         check_gl()
+        check_numbers(args)
         check_outputs(args)
         return args.func(args)
     except BipedSimError as e:
