@@ -5,15 +5,19 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
+import subprocess
 import sys
 import tempfile
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 from biped_sim.cli import main
+from biped_sim.experiments.sweeps import PARENT_POLL_S
 from biped_sim.outputs import plot_suffixes
 
 PLOT_TYPES = ", ".join(plot_suffixes()[:-1]) + f" or {plot_suffixes()[-1]}"
@@ -375,3 +379,97 @@ def test_argparse_errors_are_one_line_too(
     with pytest.raises(SystemExit) as caught:
         main(argv)
     assert caught.value.code == 2 and capsys.readouterr() == ("", expected + "\n")
+
+
+LONG_SWEEP = """
+scenario = "pendulum"
+seconds = 60.0
+[set]
+"success.settle" = false
+[grid]
+"balance.kp" = [5.0, 10.0, 15.0]
+"balance.kf" = [0.1, 0.14]
+"""
+
+
+def _children(pid: int) -> list[int]:
+    """The processes whose parent is `pid` (from /proc: Linux)."""
+    out = []
+    for entry in Path("/proc").iterdir():
+        try:
+            if entry.name.isdigit() and _stat(int(entry.name))[1] == str(pid):
+                out.append(int(entry.name))
+        except OSError:
+            pass
+    return out
+
+
+def _stat(pid: int) -> list[str]:
+    """State and parent of `pid` and the rest of /proc/PID/stat after the command's name."""
+    return (Path("/proc") / str(pid) / "stat").read_text().rsplit(")", 1)[1].split()
+
+
+def _alive(pid: int) -> bool:
+    try:
+        return _stat(pid)[0] != "Z"
+    except OSError:
+        return False
+
+
+def _start_sweep(tmp_path: Path) -> tuple[subprocess.Popen[str], list[int]]:
+    """A sweep of six 60 s runs on two workers, once its first row is written; and its
+    workers."""
+    (tmp_path / "long.toml").write_text(LONG_SWEEP)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "biped_sim.cli", "sweep", "long.toml", "--workers", "2", "--quiet"],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group, as a terminal's foreground job
+    )
+    results, start = tmp_path / "out" / "long.csv", time.monotonic()
+    while not (results.exists() and results.read_text().count("\n") >= 2):
+        assert proc.poll() is None and time.monotonic() - start < 120, proc.stderr
+        time.sleep(0.05)
+    return proc, _children(proc.pid)
+
+
+def test_ctrl_c_on_a_sweep_is_one_line_exit_130_and_ends_the_workers(tmp_path: Path) -> None:
+    proc, workers = _start_sweep(tmp_path)
+    try:
+        assert len(workers) == 2
+        os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: the whole foreground group
+        out, err = proc.communicate(timeout=60)
+        match = re.fullmatch(
+            r"biped-sim: interrupted: (\d) of 6 runs written to out/long.csv "
+            r"\(the same command resumes\)\n",
+            err,
+        )
+        assert proc.returncode == 130 and out == "" and match, err
+        rows = (tmp_path / "out" / "long.csv").read_text().count("\n") - 1
+        assert rows == int(match[1]) and 1 <= rows < 6
+        assert not any(_alive(pid) for pid in workers)
+    finally:
+        for pid in [proc.pid, *workers]:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+
+
+def test_a_killed_sweep_leaves_no_worker_running(tmp_path: Path) -> None:
+    """SIGKILL gives the parent no chance to stop its pool: each worker sees its parent gone
+    within PARENT_POLL_S and ends itself."""
+    proc, workers = _start_sweep(tmp_path)
+    try:
+        assert len(workers) == 2
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=10)
+        start = time.monotonic()
+        while any(_alive(pid) for pid in workers) and time.monotonic() - start < 10 * PARENT_POLL_S:
+            time.sleep(0.1)
+        assert not any(_alive(pid) for pid in workers)
+    finally:
+        for pid in workers:
+            if _alive(pid):
+                os.kill(pid, signal.SIGKILL)
+        proc.communicate(timeout=10)

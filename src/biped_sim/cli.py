@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 from typing import Any, NoReturn
 
-from biped_sim.errors import BipedSimError, ConfigError
+from biped_sim.errors import BipedSimError, ConfigError, Interrupted
 from biped_sim.outputs import STDOUT, check_output, plot_suffixes
 from biped_sim.settings import (
     RUN_FLAGS,
@@ -614,6 +614,12 @@ def main(argv: list[str] | None = None) -> int:
         check_numbers(args)
         check_outputs(args)
         return args.func(args)
+    except Interrupted as e:
+        print(f"biped-sim: interrupted: {e}", file=sys.stderr)
+        return 130
+    except KeyboardInterrupt:
+        print("biped-sim: interrupted", file=sys.stderr)
+        return 130
     except BipedSimError as e:
         print(f"biped-sim: error: {e}", file=sys.stderr)
         return 2

@@ -20,3 +20,7 @@ class ConfigError(BipedSimError):
 class DisplayError(BipedSimError):
     """The machine cannot draw: no OpenGL library for the offscreen renderer, or no display for
     the interactive viewer. The message says what to install or set, on one line."""
+
+
+class Interrupted(BipedSimError):
+    """The user stopped the work (Ctrl-C): the message says what was kept; exit 130."""

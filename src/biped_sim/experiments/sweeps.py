@@ -12,8 +12,11 @@ import itertools
 import math
 import os
 import re
+import signal
+import threading
+import time
 from collections import deque
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Generator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -25,7 +28,7 @@ from tqdm import tqdm
 
 from biped_sim.control.kinematics import HINGES
 from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
-from biped_sim.errors import ConfigError
+from biped_sim.errors import ConfigError, Interrupted
 from biped_sim.experiments.results import FIGURES, ResultsFile
 from biped_sim.experiments.sweep_spec import SweepSpec
 from biped_sim.settings import Gains, PendulumController, load_settings
@@ -91,19 +94,50 @@ def _worker_died(error: BaseException | None) -> bool:
     return isinstance(error, BrokenProcessPool) or type(error).__name__ == "KilledWorker"
 
 
+PARENT_POLL_S = 1.0  # [s] how often a worker checks that the process that started it lives
+
+
+def _watch_parent(parent: int) -> None:
+    """End this worker once its parent has gone (killed with SIGKILL, its pool never shut)."""
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)
+
+
+def _worker_start() -> None:
+    """A pool worker's start: Ctrl-C is the parent's to handle (it stops the workers), and the
+    worker ends itself should the parent die without stopping it."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
+
+
+def _abandon(pool: Executor) -> None:
+    """Stop a pool at once: cancel the jobs not started and end the worker processes running
+    the others (a process pool's workers, which its shutdown would wait for)."""
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # ProcessPoolExecutor's
+    if isinstance(pool, ProcessPoolExecutor):
+        pool.shutdown(wait=False, cancel_futures=True)
+    else:
+        pool.shutdown(wait=False)
+    for process in processes:
+        process.terminate()
+    for process in processes:
+        process.join(timeout=5.0)
+
+
 def run_each(
     fn: Callable[[Any], Any],
     items: Sequence[Any],
     workers: int,
     executor: Callable[[], Executor] | None = None,
-) -> Iterator[tuple[int, Any]]:
+) -> Generator[tuple[int, Any], None, None]:
     """Yield (index, fn(item) or `Failed`) as each item finishes, at most `workers` at a time.
 
     `executor` makes the pool (default: a process pool of `workers`). A worker process that
     dies takes down the jobs running beside it (a process pool breaks, and is made anew; Dask
     may give up on a job that shared the dying worker): those jobs are rerun one at a time, so
     the one that dies alone is the one recorded as failed."""
-    make = executor or (lambda: ProcessPoolExecutor(max_workers=workers))
+    make = executor or (lambda: ProcessPoolExecutor(max_workers=workers, initializer=_worker_start))
     pool = make()
     queue, suspects = deque(range(len(items))), deque[int]()
     flight: dict[Future[Any], int] = {}
@@ -134,8 +168,10 @@ def run_each(
             if broken:
                 pool.shutdown(wait=False)
                 pool = make()
-    finally:
-        pool.shutdown(wait=not flight)
+    except BaseException:  # Ctrl-C, or the caller stopped reading (GeneratorExit)
+        _abandon(pool)
+        raise
+    pool.shutdown(wait=True)
 
 
 def run_many(jobs: list[Job], workers: int | None = None) -> list[RunResult]:
@@ -219,16 +255,24 @@ def run_sweep(
         workers = workers or sum(client.nthreads().values())
         executor = lambda: client.get_executor(pure=False)
     workers = pool_size(jobs, workers)
+    made = 0
+    each = run_each(run_figures, jobs, workers, executor)
+    bar = tqdm(total=len(jobs), desc=spec.path.stem, unit="run", disable=not progress)
     try:
-        bar = tqdm(total=len(jobs), desc=spec.path.stem, unit="run", disable=not progress)
-        for i, figures in run_each(run_figures, jobs, workers, executor):
+        for i, figures in each:
             if isinstance(figures, Failed):
                 figures = {"outcome": "failed", "success": False, "error": figures.error}
             row = {"scenario": spec.scenario, "controller": spec.controller} | todo[i].params
             results.append(row | figures | {"overrides": todo[i].overrides})
+            made += 1
             bar.update()
-        bar.close()
+    except KeyboardInterrupt:
+        each.close()  # stops the pool and its workers
+        raise Interrupted(
+            f"{made} of {len(jobs)} runs written to {results.path} (the same command resumes)"
+        ) from None
     finally:
+        bar.close()
         if client is not None:
             client.close()
     return results.path, len(jobs)
