@@ -607,6 +607,11 @@ def parser() -> argparse.ArgumentParser:
     return ap
 
 
+def one_line_text(text: str) -> str:
+    """`text` with each unprintable character (a newline in a name echoed back) escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     try:
@@ -621,7 +626,7 @@ def main(argv: list[str] | None = None) -> int:
         print("biped-sim: interrupted", file=sys.stderr)
         return 130
     except BipedSimError as e:
-        print(f"biped-sim: error: {e}", file=sys.stderr)
+        print(f"biped-sim: error: {one_line_text(str(e))}", file=sys.stderr)
         return 2
 
 

@@ -333,7 +333,8 @@ def validate(kind: Any, data: dict[str, Any], source: str) -> Any:
             got = err["input"].get("type") if isinstance(err["input"], dict) else None
             expected = f"expected one of {', '.join(map(repr, CONTROLLER_TYPES))} (got {got!r})"
         elif kind_ in ("too_short", "too_long"):
-            expected = f"expected {err['ctx']['min_length']} numbers (got {err['input']!r})"
+            length = err["ctx"]["min_length" if kind_ == "too_short" else "max_length"]
+            expected = f"expected {length} numbers (got {err['input']!r})"
         else:
             msg = err["msg"].removeprefix("Input should be ")
             expected = f"expected {msg[0].lower()}{msg[1:]} (got {err['input']!r})"
