@@ -8,6 +8,7 @@ so that a caller can run several sweeps' jobs in one pool (`biped_sim.experiment
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import math
 import os
@@ -16,7 +17,7 @@ import signal
 import threading
 import time
 from collections import deque
-from collections.abc import Callable, Generator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -227,6 +228,23 @@ def ablation_row(label: str, job: Job, result: RunResult) -> dict[str, Any]:
     }
 
 
+@contextlib.contextmanager
+def _sigint_held() -> Iterator[None]:
+    """Ctrl-C held back until the block ends (in the main thread, where Python handles it), so
+    that a results row is written whole and counted."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[Any] = []
+    previous = signal.signal(signal.SIGINT, lambda *sig: caught.append(sig))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if caught and callable(previous):
+            previous(*caught[0])
+
+
 def run_sweep(
     spec: SweepSpec,
     out: Path,
@@ -263,8 +281,9 @@ def run_sweep(
             if isinstance(figures, Failed):
                 figures = {"outcome": "failed", "success": False, "error": figures.error}
             row = {"scenario": spec.scenario, "controller": spec.controller} | todo[i].params
-            results.append(row | figures | {"overrides": todo[i].overrides})
-            made += 1
+            with _sigint_held():
+                results.append(row | figures | {"overrides": todo[i].overrides})
+                made += 1
             bar.update()
     except KeyboardInterrupt:
         each.close()  # stops the pool and its workers
