@@ -96,3 +96,17 @@ def test_code_that_cannot_be_found_is_one_line_and_exit_2(
 
 def test_the_papers_controllers_are_found_by_their_type() -> None:
     assert {"pendulum", "stand", "walk", "python"} <= set(biped_sim.REGISTRY)
+
+
+def test_a_sweep_ranges_over_controllers_side_by_side(tmp_path: Path) -> None:
+    spec = tmp_path / "two.toml"
+    spec.write_text(
+        f'scenario = "flat"\nseconds = 1.0\n[grid]\ncontroller = ["walk", "{EXAMPLE}"]\n'
+        "slope = [0.0, 5.0]\n"
+    )
+    out, png = tmp_path / "out", tmp_path / "two.png"
+    args = ["sweep", str(spec), "--out", str(out), "--workers", "1", "--quiet", "--plot", str(png)]
+    assert main([*args, "--axes", "slope,controller"]) == 0
+    assert main([*args, "--axes", "slope,slope"]) == 2  # two different parameters
+    rows = (out / "two.csv").read_text().splitlines()
+    assert len(rows) == 5 and sum("cop_stepper" in r for r in rows) == 2 and png.stat().st_size

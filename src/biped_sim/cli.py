@@ -372,7 +372,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
     check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
     axes = args.axes.split(",") if args.axes else spec.axes[:2]
-    if args.plot and (len(axes) != 2 or not set(axes) <= set(spec.axes)):
+    if args.plot and (len(set(axes)) != 2 or len(axes) != 2 or not set(axes) <= set(spec.axes)):
         raise ConfigError(
             "--axes", args.axes, f"expected two of the swept parameters {', '.join(spec.axes)}"
         )
