@@ -8,6 +8,7 @@ controller file serves every slope: the scenario never tunes it.
 from __future__ import annotations
 
 import tomllib
+from importlib import resources
 from pathlib import Path
 from typing import Annotated, Any, Literal, get_args
 
@@ -15,7 +16,14 @@ from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
 
 from biped_sim.errors import ConfigError
 
-ROOT = Path(__file__).resolve().parents[2]
+# The shipped files are package data, read where the package is: the same folders in a checkout
+# (`scenarios/` and the rest at the top of the repository link to them), an editable install and a
+# wheel. MuJoCo reads a model by its path and finds its `<include>`s beside it, so the package must
+# be files on disk, as pip installs it (not a zip).
+_PACKAGE = resources.files("biped_sim")
+if not isinstance(_PACKAGE, Path):  # how the package was imported, not a bad argument's type
+    raise ImportError(f"biped_sim: expected files on disk (got {_PACKAGE})")  # noqa: TRY004
+ROOT = _PACKAGE  # the package's folder: models/, scenarios/, controllers/, sweeps/
 SCENARIO_DIR = ROOT / "scenarios"
 CONTROLLER_DIR = ROOT / "controllers"
 MODEL_DIR = ROOT / "models"
