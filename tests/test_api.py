@@ -3,7 +3,9 @@ one's own, controller files that name code, the registry."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -13,15 +15,32 @@ import biped_sim
 from biped_sim.cli import main
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
+README = Path(__file__).resolve().parents[1] / "README.md"
 
 
-def test_the_readme_snippet_runs() -> None:
-    scenario = biped_sim.load_scenario("uphill_5deg", seconds=20.0)
-    paper = biped_sim.load_controller("walk", {"double_support.balance.kf": -120.0})
-    result = biped_sim.simulate(scenario, paper)
+def test_the_readme_snippet_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The README's Python example, as it is written there."""
+    text = README.read_text()
+    section = text[text.index("## Python, and controllers of one's own") :]
+    snippet = section.split("```python\n", 1)[1].split("```", 1)[0]
+    monkeypatch.chdir(tmp_path)
+    names: dict[str, Any] = {}
+    exec(snippet, names)  # noqa: S102 (the README's own code)
+    scenario, paper, result = names["scenario"], names["paper"], names["result"]
     assert scenario.slope_deg == 5.0 and paper.double_support.balance.kf == -120.0
     assert result.outcome == "ok" and result.success is result.summary["success"]
     assert result.summary["steps"] > 15 and len(result.series["time"]) == 20000
+    assert (tmp_path / "walk.json").is_file() and (tmp_path / "walk.png").is_file()
+
+
+def test_a_result_is_written_from_python(tmp_path: Path) -> None:
+    result = biped_sim.simulate(biped_sim.load_scenario("flat", seconds=1.0))
+    biped_sim.write_json(result, tmp_path / "run.json")
+    biped_sim.write_rrd(result, tmp_path / "run.rrd")
+    biped_sim.plot(result, tmp_path / "run.png")
+    text = (tmp_path / "run.json").read_text()
+    assert json.loads(text)["outcome"] == "ok" and "NaN" not in text
+    assert (tmp_path / "run.rrd").stat().st_size > 0 and (tmp_path / "run.png").stat().st_size > 0
 
 
 def test_overrides_are_checked_as_the_clis_set_is(capsys: pytest.CaptureFixture[str]) -> None:

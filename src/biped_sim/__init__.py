@@ -20,6 +20,7 @@ _PUBLIC = {
     "load_scenario": "biped_sim.api",
     "load_controller": "biped_sim.api",
     "simulate": "biped_sim.api",
+    "write_json": "biped_sim.api",
     "write_rrd": "biped_sim.api",
     "plot": "biped_sim.api",
     "write_video": "biped_sim.api",
@@ -47,6 +48,7 @@ __all__ = [
     "plot",
     "register",
     "simulate",
+    "write_json",
     "write_rrd",
     "write_video",
 ]
@@ -57,6 +59,7 @@ if TYPE_CHECKING:  # what type checkers see of the names loaded on first use
         load_scenario,
         plot,
         simulate,
+        write_json,
         write_rrd,
         write_video,
     )

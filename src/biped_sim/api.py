@@ -60,6 +60,13 @@ def simulate(scenario: Scenario, controller: Any = None, *, progress: bool = Fal
     return _simulate(scenario, controller, ("scenario", str(name)), progress=progress)
 
 
+def write_json(result: RunResult, path: str | Path) -> None:
+    """The run's summary as strict JSON (an undefined number is null); `-` for stdout."""
+    from biped_sim.outputs import write_json as write
+
+    write(path, result.summary)
+
+
 def write_rrd(result: RunResult, path: str | Path) -> None:
     """The run as a rerun recording (README, Recordings)."""
     from biped_sim.show.record import write_rrd as write

@@ -8,7 +8,6 @@ unsettled, or a walking criterion missed),
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 import time
@@ -16,7 +15,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from biped_sim.errors import BipedSimError, ConfigError, Interrupted
-from biped_sim.outputs import STDOUT, check_output, plot_suffixes
+from biped_sim.outputs import STDOUT, check_output, plot_suffixes, write_json
 from biped_sim.settings import (
     RUN_FLAGS,
     VECTOR_FLAGS,
@@ -70,29 +69,6 @@ def _sets(pairs: list[str]) -> dict[str, Any]:
             )
         out[key.strip()] = parse_set_value(value.strip())
     return out
-
-
-def _defined(value: Any) -> Any:
-    """`value` with every NaN and infinity in it, at any depth, as None (JSON's null)."""
-    if isinstance(value, float):
-        return value if math.isfinite(value) else None
-    if isinstance(value, dict):
-        return {k: _defined(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_defined(v) for v in value]
-    return value
-
-
-def _write_json(path: str, payload: dict[str, Any]) -> None:
-    """Strict JSON (RFC 8259): an undefined number is null, never NaN or Infinity. To standard
-    output for `-`."""
-    text = json.dumps(_defined(payload), indent=2, allow_nan=False) + "\n"
-    if path == STDOUT:
-        sys.stdout.write(text)
-        sys.stdout.flush()
-        return
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text(text)
 
 
 def _say(args: argparse.Namespace, text: str) -> None:
@@ -167,7 +143,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if viewer is not None:
         viewer.finish(result.summary)
     if args.json:
-        _write_json(args.json, result.summary)
+        write_json(args.json, result.summary)
     if args.rrd:
         from biped_sim.show.record import write_rrd
 
@@ -271,7 +247,7 @@ def cmd_stability(args: argparse.Namespace) -> int:
         "force_n": [fx, 0.0, fz],
     }
     if args.json:
-        _write_json(args.json, payload)
+        write_json(args.json, payload)
     lo, hi = report.kf_window
     _say(
         args,
@@ -295,14 +271,14 @@ def cmd_bench(args: argparse.Namespace) -> int:
         )
     result = bench(args.scenario, args.seconds, args.repeats)
     if args.json:
-        _write_json(args.json, result)
+        write_json(args.json, result)
     _say(args, report(result))
     return 0
 
 
 def _tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], table: str) -> int:
     if args.json:
-        _write_json(args.json, {"rows": rows})
+        write_json(args.json, {"rows": rows})
     _readme(args, name, table)
     return 0
 
@@ -346,7 +322,7 @@ def cmd_invariance(args: argparse.Namespace) -> int:
     out = ground_invariance(args.controller, args.seconds, args.workers, _sets(args.set))
     table = invariance_table(out)
     if args.json:
-        _write_json(args.json, out)
+        write_json(args.json, out)
     if args.plot:
         from biped_sim.show.plots import plot_invariance
 

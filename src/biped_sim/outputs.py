@@ -4,9 +4,13 @@ rather than a traceback after it, with the run's outputs lost."""
 
 from __future__ import annotations
 
+import json
+import math
+import sys
 import tempfile
 from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 from biped_sim.errors import ConfigError
 
@@ -61,3 +65,26 @@ def check_output(
         raise ConfigError(
             flag, None, f"expected a writable path (got {text!r}: {e.strerror})"
         ) from None
+
+
+def defined(value: Any) -> Any:
+    """`value` with every NaN and infinity in it, at any depth, as None (JSON's null)."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: defined(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [defined(v) for v in value]
+    return value
+
+
+def write_json(path: str | Path, payload: dict[str, Any]) -> None:
+    """Strict JSON (RFC 8259): an undefined number is null, never NaN or Infinity. To standard
+    output for `-`."""
+    text = json.dumps(defined(payload), indent=2, allow_nan=False) + "\n"
+    if str(path) == STDOUT:
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(text)
