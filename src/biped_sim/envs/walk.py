@@ -22,7 +22,7 @@ from biped_sim.api import load_controller, load_scenario
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import BODY
 from biped_sim.sim.plants import BipedPlant, describe
-from biped_sim.sim.run import substeps
+from biped_sim.sim.run import advance, substeps
 from biped_sim.sim.sensing import Observation
 
 FALL_PENALTY = -1.0  # [m-equivalent] added to the reward of the step that falls
@@ -74,15 +74,13 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         plant, data = self.plant, self.plant.data
         limits = self.robot.torque_limits
         data.ctrl[:] = np.clip(np.asarray(action, dtype=float), -limits, limits)
-        mujoco.mj_step(plant.model, data, self.nsub)
+        outcome = advance(plant, self.nsub)  # the judge's, as in `simulate`
         self.k += 1
-        diverged = bool(data.warning.number.any())
-        fell = not diverged and plant.fallen()
         x, self.x = self.x, self._forward()
-        reward = self.x - x + (FALL_PENALTY if fell else 0.0)
+        reward = self.x - x + (FALL_PENALTY if outcome == "fell" else 0.0)
         obs, info = self._observe()
-        info["outcome"] = "diverged" if diverged else "fell" if fell else "ok"
-        return obs, reward, diverged or fell, self.k >= self.nsteps, info
+        info["outcome"] = outcome
+        return obs, reward, outcome != "ok", self.k >= self.nsteps, info
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
         """The sensors now, after the external force of this control step is set."""

@@ -76,6 +76,15 @@ def control(plant: Plant, ctrl: Controller) -> tuple[Observation, np.ndarray]:
     return obs, u
 
 
+def advance(plant: Plant, nsub: int) -> str:
+    """One control period of physics, `nsub` MuJoCo steps, and the outcome it leaves the run in:
+    "ok", "diverged" (MuJoCo warned; it has reset the state) or "fell" (the plant's fall test)."""
+    mujoco.mj_step(plant.model, plant.data, nsub)
+    if plant.data.warning.number.any():
+        return "diverged"
+    return "fell" if plant.fallen() else "ok"
+
+
 Monitor = Callable[[dict[str, np.ndarray]], None]
 """Receives the latest recorded row of every series (a live viewer)."""
 
@@ -104,7 +113,7 @@ def simulate(
     probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in spec)))
     buffers = {"time": times, "ctrl": applied, "load": loads}
     plant.start_recording(nsteps)
-    forces_out, warnings = data.actuator_force, data.warning.number  # views, read in place
+    forces_out = data.actuator_force  # a view, read in place
     outcome, fell_at, warning = "ok", None, None
     watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
     wall0 = time.perf_counter()
@@ -123,12 +132,12 @@ def simulate(
             row = slice(k, k + 1)
             watch(columns(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
         start = data.time
-        mujoco.mj_step(model, data, nsub)
-        if warnings.any():  # MuJoCo resets the state on a bad qpos, qvel or qacc
-            outcome, fell_at, warning = "diverged", start, mujoco_warning(data, start)
+        outcome = advance(plant, nsub)
+        if outcome == "diverged":  # MuJoCo resets the state on a bad qpos, qvel or qacc
+            fell_at, warning = start, mujoco_warning(data, start)
             break
-        if plant.fallen():
-            outcome, fell_at = "fell", data.time
+        if outcome == "fell":
+            fell_at = data.time
             break
         if bar is not None and k % 100 == 0:
             bar.update(round(min(100, nsteps - k) / rate_hz, 3))
