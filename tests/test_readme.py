@@ -37,7 +37,7 @@ from biped_sim.experiments.sweeps import (
     walk_row,
 )
 from biped_sim.settings import SWEEP_DIR
-from biped_sim.sim.metrics import LEFT, RIGHT
+from biped_sim.sim.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS
 
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -167,21 +167,54 @@ def test_the_departures_table_holds(runs: dict[str, Any]) -> None:
 
 def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
     """README, the ablation: in single support `W P_y = 1.05 (-tau) + c` on the true cells
-    (r^2 0.95-0.97), 1.03 through the filter (r^2 0.86-0.88); a 20 s flat walk. Bands: the slope
-    +-0.03, r^2 +-0.03."""
+    (r^2 0.95-0.97), 1.03 through the filter (r^2 0.86-0.88); the correlation of `M g P_CoP`
+    with the model's term 0.47 and 0.40 on the left and right feet (true cells), 0.57 and 0.50
+    (filtered); a 20 s flat walk. Bands: the slope +-0.03, r^2 +-0.03, the correlation +-0.05."""
     result = run_job(("flat", {"seconds": 20.0}, None))
     s = result.series
     weight = result.summary["model"]["weight_n"]
+    correlation = {
+        (0, "true"): 0.47,
+        (1, "true"): 0.40,
+        (0, "filtered"): 0.57,
+        (1, "filtered"): 0.50,
+    }
     for foot, support in ((0, LEFT), (1, RIGHT)):
         single = (s["support"] == support) & (s["phase"] == support)
         tau = -s["ctrl"][single, MOTORS.index(f"{('left', 'right')[foot]}_ankle_roll")]
-        for p_y, (slope, r2) in (
-            (s["cop_in_sole"][single, foot, 1], (1.05, 0.96)),
-            (s["cop"][single, 1], (1.03, 0.87)),
+        for cells, p_y, (slope, r2) in (
+            ("true", s["cop_in_sole"][single, foot, 1], (1.05, 0.96)),
+            ("filtered", s["cop"][single, 1], (1.03, 0.87)),
         ):
             fit = np.polyfit(tau, weight * p_y, 1)[0]
             assert fit == pytest.approx(slope, abs=0.03)
             assert np.corrcoef(tau, weight * p_y)[0, 1] ** 2 == pytest.approx(r2, abs=0.03)
+            model_term = s["gravity_term"][single]
+            got = np.corrcoef(weight * p_y, model_term)[0, 1]
+            assert got == pytest.approx(correlation[foot, cells], abs=0.05), (foot, cells)
+
+
+def test_the_controller_enters_single_support_before_the_old_sole_lifts() -> None:
+    """README, the plot at the top: the controller's single support starts a median 75 ms
+    (56-82 ms) before the true lift-off of the old support sole; a 20 s flat walk. Band: the
+    median +-10 ms."""
+    s = run_job(("flat", {"seconds": 20.0}, None)).series
+    t, phase = s["time"], s["phase"]
+    switches = np.flatnonzero((phase[:-1] == 0) & (phase[1:] != 0)) + 1
+    lifts = np.array(sorted(a for _, a, _ in flights(s["on_floor"], 0.001)))
+    leads = [t[lifts[lifts >= i][0]] - t[i] for i in switches if (lifts >= i).any()]
+    assert len(leads) > 15 and 1000 * np.median(leads) == pytest.approx(75.0, abs=10.0)
+
+
+@pytest.mark.parametrize("cutoff_hz, fell_at_s", [(2.0, 10.2), (5.0, 1.5), (20.0, 1.6)])
+def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
+    cutoff_hz: float, fell_at_s: float
+) -> None:
+    """README, the ablation: `M g P_CoP` low-passed at 2, 5 and 20 Hz falls on flat ground at
+    10.2, 1.5 and 1.6 s (band: 0.5 s)."""
+    sets = {"gravity": "cop", "gravity_cop_cutoff_hz": cutoff_hz}
+    result = run_job(("flat", sets, None))
+    assert result.outcome == "fell" and result.fell_at_s == pytest.approx(fell_at_s, abs=0.5)
 
 
 def section_table(heading: str) -> list[list[str]]:

@@ -24,6 +24,9 @@ def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
     # 0.024 on +-15), and the true CoP sits at P_d = 0 between the soles (README: 1e-5 mm).
     assert s["torso_drift_mm"] < 0.05
     assert np.abs(s["final"]["cop_mm"]).max() < 1e-4
+    # The torso ends 1.32 degree from the vertical on +-5 degrees, 3.91 on +-15 (+-0.05).
+    tilt = {0.0: 0.0, 5.0: 1.32, 15.0: 3.91}[abs(slope_deg)]
+    assert s["final"]["tilt_deg"] == pytest.approx(tilt, abs=0.05)
 
 
 def test_the_posture_adapts_to_the_slope() -> None:

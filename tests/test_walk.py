@@ -9,14 +9,15 @@ from conftest import run_scenario
 
 def test_noise_without_the_filter_makes_it_fall() -> None:
     """The paper: "the robot still sometimes fell over because of high-frequency noise in the
-    load cell signals"; the same 1 N noise with the 25 Hz filter off. Whether one noisy run falls
-    within 30 s is chance (a 1e-9 N push flips some seeds), so: at least half of eight seeds fall
-    (about 85 % of runs do)."""
-    outcomes = [
-        run_scenario("flat", noise_n=1.0, seed=seed, filter__cutoff_hz=0.0, seconds=30.0).outcome
+    load cell signals"; the same 1 N noise with the 25 Hz filter off. README: on flat ground
+    seeds 1-8 all fall within 30 s, at 2.1-13.6 s (band: 1.6-14.1 s)."""
+    runs = [
+        run_scenario("flat", noise_n=1.0, seed=seed, filter__cutoff_hz=0.0, seconds=30.0)
         for seed in range(1, 9)
     ]
-    assert outcomes.count("fell") >= 4, outcomes
+    assert all(r.outcome == "fell" for r in runs), [r.outcome for r in runs]
+    times = [r.fell_at_s for r in runs]
+    assert 1.6 <= min(times) and max(times) <= 14.1, times
 
 
 def test_same_scenario_and_seed_give_the_same_walk() -> None:
