@@ -114,6 +114,15 @@ def test_variants_multiply_the_grid_with_keys_that_change_together(tmp_path: Pat
             'scenario = "pendulum"\n[variants]\na = { noise = 1.0 }\nb = { noise_n = 1.0 }\n',
             "variants.b: expected settings unlike variant 'a''s",
         ),
+        (
+            'scenario = "pendulum"\ncontroller = "pendulum"\n[grid]\ncontroller = ["stand"]\n',
+            "grid.controller: expected the controller at the top level or here, not both",
+        ),
+        (
+            'scenario = "pendulum"\ncontroller = "pendulum"\n[variants]\n'
+            'a = { controller = "stand" }\n',
+            "variants.a.controller: expected the controller at the top level or here, not both",
+        ),
     ],
 )
 def test_bad_specs_give_one_line_errors(tmp_path: Path, text: str, expected: str) -> None:

@@ -8,7 +8,7 @@ into runs. At its simplest:
     "double_support.balance.kf" = [-20.0, -10.0]   # or the dotted names --set takes
 
 Optional: `controller` (default: the scenario's; a shipped controller's name, or a path from the
-spec's folder, in `[grid]`, `[set]` and `[variants]` too), a `[set]` table of values fixed in every run,
+spec's folder; or in `[grid]`, `[set]` or `[variants]`, not both), a `[set]` table of values fixed in every run,
 a `[random]` table of `[low, high]` ranges drawn uniformly (integers when both ends are;
 componentwise for three-number keys) `samples` times from `draw_seed` (default 0): the same
 draws at every grid point, and a `[variants]` table of named override sets, for keys that change
@@ -196,6 +196,17 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
             raise ConfigError(source, f"grid.{name}", "expected a non-empty list of values")
         if name in ranges:
             raise ConfigError(source, f"random.{name}", "expected a key not also in [grid]")
+
+    if data.controller is not None:
+        tables = {"set": data.set, "grid": data.grid, "random": random}
+        tables |= {f"variants.{name}": sets for name, sets in data.variants.items()}
+        for table, keys in tables.items():
+            if "controller" in keys:
+                raise ConfigError(
+                    source,
+                    f"{table}.controller",
+                    "expected the controller at the top level or here, not both",
+                )
 
     def check(key: str, overrides: dict[str, Any]) -> None:
         try:
