@@ -119,8 +119,7 @@ def test_variants_multiply_the_grid_with_keys_that_change_together(tmp_path: Pat
             "grid.controller: expected the controller at the top level or here, not both",
         ),
         (
-            'scenario = "pendulum"\ncontroller = "pendulum"\n[variants]\n'
-            'a = { controller = "stand" }\n',
+            'scenario = "pendulum"\ncontroller = "pendulum"\n[variants]\na = { controller = "stand" }\n',
             "variants.a.controller: expected the controller at the top level or here, not both",
         ),
     ],
