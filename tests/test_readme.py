@@ -42,7 +42,6 @@ from biped_sim.sim.model import MOTORS
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 SECONDS = 60.0
-STEEP = (-9.0, -8.0, -7.0, -6.0, 12.0, 14.0, 16.0)  # [deg] the README's steep-slope table
 NUMBER = r"[-+]?\d+\.\d+"
 
 
@@ -72,10 +71,15 @@ def runs() -> dict[str, Any]:
     jobs["departures"] = departure_jobs(None, SECONDS)
     faults = load_spec(SWEEP_DIR / "faults.toml")
     jobs["faults"] = [(faults.scenario, r.overrides, faults.controller) for r in faults.runs()]
-    jobs["steep"] = [("flat", {"slope_deg": slope, "seconds": 30.0}, None) for slope in STEEP]
+    for name in ("gravity_steep", "gravity_kf_single", "gravity_kf_double"):
+        spec = load_spec(SWEEP_DIR / f"{name}.toml")
+        picked = [r for r in spec.runs() if name == "gravity_steep" or kf_map_cell(r.params)]
+        jobs[name] = [(spec.scenario, r.overrides, spec.controller) for r in picked]
+        jobs[f"{name}-params"] = [r.params for r in picked]
+    params = {name: jobs.pop(name) for name in list(jobs) if name.endswith("-params")}
     flat = [job for group in jobs.values() for job in group]
     results = iter(run_many(flat, None))
-    return {name: [next(results) for _ in group] for name, group in jobs.items()}
+    return {name: [next(results) for _ in group] for name, group in jobs.items()} | params
 
 
 def within(readme: str, value: float | None, band: float, rel: bool = False) -> bool:
@@ -250,17 +254,82 @@ def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
         assert within(cells[3], s["distance_m"], 0.05, rel=True), (cells[0], s["distance_m"])
 
 
-def test_the_steep_slopes_hold_with_the_models_term(runs: dict[str, Any]) -> None:
-    """README, claim 6: the default (`model`) row of the steep-slope table, 30 s walks: 'walks'
-    with its distance within 5 %, or 'fell' within 0.5 s."""
+def test_the_steep_slopes_table_holds(runs: dict[str, Any]) -> None:
+    """README, claim 6: every row of the steep-slope table (`sweeps/gravity_steep.toml`, 30 s
+    walks): 'walks' with its distance within 5 %, or 'fell' within 0.5 s."""
     rows = section_table("**Steeper slopes at the default gains**")
-    model = next(cells for cells in rows if cells[0] == "model")
-    for text, result in zip(model[1:], runs["steep"], strict=True):
+    header = README.read_text().split("**Steeper slopes at the default gains**")[1]
+    slopes = [
+        float(c) for c in header[header.index("| gravity term") :].split("\n")[0].split("|")[2:-1]
+    ]
+    cells = {
+        (row[0], slope): text for row in rows for slope, text in zip(slopes, row[1:], strict=True)
+    }
+    assert len(cells) == len(runs["gravity_steep"])
+    for params, result in zip(runs["gravity_steep-params"], runs["gravity_steep"], strict=True):
+        text = cells[params["variant"], params["slope"]]
         s, value = result.summary, float(re.findall(NUMBER, text)[0])
         if text.startswith("fell"):
             assert s["outcome"] == "fell" and abs(s["fell_at_s"] - value) <= 0.5, (text, s)
         else:
             assert s["success"] and within(str(value), s["distance_m"], 0.05, rel=True), (text, s)
+
+
+RAW, LOW_PASS, NONE = "cop (paper's M g P_CoP)", "cop, 0.5 Hz low-pass", "none (eq. 1)"
+
+
+def kf_map_cell(params: dict[str, Any]) -> bool:
+    """The kf maps' cells the README states apart (every cell that falls, and the one where
+    `model` and `none` part); the cells that walk are the maps' and the steep table's remainder."""
+    kf = params.get("single_support.balance.kf", params.get("double_support.balance.kf"))
+    single = "single_support.balance.kf" in params
+    parting = (
+        single and kf == 0.0 and params["slope"] == 10.0 and params["variant"] in ("model", NONE)
+    )
+    low_pass_without = single and params["variant"] == LOW_PASS and kf in (0.0, -37.5)
+    return (
+        params["variant"] == RAW
+        or kf == -600.0
+        or params["slope"] == -10.0
+        or parting
+        or low_pass_without
+    )
+
+
+@pytest.mark.parametrize("phase", ["single", "double"])
+def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
+    """README, claim 6's kf maps (30 s walks): the raw M g P_CoP falls in every cell within
+    2.1 s; four times the default kf falls with every form (single support 1.0-1.1 s, double
+    1.2-2.6 s); -10 degrees falls everywhere (1.0-5.5 s); the low-passed form without single
+    support's integral (kf 0, 0.25 x) falls on every slope (2.3-9.6 s); at +10 degrees without
+    single support's integral `none` falls at 19.8 s (+-0.5 s) and `model` walks 1.33 m (5 %).
+    Fall moments are the README's, to its one decimal."""
+    name = f"gravity_kf_{phase}"
+    key = f"{phase}_support.balance.kf"
+    for params, result in zip(runs[f"{name}-params"], runs[name], strict=True):
+        s, kf, where = result.summary, params[key], (phase, params)
+        at = round(s["fell_at_s"], 1) if s["outcome"] == "fell" else None
+        if (
+            phase == "single"
+            and kf == 0.0
+            and params["slope"] == 10.0
+            and params["variant"] != LOW_PASS
+        ):
+            if params["variant"] == "model":
+                assert s["success"] and within("1.33", s["distance_m"], 0.05, rel=True), where
+                continue
+            if params["variant"] == NONE:
+                assert at is not None and abs(s["fell_at_s"] - 19.8) <= 0.5, (where, s)
+                continue
+        assert at is not None, (where, s["outcome"])
+        if params["variant"] == RAW:
+            assert at <= 2.1, (where, at)
+        if kf == -600.0:
+            assert (1.0 <= at <= 1.1) if phase == "single" else (1.2 <= at <= 2.6), (where, at)
+        if params["slope"] == -10.0:
+            assert 1.0 <= at <= 5.5, (where, at)
+        if params["variant"] == LOW_PASS and kf in (0.0, -37.5) and params["slope"] != -10.0:
+            assert 2.3 <= at <= 9.6, (where, at)
 
 
 def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:
