@@ -113,6 +113,37 @@ def test_code_that_cannot_be_found_is_one_line_and_exit_2(
     assert expected in err and str(toml) in err and len(err.splitlines()) == 1
 
 
+def test_a_controller_file_on_a_base_is_the_base_with_its_keys_set(tmp_path: Path) -> None:
+    (tmp_path / "sub").mkdir()
+    mine, theirs = tmp_path / "mine.toml", tmp_path / "sub" / "theirs.toml"
+    mine.write_text('base = "walk"\n[sagittal]\nmode = "cop"\n[double_support]\nswitch_m = 0.03\n')
+    theirs.write_text('base = "../mine.toml"\nrate_hz = 500.0\n')  # a path from its folder
+    expected = biped_sim.load_controller(
+        "walk", {"sagittal.mode": "cop", "double_support.switch_m": 0.03, "rate_hz": 500.0}
+    )
+    assert biped_sim.load_controller(theirs) == expected
+    assert biped_sim.load_controller(mine, {"rate_hz": 500.0}) == expected
+
+
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ('base = "nope"\n', "mine.toml: base: nope: no such controller file"),
+        ("base = 3\n", "mine.toml: base: expected a controller's name or path (got 3)"),
+        ('base = "mine.toml"\n', "mine.toml: base: expected no cycle of base files"),
+        ('base = "walk"\n[sagittal]\nmode = "up"\n', "mine.toml: sagittal.mode: "),
+    ],
+)
+def test_a_bad_base_is_one_line_and_exit_2(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], text: str, expected: str
+) -> None:
+    (tmp_path / "mine.toml").write_text(text)
+    argv = ["run", "flat", "--controller", str(tmp_path / "mine.toml"), "--seconds", "1"]
+    assert main([*argv, "--quiet"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert expected in err and len(err.splitlines()) == 1, err
+
+
 def test_the_papers_controllers_are_found_by_their_type() -> None:
     assert {"pendulum", "stand", "walk", "python"} <= set(biped_sim.REGISTRY)
 

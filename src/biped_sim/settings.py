@@ -401,6 +401,34 @@ def read_toml(path: Path) -> dict[str, Any]:
         raise ConfigError(str(path), None, f"cannot read ({e.strerror})") from None
 
 
+def read_controller(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    """A controller file's table, on top of its `base` file's when it names one (a shipped
+    controller's name, or a `.toml` path from the file's folder): tables merged key by key, the
+    file's values winning."""
+    data = read_toml(path)
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    if not isinstance(base, str) or not base:
+        raise ConfigError(str(path), "base", f"expected a controller's name or path (got {base!r})")
+    name = str(path.parent / base) if Path(base).suffix == ".toml" else base
+    try:
+        base_path = resolve(name, CONTROLLER_DIR, "controller")
+    except ConfigError as e:
+        raise ConfigError(str(path), "base", str(e)) from None
+    if base_path.resolve() in (path.resolve(), *seen):
+        raise ConfigError(str(path), "base", f"expected no cycle of base files (at {base})")
+    return _merged(read_controller(base_path, (*seen, path.resolve())), data)
+
+
+def _merged(base: dict[str, Any], data: dict[str, Any]) -> dict[str, Any]:
+    out = _deep_copy(base)
+    for key, value in data.items():
+        both = isinstance(value, dict) and isinstance(out.get(key), dict)
+        out[key] = _merged(out[key], value) if both else value
+    return out
+
+
 def validate(kind: Any, data: dict[str, Any], source: str) -> Any:
     """Validate `data` against `kind`; the first problem becomes a one-line `ConfigError`."""
     try:
@@ -474,7 +502,7 @@ def load_settings(
     scenario: Scenario = validate(Scenario, data, str(scenario_path))
     check_scenario(scenario, str(scenario_path))
     controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
-    data = apply_overrides(read_toml(controller_path), theirs, str(controller_path))
+    data = apply_overrides(read_controller(controller_path), theirs, str(controller_path))
     controller = checked(validate(ControllerSettings, data, str(controller_path)), controller_path)
     if controller.type not in FITS[scenario.model]:
         kinds = " or ".join(map(repr, FITS[scenario.model]))
@@ -541,7 +569,7 @@ def check_scenario(scenario: Scenario, source: str) -> None:
 def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
     """Read and validate a controller file alone, with dotted-key overrides applied."""
     path = resolve(name, CONTROLLER_DIR, "controller")
-    data = apply_overrides(read_toml(path), overrides, str(path))
+    data = apply_overrides(read_controller(path), overrides, str(path))
     return checked(validate(ControllerSettings, data, str(path)), path), path
 
 
