@@ -32,6 +32,13 @@ FIGURES = (
     "lateral_m",
     "min_swing_clearance_mm",
     "saturation",
+    "max_slip_mm",
+    "cop_heel_pct",  # the support sole's CoP on its heel row, % of the single support
+    "cop_toe_pct",
+    "cop_side_pct",
+    "cop_heel_end_pct",  # the same over the run's last 0.5 s
+    "cop_toe_end_pct",
+    "cop_side_end_pct",
     "settling_s",
     "wall_s",
     "unmet",

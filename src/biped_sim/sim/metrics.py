@@ -17,6 +17,9 @@ import numpy as np
 END_WINDOW_S = 2.0  # [s] the torso's final position: its mean over this window
 CONTACT_N = 0.1  # [N] a sole is on the floor when its four cells (before noise) carry more
 MIN_FLIGHT_S = 0.05  # [s] a sole off the floor for less (a bounce at landing) took no step
+EDGE_MM = 2.0  # [mm] a CoP this close to a row of cells is on it: the sole's margin used up
+ROW_X_MM, ROW_Y_MM = 70.0, 55.0  # [mm] the cells' rows in a sole's frame (toe/heel, sides)
+END_EDGE_S = 0.5  # [s] the run's last window for the CoP's edge shares
 DOUBLE, LEFT, RIGHT, NONE = 0, 1, 2, 3
 """Values of the `support` series: both soles, the left only, the right only, neither."""
 
@@ -123,13 +126,34 @@ def slip(floor: np.ndarray, soles: np.ndarray) -> float:
     return out
 
 
+def cop_edges(series: dict[str, np.ndarray], window: np.ndarray | None = None) -> dict[str, float]:
+    """[%] of the true single support (in `window`'s rows, default all) in which the support
+    sole's true CoP was on its heel row, its toe row (within EDGE_MM of x = -+70 mm) or on a side
+    row (|y| within EDGE_MM of 55 mm): the sole's margin used up. NaN without single support."""
+    now = series["support"]
+    single = (now == LEFT) | (now == RIGHT)
+    if window is not None:
+        single &= window
+    rows = np.flatnonzero(single)
+    if not rows.size:
+        return {"heel": float("nan"), "toe": float("nan"), "side": float("nan")}
+    cop = 1000.0 * series["cop_in_sole"][rows, np.where(now[rows] == LEFT, 0, 1)]
+    x, y = cop[:, 0], cop[:, 1]
+    return {
+        "heel": 100.0 * float(np.mean(x <= -ROW_X_MM + EDGE_MM)),
+        "toe": 100.0 * float(np.mean(x >= ROW_X_MM - EDGE_MM)),
+        "side": 100.0 * float(np.mean(np.abs(y) >= ROW_Y_MM - EDGE_MM)),
+    }
+
+
 def walk_metrics(
     series: dict[str, np.ndarray], ctrl_limit: np.ndarray, sim_s: float, fell: bool
 ) -> dict[str, Any]:
     """Distance and drift of the torso (its mean over the last 2 s, which averages out the
     lateral sway of a step; the last sample after a fall), steps (touchdowns of either sole),
-    each step's swing clearance, saturation, the soles' slip, and the true CoP against `p_d` in
-    double support."""
+    each step's swing clearance, saturation, the soles' slip, the support sole's CoP on its edges
+    (`cop_edges`, over the run and its last END_EDGE_S), and the true CoP against `p_d` in double
+    support."""
     t, torso = series["time"], series["torso"]
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
     end = torso[-1] if fell else torso[t >= t[-1] - END_WINDOW_S].mean(axis=0)
@@ -144,6 +168,7 @@ def walk_metrics(
         cop_y, new_sole = at_reference(series, "cop_in_sole"), at_reference(series, "other_sole")
         sole = series.get("p_d_sole", np.ones(n, dtype=int))
         rms, lag = tracking(t, double, cop_y, series["p_d"], new_sole, sole)
+    edges, end_edges = cop_edges(series), cop_edges(series, t >= t[-1] - END_EDGE_S)
     return {
         "steps": len(landed),
         "distance_m": distance,
@@ -152,6 +177,8 @@ def walk_metrics(
         "min_swing_clearance_mm": 1000.0 * min(clear) if clear else None,
         "saturation": float(saturated.mean()),
         "max_slip_mm": 1000.0 * slip(series["on_floor"], series["soles"]),
+        **{f"cop_{k}_pct": v for k, v in edges.items()},
+        **{f"cop_{k}_end_pct": v for k, v in end_edges.items()},
         "cop_ds_rms_mm": 1000.0 * rms,
         "cop_ds_lag_ms": 1000.0 * lag,
     }
