@@ -1,0 +1,137 @@
+"""The README's frontier (issue 12; Robustness, Frontier; How real it is), held at its endpoints.
+
+Each case is one cell of a frontier table in the README: the run it names is made from its spec
+in `sweeps/` (the same overrides a sweep runs), all in one process pool, and must read as the
+cell does: the same verdict ("walks", "no fall (speed)", "fell"), a distance within 5 %, a fall
+within 0.5 s; where the README's text quotes a run's steps, those within 2, and its other
+quoted figures within the bands beside them.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from biped_sim.experiments.frontier import cell, label
+from biped_sim.experiments.sweep_spec import VARIANT, load_spec
+from biped_sim.experiments.sweeps import run_many
+from biped_sim.paths import SWEEP_DIR
+
+README = Path(__file__).resolve().parents[1] / "README.md"
+NUMBER = r"[-+]?\d+\.\d+"
+GEARED = "geared, 2 ms"  # the specs' variant of the geared drives with 2 ms latency
+
+STEPS, CLEARANCE, SHARE = 2, 1.0, 5.0  # the bands of quoted steps, clearance [mm], CoP shares [%]
+CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
+    # name: (the table's marker, its line's labels, its column's label, {figure: (value, band)})
+    "default, steepest up": (
+        "frontier-slopes",
+        ("walk",),
+        "15",
+        {"steps": (59, STEPS), "cop_heel_pct": (95, SHARE)},
+    ),
+    "default, next up": ("frontier-slopes", ("walk",), "16", {"cop_heel_pct": (91, SHARE)}),
+    "default, steepest down": ("frontier-slopes", ("walk",), "-7", {"steps": (67, STEPS)}),
+    "default, next down": ("frontier-slopes", ("walk",), "-8", {"steps": (11, STEPS)}),
+    "cop, steepest down": ("frontier-slopes", ("walk_reach",), "-10", {"steps": (61, STEPS)}),
+    "cop, next down": (
+        "frontier-slopes",
+        ("walk_reach",),
+        "-11",
+        {
+            "min_swing_clearance_mm": (2.0, CLEARANCE),
+            "cop_side_pct": (38, SHARE),
+            "cop_toe_pct": (40, SHARE),
+        },
+    ),
+    "cop, steepest up": ("frontier-slopes", ("walk_reach",), "12", {}),
+    "cop, next up": (
+        "frontier-slopes",
+        ("walk_reach",),
+        "14",
+        {"steps": (74, STEPS), "saturation": (0, 1e-4)},
+    ),
+    "cop, cross-slope 6": ("frontier-cross", ("walk_reach", "0"), "6", {}),
+    "cop, 0.82 kg down": ("frontier-payload", ("walk_reach", "-5"), "0.82", {}),
+    "default, 0.82 kg down": ("frontier-payload", ("walk", "-5"), "0.82", {}),
+    "default, friction 0.3": (
+        "frontier-friction",
+        ("walk",),
+        "0.3",
+        {"max_slip_mm": (121, 20), "cop_heel_pct": (62, SHARE)},
+    ),
+    "cop, friction 0.3": (
+        "frontier-friction",
+        ("walk_reach",),
+        "0.3",
+        {"max_slip_mm": (13.5, 3), "cop_heel_pct": (3, SHARE)},
+    ),
+    "cop, 3 N noise": ("frontier-noise", ("walk_reach", "3"), "0", {}),
+    "default geared, down": ("frontier-slopes-geared", ("walk",), "-6", {}),
+    "cop geared, down": (
+        "frontier-slopes-geared",
+        ("walk_reach",),
+        "-6",
+        {"min_swing_clearance_mm": (0.0, CLEARANCE)},
+    ),
+}
+"""The cells held, with the figures the README's text quotes for them."""
+
+
+def readme_lines(marker: str) -> list[list[str]]:
+    """The cells of the README's table between `marker`'s markers, its heading first."""
+    pattern = rf"<!-- {marker}:start -->\n(.*?)\n<!-- {marker}:end -->"
+    block = re.search(pattern, README.read_text(), re.DOTALL)
+    assert block, f"README has no {marker} markers"
+    rows = block.group(1).strip().splitlines()
+    return [[c.strip() for c in row.strip().strip("|").split("|")] for row in rows[:1] + rows[2:]]
+
+
+def readme_table(marker: str) -> tuple[list[str], dict[tuple[str, ...], dict[str, str]]]:
+    """A frontier table (`frontier.table`): its swept keys (the lines', then the columns'), and
+    {line labels: {column label: cell}}."""
+    head, *body = readme_lines(marker)
+    n = next(i for i, c in enumerate(head) if "\\" in c) + 1
+    keys = [*head[: n - 1], *(k.strip() for k in head[n - 1].split("\\"))]
+    return keys, {tuple(r[:n]): dict(zip(head[n:], r[n:], strict=True)) for r in body}
+
+
+def job(marker: str, line: tuple[str, ...], column: str) -> tuple[str, dict[str, Any], Any]:
+    """The spec's run of a table cell, its line's and column's labels matched against every run
+    of the spec (`sweeps/<marker>.toml`, dashes as underscores): the ideal robot's, or with a
+    `-geared` suffix the geared variant's."""
+    name = marker.removesuffix("-geared")
+    spec = load_spec(SWEEP_DIR / f"{name.replace('-', '_')}.toml")
+    variant = "ideal" if name == marker else GEARED
+    keys, _ = readme_table(marker)
+    for run in spec.runs():
+        if run.params[VARIANT] == variant and tuple(label(run.params[k]) for k in keys) == (
+            *line,
+            column,
+        ):
+            return spec.job(run.overrides)
+    raise AssertionError(f"{marker}: no run for {line} at {column}")
+
+
+@pytest.fixture(scope="module")
+def results() -> dict[str, Any]:
+    jobs = {name: job(marker, line, column) for name, (marker, line, column, _) in CASES.items()}
+    return dict(zip(jobs, run_many(list(jobs.values())), strict=True))
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
+    marker, line, column, quoted = CASES[name]
+    readme = readme_table(marker)[1][line][column]
+    s = results[name].summary
+    now = cell(s)
+    words = [re.sub(NUMBER, "#", x) for x in (readme, now)]
+    assert words[0] == words[1], (name, readme, now)
+    was, got = (float(re.findall(NUMBER, x)[0]) for x in (readme, now))
+    band = 0.5 if readme.startswith("fell") else 0.05 * abs(was)
+    assert abs(got - was) <= band, (name, readme, now)
+    for key, (value, tolerance) in quoted.items():
+        assert s[key] is not None and abs(s[key] - value) <= tolerance, (name, key, s[key], value)
