@@ -160,3 +160,4 @@ def test_a_sweep_ranges_over_controllers_side_by_side(tmp_path: Path) -> None:
     assert main([*args, "--axes", "slope,slope"]) == 2  # two different parameters
     rows = (out / "two.csv").read_text().splitlines()
     assert len(rows) == 5 and sum("cop_stepper" in r for r in rows) == 2 and png.stat().st_size
+    assert rows[0].split(",")[:3] == ["scenario", "controller", "slope"]  # the controller once

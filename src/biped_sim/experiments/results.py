@@ -49,8 +49,10 @@ FIGURES = (
 
 
 def columns(axes: list[str]) -> list[str]:
-    """A results file's header: the run's identity, its swept parameters, the figures."""
-    return ["scenario", "controller", *axes, *FIGURES, "overrides"]
+    """A results file's header: the run's identity, its swept parameters, the figures (a swept
+    controller is the identity's column)."""
+    identity = ["scenario", "controller"]
+    return [*identity, *(a for a in axes if a not in identity), *FIGURES, "overrides"]
 
 
 def _encode(value: Any) -> str:
