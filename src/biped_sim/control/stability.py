@@ -83,6 +83,36 @@ def routh_hurwitz(p2: float, p1: float, p0: float) -> bool:
     return p2 > 0 and p1 > 0 and p0 > 0 and p2 * p1 > p0
 
 
+def cubic_roots(p2: float, p1: float, p0: float) -> list[complex]:
+    """The roots of lambda^3 + p2 lambda^2 + p1 lambda + p0, the least stable first."""
+    return sorted(np.roots([1.0, p2, p1, p0]).tolist(), key=lambda r: (-r.real, r.imag))
+
+
+def kf_interval(
+    at_zero: tuple[float, float, float], at_one: tuple[float, float, float]
+) -> tuple[float, float]:
+    """The open interval of `kf` that Routh-Hurwitz admits for a monic cubic whose p2 and p0 are
+    affine in kf and whose p1 does not depend on it, from (p2, p1, p0) at kf = 0 and kf = 1
+    (empty: lo >= hi; `lo` may be -inf and `hi` +inf).
+
+    With p2 = u + v kf and p0 = e kf: p1 > 0, e kf > 0, u + v kf > 0 and u p1 + (v p1 - e) kf > 0,
+    each a half-line in kf.
+    """
+    (u, p1, _), (u1, _, e) = at_zero, at_one
+    if not p1 > 0:
+        return 0.0, 0.0
+    lo, hi = -math.inf, math.inf
+    for alpha, beta in ((0.0, e), (u, u1 - u), (u * p1, (u1 - u) * p1 - e)):
+        edge = -alpha / beta + 0.0 if beta else 0.0  # + 0.0: no signed zero
+        if beta > 0:
+            lo = max(lo, edge)
+        elif beta < 0:
+            hi = min(hi, edge)
+        elif not alpha > 0:
+            return 0.0, 0.0
+    return (lo, hi) if lo < hi else (0.0, 0.0)
+
+
 def kf_window(
     p: PendulumParams, kp: float, kd: float, fx: float, fy: float, gravity: GravityTerm = "model"
 ) -> tuple[float, float]:
@@ -94,12 +124,10 @@ def kf_window(
     if gravity == "cop" and not p.weight - fy > p.M * G:
         return 0.0, 0.0  # load sum <= M g: the slope form's gain factor is infinite or negative
     cf, cg = c_terms(p, fx, fy)
-    g = effective_gains(p, Gains(kp=kp, kd=kd, kf=0.0), gravity, fy)
-    c0 = 0.0 if gravity == "model" else cg
-    if g.kp + cf - c0 <= 0 or cg <= cf:
+    if cg <= cf:
         return 0.0, 0.0
-    hi = min(g.kd * p.l / p.I, g.kd * p.l * (g.kp + cf - c0) / (p.I * (g.kp + cg - c0)))
-    return 0.0, hi * kd / g.kd if g.kd else 0.0
+    at = [characteristic(p, Gains(kp=kp, kd=kd, kf=kf), fx, fy, gravity) for kf in (0.0, 1.0)]
+    return kf_interval(at[0], at[1])
 
 
 def external_force(p: PendulumParams, theta_f: float, load_sum: float) -> tuple[float, float]:
@@ -165,12 +193,11 @@ def analyse(
 ) -> StabilityReport:
     """Equilibrium, characteristic polynomial, its roots and the Routh-Hurwitz verdict."""
     p2, p1, p0 = characteristic(p, gains, fx, fy, gravity)
-    roots = sorted(np.roots([1.0, p2, p1, p0]).tolist(), key=lambda r: (-r.real, r.imag))
     return StabilityReport(
         p2,
         p1,
         p0,
-        roots,
+        cubic_roots(p2, p1, p0),
         routh_hurwitz(p2, p1, p0),
         equilibrium_angle(p, fx, fy),
         kf_window(p, gains.kp, gains.kd, fx, fy, gravity),
