@@ -39,6 +39,7 @@ HINGES = (
 """The eight hinges in qpos order (after the free joint)."""
 SIDES = ("left", "right")
 """A side's index in the compiled functions: 0 left, 1 right."""
+LEFT, RIGHT = range(len(SIDES))
 POSE = ("site_xpos", "site_xmat", "xpos", "xipos", "xaxis", "xanchor", "subtree_com")
 """The `MjData` arrays of `Kinematics.pose`, by the indices below."""
 SITE_XPOS, SITE_XMAT, XPOS, XIPOS, XAXIS, XANCHOR, SUBTREE_COM = range(len(POSE))

@@ -1,6 +1,9 @@
-"""Reference trajectories: fifth-order polynomials, continuous to the second derivative."""
+"""Reference trajectories: fifth-order polynomials, continuous to the second derivative, and the
+single-support lift bump."""
 
 from __future__ import annotations
+
+import math
 
 from biped_sim.jit import njit, power
 
@@ -32,3 +35,9 @@ def blend(p0: float, p1: float, duration: float, t: float) -> tuple[float, float
     """The rest-to-rest quintic from p0 to p1 over `duration`: value and rate at time t."""
     s, ds = quintic(t / duration)
     return p0 + (p1 - p0) * s, (p1 - p0) * ds / duration
+
+
+@njit
+def lift_bump(lift_rad: float, lift_s: float, t: float) -> float:
+    """The sin^2 bump 0 -> lift_rad -> 0 over `lift_s` [s], at time t (0 after it). [rad]"""
+    return lift_rad * power(math.sin(math.pi * min(t / lift_s, 1.0)), 2.0)
