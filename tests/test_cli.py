@@ -51,6 +51,23 @@ def test_stability_json_has_the_promised_keys(tmp_path: Path) -> None:
     assert json.loads(out.read_text())["stable"] is False
 
 
+def test_walking_stability_prints_and_writes_each_phase(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "w.json"
+    assert main(["stability", "--phase", "single", "--kf", "-300", "--json", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert {"p2", "p1", "p0", "roots", "stable", "kf_window", "operating_point"} <= report.keys()
+    assert report["stable"] is False and report["gains"]["kf"] == -300.0
+    assert {"inertia", "cop_rate", "cop_accel", "q_deg"} <= report["operating_point"].keys()
+    assert main(["stability", "--phase", "double"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "double support (model, payload 0 kg): phi +0.00 deg" in lines[-2]
+    assert (
+        "kp 15, kd 1.5, kf -150:" in lines[-1] and ": stable (stable kf window -445.5" in lines[-1]
+    )
+
+
 def test_run_writes_the_summary_and_exits_0_on_success(tmp_path: Path) -> None:
     out = tmp_path / "run.json"
     assert (
@@ -170,6 +187,20 @@ BAD_TOML = 'model = "pendulum"\nseconds = [\n'
             ["stability", "--controller", "stand"],
             "controllers/stand.toml: type: expected a 'pendulum' controller",
         ),
+        (
+            ["stability", "--phase", "double", "--controller", "pendulum"],
+            "controllers/pendulum.toml: type: expected a 'walk' controller for --phase",
+        ),
+        (["stability", "--payload", "1"], "--payload: expected --phase double|single with it"),
+        (
+            ["stability", "--phase", "single", "--force", "1,0,0"],
+            "--force: expected no force with --phase",
+        ),
+        (
+            ["stability", "--phase", "single", "--payload", "-1"],
+            "--payload: expected a mass from 0 to 5 kg (got -1)",
+        ),
+        (["stability", "--phase", "triple"], "argument --phase: invalid choice: 'triple'"),
         (["bench", "--repeats", "0"], "--repeats: expected at least 1"),
         (["bench", "--seconds", "-1"], "--seconds: expected a positive duration"),
     ],

@@ -25,12 +25,15 @@ function.
 from __future__ import annotations
 
 import math
+from dataclasses import astuple
 from typing import Any
 
 import numpy as np
 
 from biped_sim.control.gait import Phase, PhaseMachine
 from biped_sim.control.kinematics import (
+    LEFT,
+    RIGHT,
     SIDES,
     TOTAL_MASS,
     Kinematics,
@@ -53,15 +56,15 @@ from biped_sim.control.laws import (
     gravity_cop,
     gravity_model,
 )
-from biped_sim.control.references import blend, quintic_from
+from biped_sim.control.references import blend, lift_bump, quintic_from
 from biped_sim.control.sway import ROLL_HINGES, dot4, sway_actuators, sway_direction, sway_torques
-from biped_sim.jit import njit, power
+from biped_sim.control.walk_stability import PHASES, WalkPhase, kept_kf, window_table
+from biped_sim.jit import njit
 from biped_sim.settings import WalkController
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS, G
 from biped_sim.sim.sensing import LowPass, Observation, cop, first_order, lowpass
 
-LEFT, RIGHT = 0, 1  # sides, as the kinematics' SIDES
 # Indices into the eight hinge angles (see kinematics.joint_angles), by side.
 HIP_ROLL = (0, 4)
 HIP_PITCH = (1, 5)
@@ -128,6 +131,17 @@ class WalkBalance:
             hips.sway_feedforward,
         )
         self.swing_ankle = (sw.kp, sw.kd, sw.soften_after_s, sw.soften)
+        # Online gain keeping: each phase's kf window by side, tabulated from the own model.
+        self.windows = (
+            {
+                (phase, side): astuple(window_table(robot.model, s, phase, side))
+                for phase in PHASES
+                for side in (LEFT, RIGHT)
+            }
+            if s.tuning.enabled
+            else None
+        )
+        self.load_sum: float | None = None  # [N] low-passed, for the tuning
         self.sag_integral = 0.0  # of P_CoP,x - P_d,x, eq. (24) on the ankle pitches
         # (reset at phase changes only with sagittal.reset_integral)
         self.integral = 0.0  # of P_CoP - P_d, eq. (24); reset at every phase change
@@ -163,6 +177,8 @@ class WalkBalance:
             )
         loads = load.tolist()
         left, right = sum(loads[:4]), sum(loads[4:])
+        if self.windows is not None:
+            self.load_sum = first_order(self.load_sum, left + right, s.tuning.cutoff_hz, self.dt)
         cop_y = self.switch_cop or 0.0  # read in double support only
         if machine.update(obs.time, left, right, cop_y, target_y):
             self.integral = 0.0
@@ -194,7 +210,7 @@ class WalkBalance:
                 self.support_cop,
                 self.integral,
                 self.sag_integral,
-                self.double_support,
+                self.kept(self.double_support, "double", SIDES.index(self.frame), q),
                 self.sagittal,
                 self.gravity,
                 self.dt,
@@ -212,7 +228,7 @@ class WalkBalance:
             self.swing_start,
             self.integral,
             self.sag_integral,
-            self.single_support,
+            self.kept(self.single_support, "single", SIDES.index(machine.support), q),
             self.hips,
             self.swing_ankle,
             self.sagittal,
@@ -226,6 +242,19 @@ class WalkBalance:
             else first_order(self.support_cop, p_cop, s.double_support.start_cutoff_hz, self.dt)
         )
         return u
+
+    def kept(self, law: Any, phase: WalkPhase, side: int, q: np.ndarray) -> Any:
+        """The phase's law (its settings tuple), with tuning its kf kept inside its window at
+        the extra mass the load sum gives and the posture: phi the mean ankle roll (double
+        support), or the support's ankle roll."""
+        if self.windows is None:
+            return law
+        (kp, kd, kf), rest = law[0], law[1:]
+        rolls = q[U_ROLL[LEFT]], q[U_ROLL[RIGHT]]
+        posture = (rolls[0] + rolls[1]) / 2 if phase == "double" else rolls[side]
+        payload = (self.load_sum or self.weight) / G - self.kin.total_mass
+        table = self.windows[(phase, side)]
+        return ((kp, kd, kept_kf(kf, table, posture, payload, self.settings.tuning.margin)), *rest)
 
 
 @njit
@@ -455,7 +484,7 @@ def single_support(
     hip_roll_rate = 0.5 * (qd[HIP_ROLL[LEFT]] + qd[HIP_ROLL[RIGHT]])
     torso_roll = -(q[ANKLE_ROLL[support]] + hip_roll)
     torso_roll_rate = -(qd[ANKLE_ROLL[support]] + hip_roll_rate)
-    lift = -toward_support * lift_rad * power(math.sin(math.pi * min(elapsed / lift_s, 1.0)), 2.0)
+    lift = -toward_support * lift_bump(lift_rad, lift_s, elapsed)
     ff = 0.0
     if feedforward:
         # dV/d(hip rolls), V the potential with gravity normal to the support sole

@@ -1,0 +1,459 @@
+"""Stability of the walking controller's lateral laws, eq. (24) in each phase, from the robot's own
+model linearised at the phase's operating point (the two-link analysis of eqs. (16)-(22) for the
+biped).
+
+Each phase is one degree of freedom q with the support sole(s) still and flat on a level floor.
+Double support: the sway coordinate phi of the frontal five-link chain (the mean ankle roll, eq.
+25), driven by tau_phi through eq. (26) alone, so along it
+
+    I q" = tau_q + Q_g(q) - c q',    Q_g = -dV/dq,
+
+with I = J^T M J (J the generalised velocity of unit q', the floating base included, MuJoCo's
+mass matrix with the joints' armature), c = J^T D J (the joints' damping) and V the potential with
+gravity normal to the sole. Single support: the support ankle roll, the hips rigid at their PD
+targets (the linear model's assumption; they are PD loops of their own, kp 80 and 40 N m/rad, the
+hip sway's on the torso's roll relative to the support sole): the legs lean in parallel, the
+torso keeps its roll, the swing sole stays parallel. The hips' torques work along that motion, so
+the loop's equation is the ankle joint's own, the support foot the root: I is the angular
+momentum about the ankle's axis of everything above it per unit q' (plus the ankle's armature), c
+the ankle's damping, Q_g the gravity moment there (what the controller's M g L sin(theta) is).
+
+The lateral CoP of the loaded cells, in the sole's frame, follows from the moment of the ground
+reaction about the sole's origin, P W = W y_c + dH_x/dt; at rest
+
+    P = P0 + a dq + b q",   a = dy_c/dq,   b = (H_c,x - z_c M v_c,y) / W,
+
+with v_c and H_c the CoM's velocity and the angular momentum about the CoM per unit q' (MuJoCo's
+subtree momenta) and z_c the CoM's height over the sole (a point mass: b = -z_c a / g).
+Eq. (24), tau_q = -kd q' + kp (q_d - q) + kf z - G with z = int(P - P_d) dt, closes the loop. The
+walk's kp acts on the CoM's error over the controller's own rate of it, k (q_d - q) to first order:
+k = 1 in double support (its rate is along J), in single support k = a over the controller's rate,
+which turns the ankle alone, the hips fixed. With state (dq, q', z):
+
+    I' q"' + (kd + c - b kf) q" + K q' - a kf dq = 0,
+
+I' = I and K = k kp for the model's gravity term (G = Q_g from the encoders: it cancels exactly),
+K = k kp - K_g for none (eq. 1; K_g = dQ_g/dq), and for the paper's M g P_CoP the term feeds the
+CoP back, an algebraic loop through b: I' = I + M g b, K = k kp + M g a - K_g. So
+p2 = (kd + c - b kf)/I', p1 = K/I', p0 = -a kf/I': a > 0 makes kf < 0 necessary, and p2 > 0 and
+p2 p1 > p0 bound it below.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from typing import Literal
+
+import mujoco
+import numpy as np
+
+from biped_sim.control.kinematics import (
+    HINGES,
+    LEFT,
+    RIGHT,
+    Kinematics,
+    com_rate,
+    sole_frame,
+    vector_in,
+)
+from biped_sim.control.references import blend, lift_bump
+from biped_sim.control.stability import cubic_roots, kf_interval, routh_hurwitz
+from biped_sim.jit import njit
+from biped_sim.settings import Gains, GravityTerm, WalkController
+from biped_sim.sim.model import BODY, G
+
+WalkPhase = Literal["double", "single"]
+PHASES: tuple[WalkPhase, ...] = ("double", "single")
+STEP_RAD = 1e-4  # [rad] central differences of Q_g along the motion
+HINGE_DOFS = slice(6, 6 + len(HINGES))  # after the free joint's six
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """The linear model of one phase at one posture (module docstring)."""
+
+    phase: WalkPhase
+    q: float  # [rad] phi (double support) or the support ankle roll (single)
+    inertia: float  # I [kg m^2] along q
+    damping: float  # c [N m s/rad] the joints' viscous damping along q
+    cop_rate: float  # a [m/rad] the static CoP's shift with q
+    cop_accel: float  # b [m s^2/rad] the CoP's shift with q''
+    gravity_stiffness: float  # K_g = dQ_g/dq [N m/rad]
+    cop_mass: float  # [kg] the M of the slope form M g P_CoP (the mass above the ankles)
+    weight: float  # W [N]
+    com_height: float  # z_c [m] over the sole
+    cop: float  # P0 [m] the static CoP (the CoM's projection) in the sole's frame
+    kp_scale: float  # k: the kp term's error per radian of -q
+
+    def effective(self, gravity: GravityTerm) -> tuple[float, float]:
+        """(I', K - kp): the inertia and the stiffness besides kp of the closed loop."""
+        if gravity == "model":
+            return self.inertia, 0.0
+        if gravity == "none":
+            return self.inertia, -self.gravity_stiffness
+        mg = self.cop_mass * G
+        return self.inertia + mg * self.cop_accel, mg * self.cop_rate - self.gravity_stiffness
+
+
+def characteristic(
+    point: OperatingPoint, gains: Gains, gravity: GravityTerm = "model"
+) -> tuple[float, float, float]:
+    """(p2, p1, p0) of lambda^3 + p2 lambda^2 + p1 lambda + p0, the loop of eq. (24) at `point`."""
+    inertia, stiffness = point.effective(gravity)
+    return (
+        (gains.kd + point.damping - point.cop_accel * gains.kf) / inertia,
+        (point.kp_scale * gains.kp + stiffness) / inertia,
+        -point.cop_rate * gains.kf / inertia,
+    )
+
+
+def kf_window(
+    point: OperatingPoint, kp: float, kd: float, gravity: GravityTerm = "model"
+) -> tuple[float, float]:
+    """The open interval of kf [N/s] that Routh-Hurwitz admits at `point` for kp, kd."""
+    at = [characteristic(point, Gains(kp=kp, kd=kd, kf=kf), gravity) for kf in (0.0, 1.0)]
+    return kf_interval(at[0], at[1])
+
+
+# --- the phases' postures ------------------------------------------------------------------------
+
+
+def double_support_posture(phi: float, swing: float) -> np.ndarray:
+    """The eight hinges (kinematics.HINGES) of double support: both soles flat and square to the
+    level torso, the legs parallel and leaning by phi (ankle rolls phi, hip rolls -phi), the
+    hip_swing motor at `swing` [rad]."""
+    return np.array([-phi, swing, -swing, phi, -phi, -swing, swing, phi])
+
+
+def single_support_posture(
+    support: int, roll: float, swing: float, torso_roll: float
+) -> np.ndarray:
+    """The eight hinges of single support on `support` with its ankle roll `roll`, the hips rigid at
+    their targets (hip_swing `swing`, the torso rolled by `torso_roll` relative to the support
+    sole: hip rolls -roll - torso_roll), the swing sole parallel to the support sole and both
+    square to the torso."""
+    hip = -roll - torso_roll
+    return np.array([hip, swing, -swing, roll, hip, -swing, swing, roll])
+
+
+@dataclass(frozen=True)
+class Motion:
+    """One phase's posture as a function of q, the sole that stays still (P is in its frame), the
+    joint whose equation is the loop's (single support: the support ankle roll; None: along J)
+    and the mass of the slope form M g P_CoP."""
+
+    phase: WalkPhase
+    posture: Callable[[float], np.ndarray]
+    sole: int
+    ankle: str | None
+    cop_mass: float  # [kg]
+
+
+def motion(
+    model: mujoco.MjModel,
+    s: WalkController,
+    phase: WalkPhase,
+    side: int,
+    swing_rad: float | None = None,
+) -> Motion:
+    """The gait's own posture in `phase` from the settings: double support after a step onto
+    `side` (hip_swing at its end, +-swing_rad, or `swing_rad`; P in that sole's frame), single
+    support on `side` at the middle of the lift bump (hip_swing halfway, the torso's roll at its
+    peak)."""
+    toward = 1.0 if side == LEFT else -1.0
+    h = s.hips
+    name = ("left", "right")[side]
+    feet = [float(model.body(f"{n}_foot").mass[0]) for n in ("left", "right")]
+    total = float(model.body_subtreemass[model.body(BODY["biped"]).id])
+    if phase == "double":
+        swing = toward * h.swing_rad if swing_rad is None else swing_rad
+        return Motion(
+            phase, lambda q: double_support_posture(q, swing), side, None, total - sum(feet)
+        )
+    t = h.lift_s / 2
+    swing = blend(-toward * h.swing_rad, toward * h.swing_rad, h.swing_s, t)[0]
+    torso_roll = -toward * lift_bump(h.lift_rad, h.lift_s, t)
+    return Motion(
+        phase,
+        lambda q: single_support_posture(side, q, swing, torso_roll),
+        side,
+        f"{name}_ankle_roll",
+        total - feet[side],
+    )
+
+
+# --- the operating point from MuJoCo -------------------------------------------------------------
+
+
+class _Rates:
+    """The robot's momenta for a unit rate along a motion, its sole still (MuJoCo on a private
+    `MjData` of the robot-only model, the free joint carrying the base)."""
+
+    def __init__(self, model: mujoco.MjModel) -> None:
+        self.model, self.data = model, mujoco.MjData(model)
+        self.torso = int(model.body(BODY["biped"]).id)
+        self.mass = float(model.body_subtreemass[self.torso])
+        self.sites = [int(model.site(f"{n}_sole").id) for n in ("left", "right")]
+
+    def at(
+        self, hinges: np.ndarray, rates: np.ndarray, sole: int, ankle: str | None = None
+    ) -> dict[str, float]:
+        """In the sole's frame: the CoM (y, z) and its velocity (y, z), the angular momentum about
+        the CoM (x); along `rates` the inertia and damping, J^T M J and J^T D J, or with `ankle`
+        that joint's: the angular momentum about its axis (the body above it turning by +rate)
+        plus its armature, its damping, and the gravity moment about it of what it carries."""
+        m, d = self.model, self.data
+        d.qpos[:7] = [0, 0, 0, 1, 0, 0, 0]
+        d.qpos[7:] = hinges
+        d.qvel[:] = 0.0
+        mujoco.mj_kinematics(m, d)
+        mujoco.mj_comPos(m, d)
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        mujoco.mj_jacSite(m, d, jacp, jacr, self.sites[sole])
+        jac = np.vstack([jacp, jacr])
+        qvel = np.zeros(m.nv)
+        qvel[HINGE_DOFS] = rates
+        qvel[:6] = np.linalg.solve(jac[:, :6], -jac[:, HINGE_DOFS] @ rates)  # the sole still
+        d.qvel[:] = qvel
+        mujoco.mj_forward(m, d)
+        mujoco.mj_subtreeVel(m, d)
+        rot = d.site_xmat[self.sites[sole]].reshape(3, 3)  # columns: the sole's axes
+        com_w = d.subtree_com[self.torso]
+        com = rot.T @ (com_w - d.site_xpos[self.sites[sole]])
+        v_w, h_w = d.subtree_linvel[self.torso], d.subtree_angmom[self.torso]
+        v, h = rot.T @ v_w, rot.T @ h_w
+        out = {"y": com[1], "z": com[2], "vy": v[1], "vz": v[2], "hx": h[0]}
+        out = {k: float(x) for k, x in out.items()}
+        if ankle is None:
+            mq = np.zeros(m.nv)
+            mujoco.mj_mulM(m, d, mq, qvel)
+            return out | {
+                "inertia": float(qvel @ mq),
+                "damping": float(qvel @ (m.dof_damping * qvel)),
+            }
+        j = m.joint(ankle)
+        dof, foot = int(j.dofadr[0]), int(j.bodyid[0])
+        e, anchor = -d.xaxis[j.id], d.xanchor[j.id]  # the body above turns about -axis
+        above = self.mass - float(m.body_mass[foot])
+        com_above = (self.mass * com_w - m.body_mass[foot] * d.xipos[foot]) / above
+        # The foot is still: everything's angular momentum about the anchor is that above it.
+        h_anchor = h_w + np.cross(com_w - anchor, self.mass * v_w)
+        gravity = np.cross(com_above - anchor, -above * G * rot[:, 2])
+        return out | {
+            "inertia": float(e @ h_anchor + m.dof_armature[dof]),
+            "damping": float(m.dof_damping[dof]),
+            "gravity": float(e @ gravity),
+        }
+
+
+def operating_point(model: mujoco.MjModel, m: Motion, q: float) -> OperatingPoint:
+    """The linear model of motion `m` at q [rad] (module docstring): the rates are the posture's
+    derivative; Q_g is -W v_c,z along J, or the ankle's gravity moment; K_g its central
+    difference; k, in single support, a over the controller's rate (`kinematics.com_rate` of the
+    support ankle roll alone)."""
+    rates = _Rates(model)
+    weight = rates.mass * G
+    direction = (m.posture(q + STEP_RAD) - m.posture(q - STEP_RAD)) / (2 * STEP_RAD)
+    here = rates.at(m.posture(q), direction, m.sole, m.ankle)
+    q_g = []
+    for e in (-STEP_RAD, STEP_RAD):
+        there = rates.at(m.posture(q + e), direction, m.sole, m.ankle)
+        q_g.append(there["gravity"] if m.ankle else -weight * there["vz"])
+    kp_scale = 1.0
+    if m.ankle is not None:
+        kin = Kinematics(model)
+        kin.set_joints(m.posture(q))
+        foot, roll = np.array([m.sole]), np.array([HINGES.index(m.ankle)])
+        rate = com_rate(kin.pose, kin.tree, m.sole, roll, np.ones(1), foot)
+        own = vector_in(sole_frame(kin.pose, kin.tree, m.sole), rate)[1] * m.cop_mass / rates.mass
+        kp_scale = here["vy"] / float(own)
+    return OperatingPoint(
+        phase=m.phase,
+        q=q,
+        inertia=here["inertia"],
+        damping=here["damping"],
+        cop_rate=here["vy"],
+        cop_accel=(here["hx"] - here["z"] * rates.mass * here["vy"]) / weight,
+        gravity_stiffness=(q_g[1] - q_g[0]) / (2 * STEP_RAD),
+        cop_mass=m.cop_mass,
+        weight=weight,
+        com_height=here["z"],
+        cop=here["y"],
+        kp_scale=kp_scale,
+    )
+
+
+def equilibrium(model: mujoco.MjModel, m: Motion, p_d: float, q0: float = 0.0) -> float:
+    """The q [rad] at which the static CoP (the CoM's projection) sits at `p_d` [m] in the sole's
+    frame: where eq. (24)'s integral comes to rest (Newton's method on a)."""
+    q = float(q0)
+    for _ in range(20):
+        point = operating_point(model, m, q)
+        step = (p_d - point.cop) / point.cop_rate
+        q += step
+        if abs(step) < 1e-10:
+            break
+    return q
+
+
+def with_payload(model: mujoco.MjModel, payload_kg: float) -> mujoco.MjModel:
+    """A copy of the robot-only model with `payload_kg` more on the torso at its CoM (as a
+    scenario's payload is), its subtree masses recomputed."""
+    out = copy.deepcopy(model)
+    out.body_mass[out.body(BODY["biped"]).id] += payload_kg
+    mujoco.mj_setConst(out, mujoco.MjData(out))
+    return out
+
+
+def nominal_target(model: mujoco.MjModel, s: WalkController, phase: WalkPhase, side: int) -> float:
+    """The phase's constant P_d [m] in its sole's frame: double support the midpoint between the
+    soles' centres, single support p_d_m inward of the support sole's centre (before the slant)."""
+    if phase == "single":
+        return (1.0 if side == RIGHT else -1.0) * s.single_support.p_d_m
+    rates = _Rates(model)
+    rates.at(double_support_posture(0.0, 0.0), np.zeros(len(HINGES)), side)
+    d = rates.data
+    sites = rates.sites
+    rot = d.site_xmat[sites[side]].reshape(3, 3)
+    return float((rot.T @ (d.site_xpos[sites[1 - side]] - d.site_xpos[sites[side]]))[1] / 2)
+
+
+@dataclass(frozen=True)
+class WalkStabilityReport:
+    """The verdict for one phase's gains at its operating point."""
+
+    point: OperatingPoint
+    gains: Gains
+    gravity: GravityTerm
+    p_d: float  # [m] the constant P_d the operating point holds, in the sole's frame
+    p2: float
+    p1: float
+    p0: float
+    roots: list[complex]
+    stable: bool
+    kf_window: tuple[float, float]  # [N/s] stable kf for these kp, kd
+
+    def as_dict(self) -> dict[str, object]:
+        point = asdict(self.point)
+        return {
+            "phase": self.point.phase,
+            "gravity": self.gravity,
+            "gains": self.gains.model_dump(),
+            "p_d_m": self.p_d,
+            "p2": self.p2,
+            "p1": self.p1,
+            "p0": self.p0,
+            "roots": [[r.real, r.imag] for r in self.roots],
+            "stable": self.stable,
+            "kf_window": list(self.kf_window),
+            "operating_point": point | {"q_deg": math.degrees(self.point.q)},
+        }
+
+
+def phase_gains(s: WalkController, phase: WalkPhase) -> Gains:
+    """The phase's eq. (24) gains in the controller file."""
+    return (s.double_support if phase == "double" else s.single_support).balance
+
+
+def analyse(
+    model: mujoco.MjModel,
+    s: WalkController,
+    phase: WalkPhase,
+    side: int = LEFT,
+    payload_kg: float = 0.0,
+    gains: Gains | None = None,
+    swing_rad: float | None = None,
+) -> WalkStabilityReport:
+    """The phase's operating point (at its nominal P_d, `payload_kg` on the torso, `swing_rad` as
+    `motion` takes it), polynomial, roots, verdict and kf window for `gains` (None: the file's)
+    and the gravity term of `s`."""
+    robot = with_payload(model, payload_kg) if payload_kg else model
+    m = motion(robot, s, phase, side, swing_rad)
+    p_d = nominal_target(robot, s, phase, side)
+    point = operating_point(robot, m, equilibrium(robot, m, p_d))
+    gains = gains or phase_gains(s, phase)
+    p2, p1, p0 = characteristic(point, gains, s.gravity)
+    return WalkStabilityReport(
+        point,
+        gains,
+        s.gravity,
+        p_d,
+        p2,
+        p1,
+        p0,
+        cubic_roots(p2, p1, p0),
+        bool(routh_hurwitz(p2, p1, p0)),
+        kf_window(point, gains.kp, gains.kd, s.gravity),
+    )
+
+
+# --- online gain keeping: the windows tabulated in reset, read each control step ------------------
+
+TABLE_Q = {"double": np.linspace(-0.5, 0.5, 11), "single": np.linspace(0.0, 0.6, 7)}
+"""[rad] each phase's coordinate on the left sole (the right's mirrors single support's)."""
+TABLE_PAYLOAD = np.array([-0.5, 0.0, 0.5, 1.0, 1.5, 2.0, 3.0])  # [kg] extra mass on the torso
+
+
+@dataclass(frozen=True)
+class WindowTable:
+    """kf windows of one phase on one side over its coordinate and the extra mass."""
+
+    q: np.ndarray  # [rad]
+    payload: np.ndarray  # [kg]
+    lo: np.ndarray  # [N/s] (len(q), len(payload))
+    hi: np.ndarray  # [N/s]
+
+
+def window_table(
+    model: mujoco.MjModel, s: WalkController, phase: WalkPhase, side: int
+) -> WindowTable:
+    """The window of the phase's kp, kd and gravity term at each tabulated posture (`motion`'s,
+    its coordinate varied) and payload, from the robot's own model (`with_payload`)."""
+    gains = phase_gains(s, phase)
+    q = TABLE_Q[phase] * (-1.0 if phase == "single" and side == RIGHT else 1.0)
+    lo, hi = np.empty((len(q), len(TABLE_PAYLOAD))), np.empty((len(q), len(TABLE_PAYLOAD)))
+    for j, payload in enumerate(TABLE_PAYLOAD):
+        robot = with_payload(model, float(payload))
+        m = motion(robot, s, phase, side)
+        for i, qi in enumerate(q):
+            point = operating_point(robot, m, float(qi))
+            lo[i, j], hi[i, j] = kf_window(point, gains.kp, gains.kd, s.gravity)
+    order = np.argsort(q)
+    return WindowTable(q[order], TABLE_PAYLOAD.copy(), lo[order], hi[order])
+
+
+@njit
+def cell(grid: np.ndarray, x: float) -> tuple[int, float]:
+    """The interval of increasing `grid` that holds x (the end ones beyond it) and x's fraction
+    of it, clamped to [0, 1]."""
+    i = min(max(int(np.searchsorted(grid, x)) - 1, 0), len(grid) - 2)
+    return i, min(max((x - grid[i]) / (grid[i + 1] - grid[i]), 0.0), 1.0)
+
+
+@njit
+def kept_kf(
+    kf: float,
+    table: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
+    q: float,
+    payload: float,
+    margin: float,
+) -> float:
+    """`kf` clamped into the middle of its window, [margin/2, 1 - margin/2] of its width, the
+    window interpolated (bilinear, held at the table's ends) at posture q [rad] and extra mass
+    `payload` [kg]; unchanged where the window is empty."""
+    qs, ms, lo, hi = table
+    i, u = cell(qs, q)
+    j, v = cell(ms, payload)
+    low = (1 - u) * ((1 - v) * lo[i, j] + v * lo[i, j + 1]) + u * (
+        (1 - v) * lo[i + 1, j] + v * lo[i + 1, j + 1]
+    )
+    high = (1 - u) * ((1 - v) * hi[i, j] + v * hi[i, j + 1]) + u * (
+        (1 - v) * hi[i + 1, j] + v * hi[i + 1, j + 1]
+    )
+    if not high > low:
+        return kf
+    width = high - low
+    return min(max(kf, low + margin / 2 * width), high - margin / 2 * width)
