@@ -213,3 +213,30 @@ def test_tuning_leaves_a_walk_bit_identical_where_kf_is_inside() -> None:
     off = run_job(("flat", {"seconds": 3.0}, None))
     on = run_job(("flat", {"seconds": 3.0, "tuning.enabled": True}, None))
     np.testing.assert_array_equal(off.series["qpos"], on.series["qpos"])
+
+
+@pytest.mark.parametrize(
+    "payload, double, single",
+    [(0.0, -445.5, -260.2), (1.0, -369.6, -203.6), (1.5, -343.6, -184.9), (3.0, -288.8, -146.8)],
+)
+def test_the_windows_shrink_with_a_payload(payload: float, double: float, single: float) -> None:
+    """The README's lo at each payload, within 0.1 %."""
+    for phase, lo in (("double", double), ("single", single)):
+        assert analyse(ROBOT, WALK, phase, payload_kg=payload).kf_window[0] == pytest.approx(
+            lo, rel=1e-3
+        )
+
+
+def test_tuning_on_a_payload_as_the_readme_measures() -> None:
+    """1.0 kg on -5 degrees falls at 5.6 s untuned, 9.2 s tuned (+-0.5 s); 1.5 kg on +5 degrees,
+    tuned, walks 62 +- 2 steps, 2.58 m (5 %), drifting -0.56 m (+-1 point of the distance)."""
+    heavy = {"payload_kg": 1.0, "slope_deg": -5.0, "seconds": 12.0}
+    off = run_job(("flat", heavy, None))
+    on = run_job(("flat", heavy | {"tuning.enabled": True}, None))
+    assert off.fell_at_s == pytest.approx(5.6, abs=0.5)
+    assert on.fell_at_s == pytest.approx(9.2, abs=0.5)
+    up = run_job(("flat", {"payload_kg": 1.5, "slope_deg": 5.0, "tuning.enabled": True}, None))
+    s = up.summary
+    assert up.outcome == "ok" and abs(s["steps"] - 62) <= 2
+    assert s["distance_m"] == pytest.approx(2.58, rel=0.05)
+    assert abs(s["lateral_m"] + 0.56) <= 0.01 * s["distance_m"]
