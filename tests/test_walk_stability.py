@@ -76,11 +76,11 @@ def test_the_cops_sensitivities_are_mujocos_inverse_dynamics(phase: str) -> None
     cops = []
     for acc in (0.0, 1e-3):
         force, moment = ground_wrench(hinges, direction * acc)
-        cops.append(-moment[0] / force[2])  # the moment about x of a force F_z at y is y F_z
+        cops.append(moment[0] / force[2])  # the moment about x of a force F_z at y is y F_z
         if acc == 0.0:
             assert force[2] == pytest.approx(point.weight, rel=1e-9)
-    assert -cops[0] == pytest.approx(point.cop, abs=1e-9)  # the sign of P: see the docstring
-    assert -(cops[1] - cops[0]) / 1e-3 == pytest.approx(point.cop_accel, rel=1e-3)
+    assert cops[0] == pytest.approx(point.cop, abs=1e-9)
+    assert (cops[1] - cops[0]) / 1e-3 == pytest.approx(point.cop_accel, rel=1e-3)
 
 
 def test_single_supports_inertia_is_the_ankle_torque_inverse_dynamics_needs() -> None:

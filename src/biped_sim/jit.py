@@ -33,6 +33,7 @@ SOURCES = (
     "control/references.py",
     "control/sway.py",
     "control/walk.py",
+    "control/walk_stability.py",
     "control/stand.py",
     "control/balance.py",
 )
