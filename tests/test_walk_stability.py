@@ -4,6 +4,7 @@ polynomials, windows and the simulated held phases, and the walk's online gain k
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -24,7 +25,7 @@ from biped_sim.control.walk_stability import (
     window_table,
 )
 from biped_sim.experiments.held_phases import grid
-from biped_sim.experiments.sweeps import run_job
+from biped_sim.experiments.sweeps import run_job, run_many
 from biped_sim.settings import Gains, load_controller
 from biped_sim.sim.model import G
 from biped_sim.sim.robots import load_robot
@@ -213,6 +214,27 @@ def test_tuning_leaves_a_walk_bit_identical_where_kf_is_inside() -> None:
     off = run_job(("flat", {"seconds": 3.0}, None))
     on = run_job(("flat", {"seconds": 3.0, "tuning.enabled": True}, None))
     np.testing.assert_array_equal(off.series["qpos"], on.series["qpos"])
+
+
+def test_tuning_changes_none_of_the_frontiers_falls() -> None:
+    """README, Frontier: the tuned default ends as the untuned one at the frontier's cells; held
+    bit for bit on those that fall early (0.82 kg on -5 degrees, slopes -8 and +16, 1.5 N s to
+    the right at 5.5 s)."""
+    cells: list[dict[str, Any]] = [
+        {"payload_kg": 0.82, "slope_deg": -5.0},
+        {"slope_deg": -8.0},
+        {"slope_deg": 16.0},
+        {"push.impulse_ns": [0.0, -1.5, 0.0], "push.start_s": 5.5, "push.duration_s": 0.1},
+    ]
+    jobs = [
+        ("flat", c | {"seconds": 12.0, "tuning.enabled": on}, None)
+        for c in cells
+        for on in (False, True)
+    ]
+    results = run_many(jobs, None)
+    for where, off, on in zip(cells, results[::2], results[1::2], strict=True):
+        assert off.outcome == "fell", where
+        np.testing.assert_array_equal(off.series["qpos"], on.series["qpos"], err_msg=str(where))
 
 
 @pytest.mark.parametrize(
