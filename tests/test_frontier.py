@@ -36,26 +36,24 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "default, next up": ("frontier-slopes", ("walk",), "16", {"cop_heel_pct": (91, SHARE)}),
     "default, steepest down": ("frontier-slopes", ("walk",), "-7", {"steps": (67, STEPS)}),
     "default, next down": ("frontier-slopes", ("walk",), "-8", {"steps": (11, STEPS)}),
-    "cop, steepest down": ("frontier-slopes", ("walk_reach",), "-10", {"steps": (61, STEPS)}),
-    "cop, next down": (
+    "reach, steepest down": (
         "frontier-slopes",
         ("walk_reach",),
-        "-11",
-        {
-            "min_swing_clearance_mm": (2.0, CLEARANCE),
-            "cop_side_pct": (38, SHARE),
-            "cop_toe_pct": (40, SHARE),
-        },
+        "-12",
+        {"steps": (60, STEPS), "cop_toe_pct": (39, SHARE), "cop_side_pct": (34, SHARE)},
     ),
-    "cop, steepest up": ("frontier-slopes", ("walk_reach",), "12", {}),
-    "cop, next up": (
-        "frontier-slopes",
-        ("walk_reach",),
-        "14",
-        {"steps": (74, STEPS), "saturation": (0, 1e-4)},
+    "reach, next down": ("frontier-slopes", ("walk_reach",), "-13", {"cop_toe_pct": (43, SHARE)}),
+    "reach, steepest up": ("frontier-slopes", ("walk_reach",), "17", {"steps": (71, STEPS)}),
+    "reach, next up": ("frontier-slopes", ("walk_reach",), "18", {"cop_heel_pct": (68, SHARE)}),
+    "reach, cross-slope 6": ("frontier-cross", ("walk_reach", "0"), "6", {}),
+    "reach, cross-slope 4 up": ("frontier-cross", ("walk_reach", "5"), "4", {}),
+    "reach, 0.82 kg down": ("frontier-payload", ("walk_reach", "-5"), "0.82", {}),
+    "reach, push left 5.5 s": (
+        "frontier-push",
+        ("walk_reach", "1.5 N s left"),
+        "5.5",
+        {"min_swing_clearance_mm": (1.6, CLEARANCE)},
     ),
-    "cop, cross-slope 6": ("frontier-cross", ("walk_reach", "0"), "6", {}),
-    "cop, 0.82 kg down": ("frontier-payload", ("walk_reach", "-5"), "0.82", {}),
     "default, 0.82 kg down": ("frontier-payload", ("walk", "-5"), "0.82", {}),
     "default, friction 0.3": (
         "frontier-friction",
@@ -63,20 +61,22 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
         "0.3",
         {"max_slip_mm": (121, 20), "cop_heel_pct": (62, SHARE)},
     ),
-    "cop, friction 0.3": (
+    "reach, friction 0.3": (
         "frontier-friction",
         ("walk_reach",),
         "0.3",
-        {"max_slip_mm": (13.5, 3), "cop_heel_pct": (3, SHARE)},
+        {"max_slip_mm": (9.2, 3), "cop_heel_pct": (5, SHARE)},
     ),
-    "cop, 3 N noise": ("frontier-noise", ("walk_reach", "3"), "0", {}),
-    "default geared, down": ("frontier-slopes-geared", ("walk",), "-6", {}),
-    "cop geared, down": (
-        "frontier-slopes-geared",
+    "reach, friction 0.2": (
+        "frontier-friction",
         ("walk_reach",),
-        "-6",
-        {"min_swing_clearance_mm": (0.0, CLEARANCE)},
+        "0.2",
+        {"max_slip_mm": (134, 20)},
     ),
+    "reach, 3 N noise": ("frontier-noise", ("walk_reach", "3"), "0", {}),
+    "default geared, down": ("frontier-slopes-geared", ("walk",), "-6", {}),
+    "reach geared, down": ("frontier-slopes-geared", ("walk_reach",), "-7", {}),
+    "reach geared, next down": ("frontier-slopes-geared", ("walk_reach",), "-8", {}),
 }
 """The cells held, with the figures the README's text quotes for them."""
 
