@@ -135,3 +135,19 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
     assert abs(got - was) <= band, (name, readme, now)
     for key, (value, tolerance) in quoted.items():
         assert s[key] is not None and abs(s[key] - value) <= tolerance, (name, key, s[key], value)
+
+
+def test_the_tables_command_checks_its_results_before_writing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from biped_sim.cli import main
+
+    readme = tmp_path / "README.md"
+    readme.write_text(README.read_text())
+    assert main(["frontier", "--out", str(tmp_path), "--readme", str(readme)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "expected frontier_slopes.csv" in err and len(err.splitlines()) == 1
+    (tmp_path / "frontier_slopes.csv").write_text("a,b\n1,2\n")
+    assert main(["frontier", "--out", str(tmp_path)]) == 2
+    assert "expected the results of sweeps/frontier_slopes.toml" in capsys.readouterr().err
+    assert readme.read_text() == README.read_text()

@@ -108,7 +108,13 @@ def check_outputs(args: argparse.Namespace) -> None:
         from biped_sim.experiments.sweeps import check_markers
 
         check_output("--readme", args.readme)
-        check_markers("--readme", Path(args.readme), args.marker or args.command)
+        names = [args.marker or args.command]
+        if args.command == "frontier":
+            from biped_sim.experiments.frontier import TABLES
+
+            names = list(TABLES)
+        for name in names:
+            check_markers("--readme", Path(args.readme), name)
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -377,6 +383,15 @@ def cmd_departures(args: argparse.Namespace) -> int:
 
     rows = departures(args.controller, args.seconds, args.workers, _sets(args.set))
     return _tables(args, "departures", rows, departures_table(rows, args.seconds))
+
+
+def cmd_frontier(args: argparse.Namespace) -> int:
+    from biped_sim.experiments.frontier import tables
+
+    for marker, table in tables(Path(args.out)).items():
+        _say(args, f"{marker}:")
+        _readme(args, marker, table)
+    return 0
 
 
 def _saved_study(path: str) -> dict[str, Any]:
@@ -682,6 +697,12 @@ def parser() -> argparse.ArgumentParser:
     cv.add_argument("--readme", metavar="FILE", help="replace the table between the markers")
     cv.add_argument("--marker", help="the markers' name (default: convergence)")
     cv.set_defaults(func=cmd_convergence)
+    fr = sub.add_parser(
+        "frontier", help="the frontier's tables (issue 12) from the frontier_* sweeps' results"
+    )
+    fr.add_argument("--out", default="out", metavar="DIR", help="the sweeps' --out (default: out/)")
+    fr.add_argument("--readme", metavar="FILE", help="replace each table between its markers")
+    fr.set_defaults(func=cmd_frontier, marker=None)
     iv = _sweep(
         sub, "invariance", "Fig. 1: lateral CoP and joint angles over a gait cycle", cmd_invariance
     )

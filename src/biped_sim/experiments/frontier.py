@@ -3,20 +3,16 @@ specs as one cell, "walks 3.15" (the scenario's criterion met; the distance in m
 (speed) 1.68" (ran 60 s, missed the named parts of the criterion) or "fell 8.8 s", and a spec's
 results file as a Markdown table over two of its swept keys.
 
-    python -m biped_sim.experiments.frontier out/frontier_slopes.csv controller,variant slope [variant=ideal]
-    python -m biped_sim.experiments.frontier --readme README.md out     # the README's tables
-
-(the lines over the comma-separated keys, a column per value of the last; optionally only the
-rows whose KEY has VALUE, as its label reads).
+    biped-sim frontier --out out --readme README.md     # the README's tables, from out/
 """
 
 from __future__ import annotations
 
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from biped_sim.errors import ConfigError
 from biped_sim.experiments.results import read_rows
 from biped_sim.experiments.sweep_spec import VARIANT
 
@@ -116,31 +112,22 @@ TABLES |= {
 """The README's frontier tables: the ideal robot's, and with `-geared` the geared drives' (2 ms)."""
 
 
-def write_readme(readme: Path, results: Path) -> None:
-    """Each frontier table in `readme` (between its markers) made anew from the results files
-    in the folder `results` (`biped-sim sweep frontier_... --out results`)."""
-    text = readme.read_text()
+def tables(results: Path) -> dict[str, str]:
+    """Each README frontier table, by its marker, made from the results files in the folder
+    `results` (`biped-sim sweep frontier_... --out results`); a missing file or one of another
+    spec is a one-line `ConfigError`."""
+    out = {}
     for marker, (spec, across, down, variant) in TABLES.items():
-        rows = [r for r in read_rows(results / f"{spec}.csv") if r[VARIANT] == variant]
-        start, end = f"<!-- {marker}:start -->\n", f"<!-- {marker}:end -->"
-        if start not in text:
-            continue
-        head, rest = text.split(start, 1)
-        text = f"{head}{start}{table(rows, across, down)}\n{end}{rest.split(end, 1)[1]}"
-    readme.write_text(text)
-
-
-def main(argv: list[str]) -> None:
-    if argv[0] == "--readme":
-        write_readme(Path(argv[1]), Path(argv[2]))
-        return
-    path, across, down = Path(argv[0]), argv[1].split(","), argv[2]
-    rows = read_rows(path)
-    for where in argv[3:]:
-        key, value = where.split("=", 1)
-        rows = [r for r in rows if label(r[key]) == value]
-    print(table(rows, across, down))
-
-
-if __name__ == "__main__":
-    main(sys.argv[1:])
+        path = results / f"{spec}.csv"
+        if not path.is_file():
+            raise ConfigError(
+                "--out",
+                str(results),
+                f"expected {path.name} (biped-sim sweep {spec} --out {results})",
+            )
+        rows = read_rows(path)
+        need = {*across, down, VARIANT, "outcome", "success", "fell_at_s", "distance_m", "unmet"}
+        if not rows or not need <= rows[0].keys():
+            raise ConfigError(str(path), None, f"expected the results of sweeps/{spec}.toml")
+        out[marker] = table([r for r in rows if r[VARIANT] == variant], across, down)
+    return out
