@@ -30,6 +30,7 @@ SOURCES = (
     "sim/sensing.py",
     "control/kinematics.py",
     "control/laws.py",
+    "control/stability.py",
     "control/references.py",
     "control/sway.py",
     "control/walk.py",

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from biped_sim.jit import njit
 from biped_sim.settings import Gains, GravityTerm
 from biped_sim.sim.model import G, PendulumParams
 
@@ -137,6 +138,14 @@ def external_force(p: PendulumParams, theta_f: float, load_sum: float) -> tuple[
     return -(p.M * G - fy) * math.tan(theta_f), fy
 
 
+@njit
+def kept_in_window(kf: float, lo: float, hi: float, margin: float) -> float:
+    """`kf` clamped into the middle of the window (lo, hi): [margin/2, 1 - margin/2] of its
+    width."""
+    width = hi - lo
+    return min(max(kf, lo + margin / 2 * width), hi - margin / 2 * width)
+
+
 def tuned_gains(
     p: PendulumParams,
     gains: Gains,
@@ -154,9 +163,7 @@ def tuned_gains(
     lo, hi = kf_window(p, kp, gains.kd, fx, fy, gravity)
     if hi <= lo:  # C_g <= C_f: no gain holds this equilibrium
         return gains
-    width = hi - lo
-    kf = min(max(gains.kf, lo + margin / 2 * width), hi - margin / 2 * width)
-    return gains.model_copy(update={"kp": kp, "kf": kf})
+    return gains.model_copy(update={"kp": kp, "kf": kept_in_window(gains.kf, lo, hi, margin)})
 
 
 @dataclass(frozen=True)

@@ -60,7 +60,7 @@ from biped_sim.control.kinematics import (
     vector_in,
 )
 from biped_sim.control.references import blend, lift_bump
-from biped_sim.control.stability import cubic_roots, kf_interval, routh_hurwitz
+from biped_sim.control.stability import cubic_roots, kept_in_window, kf_interval, routh_hurwitz
 from biped_sim.jit import njit
 from biped_sim.settings import Gains, GravityTerm, WalkController
 from biped_sim.sim.model import BODY, G
@@ -453,7 +453,4 @@ def kept_kf(
     high = (1 - u) * ((1 - v) * hi[i, j] + v * hi[i, j + 1]) + u * (
         (1 - v) * hi[i + 1, j] + v * hi[i + 1, j + 1]
     )
-    if not high > low:
-        return kf
-    width = high - low
-    return min(max(kf, low + margin / 2 * width), high - margin / 2 * width)
+    return kept_in_window(kf, low, high, margin) if high > low else kf
