@@ -48,6 +48,11 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "reach, cross-slope 6": ("frontier-cross", ("walk_reach", "0"), "6", {}),
     "reach, cross-slope 4 up": ("frontier-cross", ("walk_reach", "5"), "4", {}),
     "reach, 0.82 kg down": ("frontier-payload", ("walk_reach", "-5"), "0.82", {}),
+    "reach, 0.82 kg flat": ("frontier-payload", ("walk_reach", "0"), "0.82", {}),
+    "reach, 0.82 kg up": ("frontier-payload", ("walk_reach", "5"), "0.82", {}),
+    "reach, cross-slope 7 flat": ("frontier-cross", ("walk_reach", "0"), "7", {}),
+    "reach, 4 N noise": ("frontier-noise", ("walk_reach", "4"), "3", {}),
+    "reach geared, 0.82 kg up": ("frontier-payload-geared", ("walk_reach", "5"), "0.82", {}),
     "reach, push left 5.5 s": (
         "frontier-push",
         ("walk_reach", "1.5 N s left"),
