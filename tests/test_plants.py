@@ -77,4 +77,26 @@ def test_a_physics_table_sets_the_scenes_solver_options() -> None:
         "impratio": 100.0,
         "iterations": 100,
         "tolerance": 1e-8,
+        "torsion_m": None,
     }
+
+
+@pytest.mark.parametrize("torsion", [None, 0.005])
+def test_torsion_gives_every_floor_contact_a_patchs_torsional_friction(
+    torsion: float | None,
+) -> None:
+    """`physics.torsion_m`: the soles' contacts resist a moment about the normal (condim 4, that
+    coefficient); unset they are the MJCF's point contacts, which resist none."""
+    changes = {} if torsion is None else {"physics.torsion_m": torsion}
+    scenario, controller, *_ = load_settings("flat", changes)
+    plant, *_ = build(scenario, controller)
+    plant.reset()
+    mujoco.mj_step(plant.model, plant.data, 20)  # 10 ms: settled on the soles
+    floor = plant.model.geom("floor").id
+    contacts = [c for c in plant.data.contact if floor in (c.geom1, c.geom2)]
+    assert len(contacts) == 8  # the eight cells, standing
+    assert {int(c.dim) for c in contacts} == {3 if torsion is None else 4}
+    if torsion is not None:
+        assert all(c.friction[2] == pytest.approx(torsion) for c in contacts)
+    summary = simulate(load_scenario("flat", changes, seconds=0.01)).summary
+    assert summary["physics"]["torsion_m"] == torsion

@@ -266,6 +266,10 @@ class Physics(_Settings):
     impratio: float | None = Field(None, ge=1.0, le=1000.0)  # frictional-to-normal impedance
     iterations: int | None = Field(None, ge=1, le=10000)  # the solver's maximum
     tolerance: float | None = Field(None, ge=0.0, le=1.0)  # the solver's early-exit tolerance
+    # [m] torsional friction of every floor contact (MuJoCo's condim 4): the moment about the
+    # contact normal it resists per newton of normal force, a contact patch's; None: the MJCF's
+    # point contacts, which resist none (a sole on one cell pivots freely)
+    torsion_m: float | None = Field(None, ge=0.0, le=0.02)
 
 
 class Hardware(_Settings):

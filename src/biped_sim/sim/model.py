@@ -90,6 +90,11 @@ def set_physics(model: mujoco.MjModel, physics: Any) -> None:
         value = getattr(physics, name)
         if value is not None:
             setattr(opt, name, value)
+    if physics.torsion_m is not None:  # the floor's condim and torsion rule each of its contacts
+        floor = model.geom("floor").id
+        model.geom_condim[floor] = 4
+        model.geom_friction[floor, 1] = physics.torsion_m
+        model.geom_priority[floor] = 1
 
 
 def physics_of(model: mujoco.MjModel) -> dict[str, Any]:
@@ -102,7 +107,14 @@ def physics_of(model: mujoco.MjModel) -> dict[str, Any]:
         "impratio": float(opt.impratio),
         "iterations": int(opt.iterations),
         "tolerance": float(opt.tolerance),
+        "torsion_m": torsion_m(model),
     }
+
+
+def torsion_m(model: mujoco.MjModel) -> float | None:
+    """The floor contacts' torsional friction [m] (`Physics.torsion_m`); None: point contacts."""
+    floor = model.geom("floor").id
+    return float(model.geom_friction[floor, 1]) if model.geom_condim[floor] >= 4 else None
 
 
 def home_state(
