@@ -53,6 +53,22 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "reach, cross-slope 7 flat": ("frontier-cross", ("walk_reach", "0"), "7", {}),
     "reach, 4 N noise": ("frontier-noise", ("walk_reach", "4"), "3", {}),
     "reach geared, 0.82 kg up": ("frontier-payload-geared", ("walk_reach", "5"), "0.82", {}),
+    "cross file, next down": ("frontier-slopes", ("walk_cross",), "-12", {"steps": (4, STEPS)}),
+    "cross file, next up": (
+        "frontier-slopes",
+        ("walk_cross",),
+        "15",
+        {"steps": (72, STEPS), "cop_side_end_pct": (87, SHARE)},
+    ),
+    "cross file, 0.82 kg up": ("frontier-payload", ("walk_cross", "5"), "0.82", {}),
+    "cross file, -6 up": ("frontier-cross", ("walk_cross", "5"), "-6", {}),
+    "cross file, +6 up": ("frontier-cross", ("walk_cross", "5"), "6", {}),
+    "cross file, -7 up": ("frontier-cross", ("walk_cross", "5"), "-7", {}),
+    "cross file, +6 down": ("frontier-cross", ("walk_cross", "-5"), "6", {}),
+    "cross file geared, +5 up": ("frontier-cross-geared", ("walk_cross", "5"), "5", {}),
+    "reach, torsion, +5 up": ("torsion-cross", ("walk_reach", "5"), "5", {}),
+    "reach, torsion, +6 up": ("torsion-cross", ("walk_reach", "5"), "6", {}),
+    "cross file, torsion, -7 up": ("torsion-cross", ("walk_cross", "5"), "-7", {}),
     "reach, push left 5.5 s": (
         "frontier-push",
         ("walk_reach", "1.5 N s left"),
@@ -113,7 +129,9 @@ def job(marker: str, line: tuple[str, ...], column: str) -> tuple[str, dict[str,
     variant = "ideal" if name == marker else GEARED
     keys, _ = readme_table(marker)
     for run in spec.runs():
-        if run.params[VARIANT] == variant and tuple(label(run.params[k]) for k in keys) == (
+        if run.params.get(VARIANT, "ideal") == variant and tuple(
+            label(run.params[k]) for k in keys
+        ) == (
             *line,
             column,
         ):
@@ -156,3 +174,40 @@ def test_the_tables_command_checks_its_results_before_writing(
     assert main(["frontier", "--out", str(tmp_path)]) == 2
     assert "expected the results of sweeps/frontier_slopes.toml" in capsys.readouterr().err
     assert readme.read_text() == README.read_text()
+
+
+def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None:
+    """README, Why the cross-slopes drift: `walk_reach` on +5 degrees, cross-slope +5, 20 s."""
+    import numpy as np
+
+    from biped_sim.api import load_controller, load_scenario, simulate
+
+    scenario = load_scenario("flat", seconds=20.0, slope=5.0, cross_slope=5.0)
+    d = simulate(scenario, load_controller("walk_reach")).series
+    w, x, y, z = d["qpos"][:, 3:7].T
+    yaw = np.degrees(np.unwrap(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))))
+    turn = np.diff(yaw, prepend=yaw[0])
+    floor = d["on_floor"] > 0
+    left, right = floor[:, 0] & ~floor[:, 1], floor[:, 1] & ~floor[:, 0]
+    cells = d["load_raw"] > 0.5
+    one_cell, right_one = cells[:, :4].sum(axis=1) == 1, cells[:, 4:].sum(axis=1) == 1
+    assert yaw[np.searchsorted(d["time"], 18.0)] == pytest.approx(-12.2, abs=1.5)
+    assert turn[left].sum() == pytest.approx(-9.9, abs=1.5)  # the uphill sole's single support
+    assert turn[right].sum() == pytest.approx(0.8, abs=1.5)
+    assert turn[floor[:, 0] & floor[:, 1]].sum() == pytest.approx(-4.0, abs=1.5)
+    assert (one_cell & left).sum() / left.sum() == pytest.approx(0.36, abs=0.05)
+    assert not (right_one & right).any()
+    assert np.abs(np.gradient(yaw, d["time"]))[left].max() == pytest.approx(26.4, abs=4.0)
+
+
+def test_the_sagittal_law_finds_the_slope_over_tens_of_seconds() -> None:
+    """README, Frontier: `walk_reach` on +17 degrees, the torso's pitch (world, + forward) over
+    5 s windows: tilted back with the floor at first, upright by the end of the 60 s."""
+    import numpy as np
+
+    from biped_sim.api import load_controller, load_scenario, simulate
+
+    d = simulate(load_scenario("flat", slope=17.0), load_controller("walk_reach")).series
+    t, pitch = d["time"], d["pitch"]
+    means = [float(np.mean(pitch[(t >= a) & (t < a + 5.0)])) for a in (0.0, 25.0, 50.0)]
+    assert means == pytest.approx([-0.317, -0.102, -0.005], abs=0.02)

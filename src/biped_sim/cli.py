@@ -698,7 +698,8 @@ def parser() -> argparse.ArgumentParser:
     cv.add_argument("--marker", help="the markers' name (default: convergence)")
     cv.set_defaults(func=cmd_convergence)
     fr = sub.add_parser(
-        "frontier", help="the frontier's tables (issue 12) from the frontier_* sweeps' results"
+        "frontier",
+        help="the frontier's tables (issue 12) from the frontier_* and torsion_cross sweeps' results",
     )
     fr.add_argument("--out", default="out", metavar="DIR", help="the sweeps' --out (default: out/)")
     fr.add_argument("--readme", metavar="FILE", help="replace each table between its markers")

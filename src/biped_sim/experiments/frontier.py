@@ -109,7 +109,9 @@ TABLES |= {
     f"{marker}-geared": (spec, across, down, "geared, 2 ms")
     for marker, (spec, across, down, _) in TABLES.items()
 }
-"""The README's frontier tables: the ideal robot's, and with `-geared` the geared drives' (2 ms)."""
+TABLES["torsion-cross"] = ("torsion_cross", ["controller", "slope"], "cross_slope", "ideal")
+"""The README's frontier tables: the ideal robot's, and with `-geared` the geared drives' (2 ms);
+and the cross-slopes with torsional friction on the floor contacts (`physics.torsion_m`)."""
 
 
 def tables(results: Path) -> dict[str, str]:
@@ -126,8 +128,9 @@ def tables(results: Path) -> dict[str, str]:
                 f"expected {path.name} (biped-sim sweep {spec} --out {results})",
             )
         rows = read_rows(path)
-        need = {*across, down, VARIANT, "outcome", "success", "fell_at_s", "distance_m", "unmet"}
+        need = {*across, down, "outcome", "success", "fell_at_s", "distance_m", "unmet"}
         if not rows or not need <= rows[0].keys():
             raise ConfigError(str(path), None, f"expected the results of sweeps/{spec}.toml")
-        out[marker] = table([r for r in rows if r[VARIANT] == variant], across, down)
+        # a spec without variants is the ideal robot's
+        out[marker] = table([r for r in rows if r.get(VARIANT, "ideal") == variant], across, down)
     return out
