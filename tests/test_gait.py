@@ -105,3 +105,26 @@ def test_sagittal_integral_resets_at_phase_changes_only_when_asked(settings, res
     assert before == pytest.approx(p_x * (steps - 1) * dt, rel=1e-6)
     expected = p_x * dt if reset else p_x * steps * dt  # the switching step itself counts
     assert ctrl.sag_integral == pytest.approx(expected, rel=1e-6)
+
+
+def test_the_swing_waits_while_the_support_sole_bears_on_one_cell(settings) -> None:
+    """`hips.swing_grip_n`: in single support the hip swing's torque is scaled by the support
+    sole's second-most-loaded cell over swing_grip_n (at most 1): nothing while one cell carries
+    the sole, the ungripped torque while two or more carry swing_grip_n (hand-built loads)."""
+    hips = settings.hips.model_copy(update={"swing_grip_n": 5.0})
+    plain, gripped = WalkBalance(settings), WalkBalance(settings.model_copy(update={"hips": hips}))
+    robot = describe("biped", settings.rate_hz)
+    for ctrl in (plain, gripped):
+        ctrl.reset(robot)
+    w, dt = plain.weight, plain.dt
+    left = np.array([c.startswith("left") for c in CELLS], dtype=float)
+    spread, one = w / 4 * left, w * np.array([c == "left_sole_rear_inner" for c in CELLS], float)
+    t = 0.0
+    for loads in [np.full(8, w / 8)] * 10 + [spread] * 400:  # double, then the left alone
+        u = [c.step(Observation(t, np.zeros(6), np.zeros(6), loads)) for c in (plain, gripped)]
+        t += dt
+    assert gripped.machine.phase is Phase.LEFT_SUPPORT
+    swing = MOTORS.index("hip_swing")
+    assert u[1][swing] == u[0][swing] != 0.0  # 10 N on each cell: gripped
+    u = [c.step(Observation(t, np.zeros(6), np.zeros(6), one)) for c in (plain, gripped)]
+    assert u[0][swing] != 0.0 and u[1][swing] == 0.0

@@ -152,6 +152,9 @@ class Hips(_Settings):
     )  # [rad] sin^2 bump of torso roll that lifts the swing foot
     lift_s: float = Field(gt=0.0, le=5.0)  # [s]
     sway_feedforward: bool  # hold the swing leg's weight (encoder kinematics)
+    # [N] the swing's torque scaled by the support sole's second-most-loaded cell over this
+    # (at most 1): a sole on one cell resists no turn, so the swing waits; 0: off
+    swing_grip_n: float = Field(0.0, ge=0.0)
 
 
 class SwingAnkle(_Settings):

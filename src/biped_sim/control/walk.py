@@ -8,7 +8,8 @@ depends on the floor's slope, which the robot never learns.
   at the phase's start to the centre of the new support foot; the kp, kd terms follow a CoM
   quintic to the same point; the sagittal hip motor gives zero output.
 - Single support: eq. (24) on the support ankle roll with a constant P_d (more inward late in the
-  phase: the slant that promotes landing); the hip motors follow PD trajectories.
+  phase: the slant that promotes landing); the hip motors follow PD trajectories (the swing's,
+  with `hips.swing_grip_n`, held back while the support sole bears on one cell).
 - Ankle pitches (`sagittal.mode`): held square to the torso, or eq. (24) on the sagittal CoP in
   both phases, so the posture finds the slope.
 
@@ -129,6 +130,7 @@ class WalkBalance:
             hips.lift_rad,
             hips.lift_s,
             hips.sway_feedforward,
+            hips.swing_grip_n,
         )
         self.swing_ankle = (sw.kp, sw.kd, sw.soften_after_s, sw.soften)
         # Online gain keeping: each phase's kf window by side, tabulated from the own model.
@@ -434,12 +436,24 @@ def single_support(
 ) -> Any:
     """Single support on the `support` foot, `elapsed` [s] into the phase, from the motors'
     encoders and the load cells: eq. (24) on its ankle roll with a constant P_d (more inward late
-    in the phase), the hip motors on PD trajectories (hip_swing from `swing_start`), the swing
+    in the phase), the hip motors on PD trajectories (hip_swing from `swing_start`, its torque
+    scaled by the sole's grip, its second-most-loaded cell over `grip_n`, if that is set), the swing
     sole parallel to the support sole. Returns the torques, the lateral and sagittal integrals
     and the record (as `double_support`)."""
     gains, p_d_m, slant_m, slant_start_s, pitch_kp, pitch_kd = law
     q, qd = joint_angles(motor_q), joint_angles(motor_qd)  # the eight hinges'
-    swing_rad, swing_s, swing_kp, swing_kd, sway_kp, sway_kd, lift_rad, lift_s, feedforward = hips
+    (
+        swing_rad,
+        swing_s,
+        swing_kp,
+        swing_kd,
+        sway_kp,
+        sway_kd,
+        lift_rad,
+        lift_s,
+        feedforward,
+        grip_n,
+    ) = hips
     sw_kp, sw_kd, soften_after_s, soften = swing_ankle
     total_mass = tree[TOTAL_MASS]
     swing = 1 - support
@@ -479,6 +493,9 @@ def single_support(
     h_d, h_rate = blend(swing_start, toward_support * swing_rad, swing_s, elapsed)
     h = HIP_PITCH[LEFT]
     u[U_SWING] = swing_kp * (h_d - q[h]) - swing_kd * (qd[h] - h_rate)
+    if grip_n > 0.0:  # the sole's grip: its second-most-loaded cell
+        sole_loads = np.sort(load[at : at + 4])
+        u[U_SWING] *= min(1.0, sole_loads[2] / grip_n)
     # Hip sway: the torso's roll relative to the support sole, with a lift bump.
     hip_roll = 0.5 * (q[HIP_ROLL[LEFT]] + q[HIP_ROLL[RIGHT]])
     hip_roll_rate = 0.5 * (qd[HIP_ROLL[LEFT]] + qd[HIP_ROLL[RIGHT]])
