@@ -261,8 +261,8 @@ class Fault(_Settings):
 
 
 class Physics(_Settings):
-    """MuJoCo's solver options for the scene (its `<option>`): a key left out keeps the model's
-    (the MJCF's). The timestep must divide the control period."""
+    """MuJoCo's solver options for the scene (its `<option>`) and the floor contacts' torsion: a
+    key left out keeps the model's (the MJCF's). The timestep must divide the control period."""
 
     timestep_s: float | None = Field(None, gt=0.0, le=0.01)  # [s]
     cone: Literal["pyramidal", "elliptic"] | None = None  # friction cone

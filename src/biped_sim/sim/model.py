@@ -79,8 +79,8 @@ CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCon
 
 
 def set_physics(model: mujoco.MjModel, physics: Any) -> None:
-    """Set the solver options a scenario's `physics` table gives (`settings.Physics`); the others
-    keep the MJCF's."""
+    """Set the solver options and the floor contacts' torsion a scenario's `physics` table gives
+    (`settings.Physics`); the others keep the MJCF's."""
     opt = model.opt
     if physics.timestep_s is not None:
         opt.timestep = physics.timestep_s
