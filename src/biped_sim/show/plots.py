@@ -216,8 +216,9 @@ def _success_panel(
         texts = [f"{grid.hits[j, i]}/{grid.runs[j, i]}"] if pooled and grid.runs[j, i] else []
         if grid.measure != "ok" and missed > 0:
             texts.append(f"{missed} no fall" if pooled else "no fall")
-        if texts:
-            ax.text(i, j, "\n".join(texts), ha="center", va="center", fontsize=7)
+        if texts:  # upright in narrow cells, so that neighbours' texts do not overlap
+            rotation = 90 if nx > 8 else 0
+            ax.text(i, j, "\n".join(texts), ha="center", va="center", fontsize=7, rotation=rotation)
     for axis, values, numeric in (
         (ax.xaxis, grid.x_values, grid.numeric[0]),
         (ax.yaxis, grid.y_values, grid.numeric[1]),
