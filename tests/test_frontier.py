@@ -13,12 +13,15 @@ import re
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pytest
 
+from biped_sim.api import load_controller, load_scenario, simulate
 from biped_sim.experiments.frontier import cell, label
 from biped_sim.experiments.sweep_spec import VARIANT, load_spec
 from biped_sim.experiments.sweeps import run_many
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.sim.metrics import DOUBLE, LEFT, RIGHT
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 NUMBER = r"[-+]?\d+\.\d+"
@@ -190,23 +193,19 @@ def test_the_tables_command_checks_its_results_before_writing(
 
 def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None:
     """README, Why the cross-slopes drift: `walk_reach` on +5 degrees, cross-slope +5, 20 s."""
-    import numpy as np
-
-    from biped_sim.api import load_controller, load_scenario, simulate
-
     scenario = load_scenario("flat", seconds=20.0, slope=5.0, cross_slope=5.0)
     d = simulate(scenario, load_controller("walk_reach")).series
     w, x, y, z = d["qpos"][:, 3:7].T
     yaw = np.degrees(np.unwrap(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))))
     turn = np.diff(yaw, prepend=yaw[0])
-    floor = d["on_floor"] > 0
-    left, right = floor[:, 0] & ~floor[:, 1], floor[:, 1] & ~floor[:, 0]
+    support = d["support"]  # the true support, from the soles' true cells
+    left, right = support == LEFT, support == RIGHT
     cells = d["load_raw"] > 0.5
     one_cell, right_one = cells[:, :4].sum(axis=1) == 1, cells[:, 4:].sum(axis=1) == 1
     assert yaw[np.searchsorted(d["time"], 18.0)] == pytest.approx(-12.2, abs=1.5)
     assert turn[left].sum() == pytest.approx(-9.9, abs=1.5)  # the uphill sole's single support
     assert turn[right].sum() == pytest.approx(0.8, abs=1.5)
-    assert turn[floor[:, 0] & floor[:, 1]].sum() == pytest.approx(-4.0, abs=1.5)
+    assert turn[support == DOUBLE].sum() == pytest.approx(-4.0, abs=1.5)
     assert (one_cell & left).sum() / left.sum() == pytest.approx(0.36, abs=0.05)
     assert not (right_one & right).any()
     assert np.abs(np.gradient(yaw, d["time"]))[left].max() == pytest.approx(26.4, abs=4.0)
@@ -215,10 +214,6 @@ def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None
 def test_the_sagittal_law_finds_the_slope_over_tens_of_seconds() -> None:
     """README, Frontier: `walk_reach` on +17 degrees, the torso's pitch (world, + forward) over
     5 s windows: tilted back with the floor at first, upright by the end of the 60 s."""
-    import numpy as np
-
-    from biped_sim.api import load_controller, load_scenario, simulate
-
     d = simulate(load_scenario("flat", slope=17.0), load_controller("walk_reach")).series
     t, pitch = d["time"], d["pitch"]
     means = [float(np.mean(pitch[(t >= a) & (t < a + 5.0)])) for a in (0.0, 25.0, 50.0)]
