@@ -22,6 +22,7 @@ import pytest
 
 from biped_sim.control.kinematics import HINGES
 from biped_sim.experiments.departures import DEPARTURES, departure_jobs, measured, outcome_row
+from biped_sim.experiments.replicas import spread
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.experiments.sweeps import (
     GRAVITY_VARIANTS,
@@ -151,12 +152,12 @@ def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str
 
 
 def test_the_soles_slip_a_millimetre_or_two_and_far_on_ice(runs: dict[str, Any]) -> None:
-    """How a run is judged: max_slip_mm 1.1-1.7 mm on the paper's three grounds (60 s), more than
+    """How a run is judged: max_slip_mm 1.1-2.1 mm on the paper's three grounds (60 s), more than
     100 mm in 20 s with floor friction 0.3."""
     plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
     walks = runs["walks-square"][plain :: len(SENSING_VARIANTS)]
     slips = [r.summary["max_slip_mm"] for r in walks]
-    assert all(1.0 <= s <= 1.8 for s in slips), slips
+    assert all(1.0 <= s <= 2.2 for s in slips), slips
     icy = run_job(("flat", {"seconds": 20.0, "friction": 0.3}, None)).summary["max_slip_mm"]
     assert icy > 100.0
 
@@ -221,15 +222,17 @@ def test_the_controller_enters_single_support_before_the_old_sole_lifts() -> Non
     assert len(leads) > 15 and 1000 * np.median(leads) == pytest.approx(75.0, abs=10.0)
 
 
-@pytest.mark.parametrize("cutoff_hz, fell_at_s", [(2.0, 10.2), (5.0, 1.5), (20.0, 1.6)])
+@pytest.mark.parametrize(
+    "cutoff_hz, first, last", [(2.0, 5.6, 12.2), (5.0, 1.5, 1.5), (20.0, 1.2, 2.3)]
+)
 def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
-    cutoff_hz: float, fell_at_s: float
+    cutoff_hz: float, first: float, last: float
 ) -> None:
-    """README, the ablation: `M g P_CoP` low-passed at 2, 5 and 20 Hz falls on flat ground at
-    10.2, 1.5 and 1.6 s (band: 0.5 s)."""
-    sets = {"gravity": "cop", "gravity_cop_cutoff_hz": cutoff_hz}
-    result = run_job(("flat", sets, None))
-    assert result.outcome == "fell" and result.fell_at_s == pytest.approx(fell_at_s, abs=0.5)
+    """README, the ablation: `M g P_CoP` low-passed at 2, 5 and 20 Hz falls on flat ground in
+    8 of 8 replicas, at 5.6-12.2, 1.5 and 1.2-2.3 s (each end +-0.5 s)."""
+    falls = spread(("flat", {"gravity": "cop", "gravity_cop_cutoff_hz": cutoff_hz}, None)).falls
+    assert len(falls) == 8, falls
+    assert falls[0] == pytest.approx(first, abs=0.5) and falls[-1] == pytest.approx(last, abs=0.5)
 
 
 def section_table(heading: str) -> list[list[str]]:
@@ -252,6 +255,16 @@ def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
         assert cells[1] == s["outcome"], (cells[0], s["outcome"])
         assert abs(s["steps"] - int(cells[2])) <= 2, (cells[0], s["steps"])
         assert within(cells[3], s["distance_m"], 0.05, rel=True), (cells[0], s["distance_m"])
+
+
+@pytest.mark.parametrize("cell, stop", [("left_sole_front_outer", 6), ("right_sole_rear_inner", 7)])
+def test_a_stuck_cell_stops_the_walk_in_most_replicas(cell: str, stop: int) -> None:
+    """README, Faults: of 8 replicas of the stuck cell's 20 s walk, 6 (left front outer) and 7
+    (right rear inner) stop stepping (fewer than 10 steps), the others walk (+-1)."""
+    stuck = {"seconds": 20.0, "faults": [{"cell": cell, "kind": "stuck", "start_s": 5.0}]}
+    runs = spread(("flat", stuck, None)).results
+    stopped = sum(r.summary["steps"] < 10 for r in runs)
+    assert abs(stopped - stop) <= 1 and stopped + sum(r.success for r in runs) == 8
 
 
 def test_the_steep_slopes_table_holds(runs: dict[str, Any]) -> None:
@@ -279,8 +292,9 @@ RAW, LOW_PASS, NONE = "cop (paper's M g P_CoP)", "cop, 0.5 Hz low-pass", "none (
 
 
 def kf_map_cell(params: dict[str, Any]) -> bool:
-    """The kf maps' cells the README states apart (every cell that falls, and the one where
-    `model` and `none` part); the cells that walk are the maps' and the steep table's remainder."""
+    """The kf maps' cells the README states apart (every cell that falls, and +10 degrees without
+    single support's integral); the cells that walk are the maps' and the steep table's
+    remainder."""
     kf = params.get("single_support.balance.kf", params.get("double_support.balance.kf"))
     single = "single_support.balance.kf" in params
     parting = (
@@ -299,11 +313,11 @@ def kf_map_cell(params: dict[str, Any]) -> bool:
 @pytest.mark.parametrize("phase", ["single", "double"])
 def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
     """README, claim 6's kf maps (30 s walks): the raw M g P_CoP falls in every cell within
-    2.1 s; four times the default kf falls with every form (single support 1.0-1.1 s, double
-    1.2-2.6 s); -10 degrees falls everywhere (1.0-5.5 s); the low-passed form without single
-    support's integral (kf 0, 0.25 x) falls on every slope (2.3-9.6 s); at +10 degrees without
-    single support's integral `none` falls at 19.8 s (+-0.5 s) and `model` walks 1.33 m (5 %).
-    Fall moments are the README's, to its one decimal."""
+    2.1 s; four times the default kf falls with every form (single support 1.0-1.2 s, double
+    1.2-2.3 s); -10 degrees falls everywhere (1.0-5.2 s); the low-passed form without single
+    support's integral (kf 0, 0.25 x) falls on every slope (3.4-6.9 s); at +10 degrees without
+    single support's integral `model` and `none` walk 1.33 m (5 %). Fall moments are the
+    README's, to its one decimal."""
     name = f"gravity_kf_{phase}"
     key = f"{phase}_support.balance.kf"
     for params, result in zip(runs[f"{name}-params"], runs[name], strict=True):
@@ -313,23 +327,31 @@ def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
             phase == "single"
             and kf == 0.0
             and params["slope"] == 10.0
-            and params["variant"] != LOW_PASS
+            and params["variant"] in ("model", NONE)
         ):
-            if params["variant"] == "model":
-                assert s["success"] and within("1.33", s["distance_m"], 0.05, rel=True), where
-                continue
-            if params["variant"] == NONE:
-                assert at is not None and abs(s["fell_at_s"] - 19.8) <= 0.5, (where, s)
-                continue
+            assert s["success"] and within("1.33", s["distance_m"], 0.05, rel=True), where
+            continue
         assert at is not None, (where, s["outcome"])
         if params["variant"] == RAW:
             assert at <= 2.1, (where, at)
         if kf == -600.0:
-            assert (1.0 <= at <= 1.1) if phase == "single" else (1.2 <= at <= 2.6), (where, at)
+            assert (1.0 <= at <= 1.2) if phase == "single" else (1.2 <= at <= 2.3), (where, at)
         if params["slope"] == -10.0:
-            assert 1.0 <= at <= 5.5, (where, at)
+            assert 1.0 <= at <= 5.2, (where, at)
         if params["variant"] == LOW_PASS and kf in (0.0, -37.5) and params["slope"] != -10.0:
-            assert 2.3 <= at <= 9.6, (where, at)
+            assert 3.4 <= at <= 6.9, (where, at)
+
+
+@pytest.mark.parametrize("slope, walk", [(-5.0, 6), (0.0, 7)])
+def test_without_gravity_compensation_a_weak_integral_scuffs_in_some_replicas(
+    slope: float, walk: int
+) -> None:
+    """README, claim 6's kf maps: `none` at 0.25 times single support's kf, 30 s on -5 and 0
+    degrees, meets the criterion in 6 and 7 of 8 replicas (+-1); the others scuff."""
+    sets = {"gravity": "none", "single_support.balance.kf": -37.5, "seconds": 30.0}
+    runs = spread(("flat", sets | {"slope_deg": slope}, None)).results
+    assert abs(sum(r.success for r in runs) - walk) <= 1
+    assert all(r.success or "swing clearance" in r.summary["unmet"][0] for r in runs)
 
 
 def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:

@@ -8,12 +8,14 @@ import re
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
 
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
+from biped_sim.experiments.frontier import replicated
 from biped_sim.experiments.results import ResultsFile, axis, facet_grids, read_rows, success_grid
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.experiments.sweeps import Failed, run_each, run_sweep, stability_boundary
@@ -82,10 +84,37 @@ def test_variants_multiply_the_grid_with_keys_that_change_together(tmp_path: Pat
     assert {r.params["balance.kf"] for r in runs if r.params["variant"] == "none"} == {-0.2, 0.14}
 
 
+def test_replicas_run_every_run_as_its_replicas(tmp_path: Path) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM.replace("[set]", "replicas = 3\n[set]")))
+    runs = spec.runs()
+    assert spec.axes == ["balance.kp", "balance.kf", "replica"]
+    assert len(runs) == 4 * 3 and [r.params["replica"] for r in runs[:4]] == [1, 2, 3, 1]
+    assert [r.overrides["replica"] for r in runs[:3]] == [1, 2, 3]
+    assert runs[0].overrides | {"replica": 2} == runs[1].overrides
+
+
+def test_a_tables_replicated_cell_counts_and_spans() -> None:
+    def row(outcome: str, fell_at_s: float | None, distance_m: float) -> dict[str, Any]:
+        ok = outcome == "ok"
+        return {"outcome": outcome, "fell_at_s": fell_at_s, "distance_m": distance_m} | {
+            "success": ok,
+            "unmet": "",
+        }
+
+    assert replicated([row("ok", None, 3.314), row("ok", None, 3.372)]) == "walks 2/2 3.31-3.37"
+    three = [row("fell", 40.21, 1.0), row("ok", None, 2.104), row("fell", 55.13, 1.5)]
+    assert replicated(three) == "fell 2/3 40.2-55.1 s; walks 1/3 2.10"
+
+
 @pytest.mark.parametrize(
     "text, expected",
     [
         ('scenario = "pendulum"\ngrids = {}\n', "spec.toml: grids: unknown key"),
+        (
+            'scenario = "pendulum"\nreplicas = 2\n[set]\nreplica = 1\n',
+            "spec.toml: replica: expected it swept by `replicas` alone, not set too",
+        ),
+        ('scenario = "pendulum"\nreplicas = -1\n', "spec.toml: replicas: expected greater"),
         ('scenario = "nope"\n', "spec.toml: scenario: nope: no such scenario file"),
         (
             'scenario = "pendulum"\n[grid]\nslope = [0.0, 40.0]\n',

@@ -4,7 +4,6 @@ polynomials, windows and the simulated held phases, and the walk's online gain k
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import mujoco
 import numpy as np
@@ -25,6 +24,7 @@ from biped_sim.control.walk_stability import (
     window_table,
 )
 from biped_sim.experiments.held_phases import grid
+from biped_sim.experiments.replicas import Spread, replicas, spread
 from biped_sim.experiments.sweeps import run_job, run_many
 from biped_sim.settings import Gains, load_controller
 from biped_sim.sim.model import G
@@ -181,7 +181,7 @@ def test_the_default_gains_operating_points_and_windows(
     assert r.kf_window[1] == 0.0 and r.kf_window[0] == pytest.approx(lo, rel=1e-3)
 
 
-@pytest.mark.parametrize("phase, agree", [("double", 30), ("single", 25)])
+@pytest.mark.parametrize("phase, agree", [("double", 30), ("single", 26)])
 def test_the_windows_against_held_phases(phase: str, agree: int) -> None:
     """32 triples per phase (experiments.held_phases): every one outside the window fails to
     settle; inside, the disagreements lie in the lowest 40 % of the window (the weakly damped
@@ -216,25 +216,36 @@ def test_tuning_leaves_a_walk_bit_identical_where_kf_is_inside() -> None:
     np.testing.assert_array_equal(off.series["qpos"], on.series["qpos"])
 
 
-def test_tuning_changes_none_of_the_frontiers_falls() -> None:
-    """README, Frontier: the tuned default ends as the untuned one at the frontier's cells; held
-    bit for bit on those that fall early (0.82 kg on -5 degrees, slopes -8 and +16, 1.5 N s to
-    the right at 5.5 s)."""
-    cells: list[dict[str, Any]] = [
-        {"payload_kg": 0.82, "slope_deg": -5.0},
-        {"slope_deg": -8.0},
-        {"slope_deg": 16.0},
+FALLS = [  # README, Frontier: (cell, (the first and last fall of its 8 replicas within 12 s [s]))
+    ({"payload_kg": 0.82, "slope_deg": -5.0}, (4.8, 5.5)),
+    ({"slope_deg": -8.0}, (4.6, 10.9)),
+    ({"slope_deg": 16.0}, (3.2, 4.1)),
+    (
         {"push.impulse_ns": [0.0, -1.5, 0.0], "push.start_s": 5.5, "push.duration_s": 0.1},
-    ]
+        (6.2, 6.2),
+    ),
+]
+
+
+def test_tuning_changes_none_of_the_frontiers_falls() -> None:
+    """README, Frontier: the tuned default ends as the untuned one at the frontier's cells that
+    fall early (0.82 kg on -5 degrees, slopes -8 and +16, 1.5 N s to the right at 5.5 s): each
+    of 8 replicas falls within 12 s, the first and last fall within 0.5 s of the README's, and
+    tuned bit for bit as untuned."""
     jobs = [
-        ("flat", c | {"seconds": 12.0, "tuning.enabled": on}, None)
-        for c in cells
+        job
+        for cell, _ in FALLS
         for on in (False, True)
+        for job in replicas(("flat", cell | {"seconds": 12.0, "tuning.enabled": on}, None))
     ]
     results = run_many(jobs, None)
-    for where, off, on in zip(cells, results[::2], results[1::2], strict=True):
-        assert off.outcome == "fell", where
-        np.testing.assert_array_equal(off.series["qpos"], on.series["qpos"], err_msg=str(where))
+    for i, (cell, (first, last)) in enumerate(FALLS):
+        off, on = results[16 * i : 16 * i + 8], results[16 * i + 8 : 16 * i + 16]
+        falls = Spread(off).falls
+        assert len(falls) == 8 and falls[0] == pytest.approx(first, abs=0.5), (cell, falls)
+        assert falls[-1] == pytest.approx(last, abs=0.5), (cell, falls)
+        for a, b in zip(off, on, strict=True):
+            np.testing.assert_array_equal(a.series["qpos"], b.series["qpos"], err_msg=str(cell))
 
 
 @pytest.mark.parametrize(
@@ -250,15 +261,23 @@ def test_the_windows_shrink_with_a_payload(payload: float, double: float, single
 
 
 def test_tuning_on_a_payload_as_the_readme_measures() -> None:
-    """1.0 kg on -5 degrees falls at 5.6 s untuned, 9.2 s tuned (+-0.5 s); 1.5 kg on +5 degrees,
-    tuned, walks 62 +- 2 steps, 2.58 m (5 %), drifting -0.56 m (+-1 point of the distance)."""
+    """1.0 kg on -5 degrees falls in 8 of 8 replicas within 12 s, untuned at 3.4-9.7 s, tuned
+    at 3.4-5.7 s (each end +-0.5 s); 1.5 kg on +5 degrees, 60 s, meets its criterion in 0 of 8
+    untuned (5 fall, at 5.0-12.5 s) and in 2 of 8 tuned (3 fall, at 14.2-51.6 s); counts +-1,
+    the falls' ends +-0.5 s untuned, +-5 s tuned."""
     heavy = {"payload_kg": 1.0, "slope_deg": -5.0, "seconds": 12.0}
-    off = run_job(("flat", heavy, None))
-    on = run_job(("flat", heavy | {"tuning.enabled": True}, None))
-    assert off.fell_at_s == pytest.approx(5.6, abs=0.5)
-    assert on.fell_at_s == pytest.approx(9.2, abs=0.5)
-    up = run_job(("flat", {"payload_kg": 1.5, "slope_deg": 5.0, "tuning.enabled": True}, None))
-    s = up.summary
-    assert up.outcome == "ok" and abs(s["steps"] - 62) <= 2
-    assert s["distance_m"] == pytest.approx(2.58, rel=0.05)
-    assert abs(s["lateral_m"] + 0.56) <= 0.01 * s["distance_m"]
+    for tuned, (first, last) in ((False, (3.4, 9.7)), (True, (3.4, 5.7))):
+        falls = spread(("flat", heavy | {"tuning.enabled": tuned}, None)).falls
+        assert len(falls) == 8, (tuned, falls)
+        assert falls[0] == pytest.approx(first, abs=0.5), (tuned, falls)
+        assert falls[-1] == pytest.approx(last, abs=0.5), (tuned, falls)
+    up = {"payload_kg": 1.5, "slope_deg": 5.0}
+    # tuned, (replicas that meet the criterion, that fall), (the first fall, the last), band [s]
+    for tuned, (meets, fall), (first, last), band in (
+        (False, (0, 5), (5.0, 12.5), 0.5),
+        (True, (2, 3), (14.2, 51.6), 5.0),
+    ):
+        s = spread(("flat", up | {"tuning.enabled": tuned}, None))
+        assert abs(s.successes - meets) <= 1 and abs(len(s.falls) - fall) <= 1, (tuned, s.falls)
+        assert s.falls[0] == pytest.approx(first, abs=band), (tuned, s.falls)
+        assert s.falls[-1] == pytest.approx(last, abs=band), (tuned, s.falls)

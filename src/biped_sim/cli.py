@@ -565,6 +565,9 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--friction", type=float, help="floor sliding friction coefficient")
     run.add_argument("--noise", type=float, help="load-cell noise std [N]")
     run.add_argument("--seed", type=int, help="noise (and spike fault) seed")
+    run.add_argument(
+        "--replica", type=int, help="replica K: 1e-6 N more load-cell noise, seeded K (0: none)"
+    )
     run.add_argument("--json", metavar="FILE", help="write the run's summary as JSON")
     run.add_argument("--rrd", metavar="FILE", help="write a rerun recording")
     run.add_argument(

@@ -24,6 +24,7 @@ from numba.extending import intrinsic
 PACKAGE = Path(__file__).parent
 SOURCES = (
     "jit.py",
+    "arith.py",
     "sim/model.py",
     "sim/robots.py",
     "models/biped/biped.xml",

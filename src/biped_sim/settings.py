@@ -356,6 +356,9 @@ class Scenario(_Settings):
     initial_theta_deg: float = Field(0.0, ge=-10.0, le=10.0)  # [deg] pendulum's initial ankle angle
     noise_n: float = Field(0.0, ge=0.0, le=10.0)  # [N] std of Gaussian noise on each load cell
     seed: int = Field(0, ge=0)
+    # 0: the run itself; k > 0: its replica k, 1e-6 N more noise on each cell from a stream seeded
+    # by the seed and k (sensing.REPLICA_N): how an outcome near an edge is stated
+    replica: int = Field(0, ge=0)
     faults: list[Fault] = []
     success: Success = Success()
     physics: Physics = Physics()
@@ -370,6 +373,7 @@ RUN_FLAGS = {
     "friction": "friction",
     "noise": "noise_n",
     "seed": "seed",
+    "replica": "replica",
 }
 """The `run` command's scalar flags (`--cross-slope` is `cross_slope`) and the scenario keys they
 set; `force` and `push` (three numbers each) set `force_n` and `push.impulse_ns`."""

@@ -50,6 +50,7 @@ from typing import Literal
 import mujoco
 import numpy as np
 
+from biped_sim.arith import dot, mat_vec, solve
 from biped_sim.control.kinematics import (
     HINGES,
     LEFT,
@@ -216,23 +217,23 @@ class _Rates:
         jac = np.vstack([jacp, jacr])
         qvel = np.zeros(m.nv)
         qvel[HINGE_DOFS] = rates
-        qvel[:6] = np.linalg.solve(jac[:, :6], -jac[:, HINGE_DOFS] @ rates)  # the sole still
+        qvel[:6] = solve(jac[:, :6], -mat_vec(jac[:, HINGE_DOFS], rates))  # the sole still
         d.qvel[:] = qvel
         mujoco.mj_forward(m, d)
         mujoco.mj_subtreeVel(m, d)
         rot = d.site_xmat[self.sites[sole]].reshape(3, 3)  # columns: the sole's axes
         com_w = d.subtree_com[self.torso]
-        com = rot.T @ (com_w - d.site_xpos[self.sites[sole]])
+        com = mat_vec(rot.T, com_w - d.site_xpos[self.sites[sole]])
         v_w, h_w = d.subtree_linvel[self.torso], d.subtree_angmom[self.torso]
-        v, h = rot.T @ v_w, rot.T @ h_w
+        v, h = mat_vec(rot.T, v_w), mat_vec(rot.T, h_w)
         out = {"y": com[1], "z": com[2], "vy": v[1], "vz": v[2], "hx": h[0]}
         out = {k: float(x) for k, x in out.items()}
         if ankle is None:
             mq = np.zeros(m.nv)
             mujoco.mj_mulM(m, d, mq, qvel)
             return out | {
-                "inertia": float(qvel @ mq),
-                "damping": float(qvel @ (m.dof_damping * qvel)),
+                "inertia": dot(qvel, mq),
+                "damping": dot(qvel, m.dof_damping * qvel),
             }
         j = m.joint(ankle)
         dof, foot = int(j.dofadr[0]), int(j.bodyid[0])
@@ -243,9 +244,9 @@ class _Rates:
         h_anchor = h_w + np.cross(com_w - anchor, self.mass * v_w)
         gravity = np.cross(com_above - anchor, -above * G * rot[:, 2])
         return out | {
-            "inertia": float(e @ h_anchor + m.dof_armature[dof]),
+            "inertia": dot(e, h_anchor) + float(m.dof_armature[dof]),
             "damping": float(m.dof_damping[dof]),
-            "gravity": float(e @ gravity),
+            "gravity": dot(e, gravity),
         }
 
 
@@ -318,7 +319,7 @@ def nominal_target(model: mujoco.MjModel, s: WalkController, phase: WalkPhase, s
     d = rates.data
     sites = rates.sites
     rot = d.site_xmat[sites[side]].reshape(3, 3)
-    return float((rot.T @ (d.site_xpos[sites[1 - side]] - d.site_xpos[sites[side]]))[1] / 2)
+    return float(mat_vec(rot.T, d.site_xpos[sites[1 - side]] - d.site_xpos[sites[side]])[1] / 2)
 
 
 @dataclass(frozen=True)

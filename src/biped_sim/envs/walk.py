@@ -19,6 +19,7 @@ import mujoco
 import numpy as np
 
 from biped_sim.api import load_controller, load_scenario
+from biped_sim.arith import dot
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import BODY
 from biped_sim.sim.plants import BipedPlant, describe
@@ -91,7 +92,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     def _forward(self) -> float:
         """[m] the torso along the floor."""
         plant = self.plant
-        return float(plant.data.xpos[plant.body_id] @ plant.floor_axes[:, 0])
+        return dot(plant.data.xpos[plant.body_id], plant.floor_axes[:, 0])
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":

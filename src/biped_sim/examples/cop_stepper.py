@@ -53,7 +53,7 @@ class CopStepper:
         cops = []
         for side, cells in (("left", slice(0, 4)), ("right", slice(4, 8))):
             f = load[cells]
-            cop = float(f @ self.cells_y[cells] / f.sum()) if f.sum() > 1.0 else 0.0
+            cop = float((f * self.cells_y[cells]).sum() / f.sum()) if f.sum() > 1.0 else 0.0
             cops.append(cop)
             roll, pitch = m[f"{side}_ankle_roll"], m[f"{side}_ankle_pitch"]
             u[roll] = -self.k_cop * cop - self.kd * qd[roll]

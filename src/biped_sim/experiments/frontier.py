@@ -48,6 +48,27 @@ def cell(figures: dict[str, Any]) -> str:
     return f"{verdict(figures)} {figures['distance_m']:.2f}"
 
 
+def replicated(rows: list[dict[str, Any]]) -> str:
+    """Replicas of one cell (`replica` swept): each verdict with its count of the replicas and
+    the range of its distances [m] or fall moments, the commonest first, as "walks 8/8
+    3.31-3.37" or "fell 5/8 40.2-55.1 s; walks 3/8 2.10-2.21"."""
+    groups: dict[str, list[float]] = {}
+    for r in rows:
+        fell = r["outcome"] == "fell"
+        groups.setdefault(verdict(r), []).append(r["fell_at_s"] if fell else r["distance_m"])
+    parts = []
+    for name, values in sorted(groups.items(), key=lambda g: -len(g[1])):
+        fmt, unit = ("{:.1f}", " s") if name == "fell" else ("{:.2f}", "")
+        ends = dict.fromkeys(fmt.format(v) for v in (min(values), max(values)))
+        parts.append(f"{name} {len(values)}/{len(rows)} {'-'.join(ends)}{unit}")
+    return "; ".join(parts)
+
+
+def cells(rows: list[dict[str, Any]]) -> str:
+    """One cell's runs: a single run's `cell`, or its replicas `replicated`."""
+    return cell(rows[0]) if len(rows) == 1 else replicated(rows)
+
+
 def label(value: Any) -> str:
     """A swept value as a table heading: numbers without a trailing .0, vectors as a push."""
     if isinstance(value, list):
@@ -63,10 +84,11 @@ def table(
     rows: list[dict[str, Any]],
     across: list[str],
     down: str,
-    show: Callable[[dict[str, Any]], str] = cell,
+    show: Callable[[list[dict[str, Any]]], str] = cells,
 ) -> str:
     """A Markdown table: one line per combination of the `across` keys (sorted, the ideal robot
-    first), a column per value of `down` (sorted), each cell `show(row)`."""
+    first), a column per value of `down` (sorted), each cell `show(rows)` of its runs (one, or
+    its replicas)."""
     ordered = sorted(rows, key=lambda r: tuple(_rank(k, r[k]) for k in across))
     lines = list(dict.fromkeys(tuple(label(r[k]) for k in across) for r in ordered))
     values = sorted({_key(r[down]) for r in rows})
@@ -76,9 +98,12 @@ def table(
         "|" + "---|" * (len(across) + len(heads)),
     ]
     for line in lines:
-        found = {_key(r[down]): show(r) for r in rows if tuple(label(r[k]) for k in across) == line}
-        cells = [found.get(v, "") for v in values]
-        out.append(f"| {' | '.join(line)} | {' | '.join(cells)} |")
+        found: dict[Any, list[dict[str, Any]]] = {}
+        for r in rows:
+            if tuple(label(r[k]) for k in across) == line:
+                found.setdefault(_key(r[down]), []).append(r)
+        texts = [show(found[v]) if v in found else "" for v in values]
+        out.append(f"| {' | '.join(line)} | {' | '.join(texts)} |")
     return "\n".join(out)
 
 

@@ -17,6 +17,10 @@ together; every grid point runs under each, its name swept as `variant`:
     [variants]
     model = { gravity = "model" }
     "cop 0.5 Hz" = { gravity = "cop", gravity_cop_cutoff_hz = 0.5 }
+
+`replicas = 8` runs every run as its replicas 1 to 8 (the scenario's `replica` key, swept as
+`replica`: 1e-6 N more load-cell noise, seeded apart), so that an outcome near an edge reads as
+counts and ranges (docs/reproducibility.md).
 """
 
 from __future__ import annotations
@@ -53,10 +57,13 @@ class SpecFile(_Settings):
     grid: dict[str, list[Any]] = Field(default_factory=dict)
     random: dict[str, Any] = Field(default_factory=dict)
     variants: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    replicas: int = Field(0, ge=0, le=100)  # 0: each run as it is; n: its replicas 1 to n
 
 
 VARIANT = "variant"
 """The swept parameter that names a run's `[variants]` entry."""
+REPLICA = "replica"
+"""The swept parameter (and scenario key) of a run's replica (`replicas`)."""
 
 
 def override_key(name: str) -> str:
@@ -113,6 +120,7 @@ class SweepSpec:
     samples: int
     seed: int
     variants: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
+    replicas: int = 0  # each run's replicas 1 to this; 0: the runs as they are
 
     def job(self, overrides: dict[str, Any]) -> tuple[str, dict[str, Any], str | None]:
         """The run of `overrides` as `load_settings` takes it: (scenario, overrides,
@@ -122,7 +130,12 @@ class SweepSpec:
     @property
     def axes(self) -> list[str]:
         """The swept parameters' names, grid first, then the ranges and `variant`."""
-        return [*self.grid, *self.ranges, *([VARIANT] if self.variants else [])]
+        return [
+            *self.grid,
+            *self.ranges,
+            *([VARIANT] if self.variants else []),
+            *([REPLICA] if self.replicas else []),
+        ]
 
     def runs(self) -> list[Run]:
         """Every grid point under every variant with every random draw (the grid alone without
@@ -137,13 +150,15 @@ class SweepSpec:
             for combo in itertools.product(*self.grid.values())
         ]
         variants: list[tuple[str | None, dict[str, Any]]] = [*self.variants.items()] or [(None, {})]
+        copies = [{REPLICA: k} for k in range(1, self.replicas + 1)] or [{}]
         runs = []
         for point in points:
             for name, sets in variants:
                 for draw in draws:
-                    params = point | draw | ({} if name is None else {VARIANT: name})
-                    swept = {override_key(k): v for k, v in (point | draw).items()}
-                    runs.append(Run(params, self.fixed | sets | swept))
+                    for copy in copies:
+                        params = point | draw | ({} if name is None else {VARIANT: name}) | copy
+                        swept = {override_key(k): v for k, v in (point | draw).items()}
+                        runs.append(Run(params, self.fixed | sets | swept | copy))
         return runs
 
 
@@ -229,8 +244,21 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
         for value in (lo, hi):
             check(f"random.{name}", fixed | {override_key(name): value})
     variants = _variants(source, data, ranges, check, fixed)
+    if data.replicas:
+        swept = [*data.set, *data.grid, *random, *(k for v in data.variants.values() for k in v)]
+        if REPLICA in swept:
+            raise ConfigError(source, REPLICA, "expected it swept by `replicas` alone, not set too")
     return SweepSpec(
-        path, data.scenario, data.controller, fixed, dict(data.grid), ranges, count, seed, variants
+        path,
+        data.scenario,
+        data.controller,
+        fixed,
+        dict(data.grid),
+        ranges,
+        count,
+        seed,
+        variants,
+        data.replicas,
     )
 
 

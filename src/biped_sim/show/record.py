@@ -17,6 +17,7 @@ import rerun as rr
 import rerun.blueprint as rrb
 import trimesh
 
+from biped_sim import arith
 from biped_sim.control.gait import Phase
 from biped_sim.errors import DisplayError
 from biped_sim.settings import Scenario
@@ -247,7 +248,7 @@ class Recorder:
                 on_ground.astype(int)
             ),
         )
-        along = (cop - self.floor_pos) @ self.floor_axes[:, :2]
+        along = arith.times(cop - self.floor_pos, self.floor_axes[:, :2])
         self._scalars("cop/robot", t, along, ["along", "across"])
         rows = _every(times, SUPPORT_HZ)
         floor = self._on_floor(cells[rows].reshape(-1, 3)).reshape(len(rows), -1, 3)
@@ -265,7 +266,7 @@ class Recorder:
     def _on_floor(self, points: np.ndarray) -> np.ndarray:
         """Project world points onto the floor's surface (1 mm above it, to stay visible)."""
         normal = self.floor_axes[:, 2]
-        height = (points - self.floor_pos) @ normal
+        height = arith.times(points - self.floor_pos, normal)
         return points - (height - 0.001)[:, None] * normal
 
     # --- end -------------------------------------------------------------------------------
@@ -337,7 +338,7 @@ def support_polygon(points: np.ndarray, floor_axes: np.ndarray) -> np.ndarray:
     """The convex hull (Andrew's monotone chain) of points on the floor, closed, in 3-D."""
     if len(points) < 2:
         return points
-    uv = points @ floor_axes[:, :2]
+    uv = arith.times(points, floor_axes[:, :2])
     order = sorted(range(len(points)), key=lambda i: (uv[i, 0], uv[i, 1]))
 
     def cross(o: int, a: int, b: int) -> float:
@@ -370,7 +371,7 @@ def _weighted(load: np.ndarray, points: np.ndarray) -> np.ndarray:
     """The CoP: the load-weighted mean of the cells' points (n, k, d) or (k, d); NaN unloaded."""
     total = load.sum(axis=1, keepdims=True)
     with np.errstate(invalid="ignore", divide="ignore"):
-        moment = load @ points if points.ndim == 2 else np.einsum("nk,nkj->nj", load, points)
+        moment = arith.times(load, points) if points.ndim == 2 else arith.rows_times(load, points)
         cop = moment / total
     cop[total[:, 0] <= LOADED_N] = np.nan
     return cop

@@ -13,6 +13,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from biped_sim.arith import mat_mat
 from biped_sim.paths import MODEL_DIR
 from biped_sim.settings import Hardware, latency_steps
 from biped_sim.sim.actuators import drive
@@ -158,7 +159,7 @@ class PendulumParams:
         flat = np.empty(9)
         mujoco.mju_quat2Mat(flat, body.iquat)
         rot = flat.reshape(3, 3)
-        inertia_com = rot @ np.diag(body.inertia) @ rot.T
+        inertia_com = mat_mat(mat_mat(rot, np.diag(body.inertia)), rot.T.copy())
         M = float(body.mass[0])
         heel, toe = model.site("heel").pos, model.site("toe").pos
         return cls(

@@ -12,6 +12,7 @@ import math
 import mujoco
 import numpy as np
 
+from biped_sim.arith import arccos, arctan2, rotated, rows_times, times
 from biped_sim.settings import Scenario, load_cell_hold
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.metrics import frame_sole, on_floor, support
@@ -84,7 +85,7 @@ class Plant:
             self.model,
             self.joints,
             self.cells,
-            LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed),
+            LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed, scenario.replica),
             LowPass(cutoff_hz, rate_hz, len(self.cells)),
             LoadCellFaults(scenario.faults, self.cells, rate_hz, scenario.seed),
             Encoders(hardware.encoder_counts, rate_hz),
@@ -236,17 +237,18 @@ class BipedPlant(Plant):
         floor = on_floor(load_raw, self.dt)
         cop_in_sole = self.cop_in_sole(xpos, xmat, load_raw)
         return {
-            "torso": xpos[:, self.body_id] @ self.floor_axes,
-            "tilt": np.arccos(np.minimum(1.0, torso[:, 2, 2])),
-            "pitch": np.arctan2(torso[:, 0, 2], torso[:, 2, 2]),
+            "torso": times(xpos[:, self.body_id], self.floor_axes),
+            "tilt": arccos(np.minimum(1.0, torso[:, 2, 2])),
+            "pitch": arctan2(torso[:, 0, 2].copy(), torso[:, 2, 2].copy()),
             "load_raw": load_raw,
             "clearance": self.clearance(xpos, xmat),
             "on_floor": floor,
             "support": support(floor),
             "cop_in_sole": cop_in_sole,
             "other_sole": self.other_sole(xpos, xmat),
-            "soles": np.stack([self.sole_origin(xpos, xmat, f) for f in (0, 1)], 1)
-            @ self.floor_axes,
+            "soles": times(
+                np.stack([self.sole_origin(xpos, xmat, f) for f in (0, 1)], 1), self.floor_axes
+            ),
             "true_cop": cop_in_sole[np.arange(n), frame_sole(floor, self.dt)],
             "qpos": r["qpos"][:n],
         }
@@ -264,7 +266,7 @@ class BipedPlant(Plant):
         )
         total = load_raw.sum(axis=1)
         with np.errstate(invalid="ignore", divide="ignore"):
-            point = np.einsum("nk,nki->ni", load_raw, cells) / total[:, None]
+            point = rows_times(load_raw, cells) / total[:, None]
         point[~(total > 0.0)] = np.nan
         return self.in_soles(xpos, xmat, point)
 
@@ -283,23 +285,25 @@ class BipedPlant(Plant):
         """[m] (n, 2, 2) world points (n, 3), x and y in the frame of each sole (left, right)."""
         out = np.empty((len(point), 2, 2))
         for foot, body in enumerate(self.foot_bodies):
-            axes = xmat[:, body] @ self.sole_rot[foot].reshape(3, 3)
+            axes = times(xmat[:, body], self.sole_rot[foot].reshape(3, 3))
             relative = point - self.sole_origin(xpos, xmat, foot)
-            out[:, foot] = np.einsum("nij,ni->nj", axes, relative)[:, :2]
+            out[:, foot] = rows_times(relative, axes)[:, :2]
         return out
 
     def on_foot(
         self, xpos: np.ndarray, xmat: np.ndarray, body: int, local: np.ndarray
     ) -> np.ndarray:
         """(n, k, 3) world positions of points `local` (k, 3) fixed in `body`, per recorded row."""
-        return xpos[:, None, body] + np.einsum("nij,kj->nki", xmat[:, body], local)
+        return xpos[:, None, body] + rotated(xmat[:, body], np.asarray(local, dtype=float))
 
     def clearance(self, xpos: np.ndarray, xmat: np.ndarray) -> np.ndarray:
         """[m] (n, 2) (left, right): each sole's lowest point above the floor plane."""
         m = self.model
         heights = [
-            self.on_foot(xpos, xmat, int(m.geom_bodyid[g[0]]), m.geom_pos[g])
-            @ self.floor_axes[:, 2]
+            times(
+                self.on_foot(xpos, xmat, int(m.geom_bodyid[g[0]]), m.geom_pos[g]),
+                self.floor_axes[:, 2],
+            )
             for g in self.sole_geoms
         ]
         return np.stack([h.min(axis=1) for h in heights], axis=1) - self.sole_radius

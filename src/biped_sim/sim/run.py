@@ -11,6 +11,7 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from biped_sim.arith import dot
 from biped_sim.settings import Scenario
 from biped_sim.settings import substeps as physics_substeps
 from biped_sim.sim.controller import Controller, Robot, make
@@ -219,6 +220,7 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "force_n": list(scenario.force_n),
         "noise_n": scenario.noise_n,
         "seed": scenario.seed,
+        "replica": scenario.replica,
         "sim_s": (result.fell_at_s or 0.0) if result.outcome == "diverged" else plant.data.time,
         "wall_s": wall_s,
         "physics_s": plant.data.timer[mujoco.mjtTimer.mjTIMER_STEP].duration,  # inside mj_step
@@ -246,10 +248,11 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         weight = summary["model"]["weight_n"]
         torso = s["torso"]
         settled = t >= min(5.0, t[-1] / 2)
+        drift = torso[-1] - torso[settled][0]
         summary |= {
             "load_sum_n": load_sum,
             "load_error_pct": 100.0 * (load_sum / weight - 1.0),
-            "torso_drift_mm": 1000.0 * float(np.linalg.norm(torso[-1] - torso[settled][0])),
+            "torso_drift_mm": 1000.0 * math.sqrt(dot(drift, drift)),
             "final": {
                 "tilt_deg": math.degrees(float(s["tilt"][-1])),
                 # from the soles' midpoint: the mean of its coordinates in the two soles' frames
@@ -274,8 +277,9 @@ def unmet(summary: dict[str, Any], scenario: Scenario) -> list[str]:
         out.append("no steps")
     if summary["speed_mps"] < c.min_speed_mps:
         out.append(
-            f"speed {1000 * summary['speed_mps']:.1f} mm/s < {1000 * c.min_speed_mps:.1f} mm/s "
-            f"({distance:.2f} m in {summary['sim_s']:g} s)"
+            f"speed {round(1000 * summary['speed_mps'], 1) + 0.0:.1f} mm/s < "
+            f"{1000 * c.min_speed_mps:.1f} mm/s ({round(distance, 2) + 0.0:.2f} m in "
+            f"{summary['sim_s']:g} s)"
         )
     if summary["steps"] and abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0):
         out.append(

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from biped_sim.arith import mat_mat
 from biped_sim.jit import njit
 from biped_sim.settings import Fault
 
@@ -54,17 +55,26 @@ def cop(forces: np.ndarray, points: np.ndarray) -> np.ndarray:
     return out
 
 
-class LoadCellNoise:
-    """Seeded zero-mean Gaussian noise on each cell."""
+REPLICA_N = 1e-6
+"""[N] a replica's noise on each cell: far below any sensor's, as far as another machine's rounding
+moves a chaotic walk (docs/reproducibility.md)."""
 
-    def __init__(self, std_n: float, n: int, seed: int) -> None:
+
+class LoadCellNoise:
+    """Seeded zero-mean Gaussian noise on each cell, `std_n`; and, for `replica` k > 0, `REPLICA_N`
+    more from a stream of its own (seeded by the seed and k), which leaves the first's draws."""
+
+    def __init__(self, std_n: float, n: int, seed: int, replica: int = 0) -> None:
         self.std_n, self.n = std_n, n
         self.rng = np.random.default_rng(seed)
+        self.replica = np.random.default_rng([seed, 2, replica]) if replica else None
 
     def __call__(self, forces: np.ndarray) -> np.ndarray:
-        if self.std_n == 0.0:
-            return forces
-        return forces + self.rng.normal(0.0, self.std_n, self.n)
+        if self.std_n != 0.0:
+            forces = forces + self.rng.normal(0.0, self.std_n, self.n)
+        if self.replica is not None:
+            forces = forces + self.replica.normal(0.0, REPLICA_N, self.n)
+        return forces
 
 
 class LoadCellFaults:
@@ -146,7 +156,7 @@ def lowpass(
         if first:
             state[1, i], state[2, i] = steady[0] * x[i], steady[1] * x[i]
         state[0, i] = x[i]
-    out = step @ state
+    out = mat_mat(step, state)
     for i in range(len(x)):
         state[1, i], state[2, i] = out[1, i], out[2, i]
     return out[0]
