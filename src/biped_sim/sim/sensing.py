@@ -56,8 +56,8 @@ def cop(forces: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 
 REPLICA_N = 1e-6
-"""[N] a replica's noise on each cell: far below any sensor's, as far as another machine's rounding
-moves a chaotic walk (docs/reproducibility.md)."""
+"""[N] a replica's noise on each cell: far below any sensor's, yet enough to move a chaotic walk
+as a last-bit difference does (docs/reproducibility.md)."""
 
 
 class LoadCellNoise:
