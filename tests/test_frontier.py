@@ -18,6 +18,7 @@ import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
 from biped_sim.experiments.frontier import cell, label
+from biped_sim.experiments.replicas import Spread, replicas
 from biped_sim.experiments.sweep_spec import VARIANT, load_spec
 from biped_sim.experiments.sweeps import run_many
 from biped_sim.paths import SWEEP_DIR
@@ -174,6 +175,36 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
     assert abs(got - was) <= band, (name, readme, now)
     for key, (value, tolerance) in quoted.items():
         assert s[key] is not None and abs(s[key] - value) <= tolerance, (name, key, s[key], value)
+
+
+EDGES = [  # README, Frontier: (controller, slope, replicas that walk, the first and last fall [s])
+    ("walk", -8.0, 0, (4.6, 10.9)),
+    ("walk", -7.0, 8, None),
+    ("walk", 15.0, 8, None),
+    ("walk", 16.0, 0, (3.2, 4.1)),
+    ("walk_reach", -13.0, 0, (2.2, 2.2)),
+    ("walk_reach", -12.0, 5, (3.2, 3.9)),
+    ("walk_reach", 17.0, 8, None),
+    ("walk_reach", 18.0, 0, (1.3, 1.3)),
+]
+
+
+def test_the_slopes_limits_over_replicas() -> None:
+    """README, Frontier: 8 replicas of each limit's cell and the next (60 s): the walks that
+    meet the criterion (+-1) and the falls' first and last moments (+-0.5 s)."""
+    jobs = [
+        job
+        for controller, slope, _, _ in EDGES
+        for job in replicas(("flat", {"slope_deg": slope, "controller": controller}, None))
+    ]
+    results = run_many(jobs)
+    for i, (controller, slope, walks, falls) in enumerate(EDGES):
+        s = Spread(results[8 * i : 8 * i + 8])
+        assert abs(s.successes - walks) <= 1, (controller, slope, s.text())
+        assert len(s.falls) + s.successes == 8, (controller, slope, s.text())
+        if falls:
+            assert s.falls[0] == pytest.approx(falls[0], abs=0.5), (controller, slope, s.falls)
+            assert s.falls[-1] == pytest.approx(falls[1], abs=0.5), (controller, slope, s.falls)
 
 
 def test_the_tables_command_checks_its_results_before_writing(
