@@ -129,7 +129,7 @@ class SweepSpec:
 
     @property
     def axes(self) -> list[str]:
-        """The swept parameters' names, grid first, then the ranges and `variant`."""
+        """The swept parameters' names, grid first, then the ranges, `variant` and `replica`."""
         return [
             *self.grid,
             *self.ranges,
