@@ -31,7 +31,9 @@ class Spread:
     @property
     def falls(self) -> list[float]:
         """[s] the moments of the replicas that fell, in order."""
-        return sorted(r.fell_at_s for r in self.results if r.outcome == "fell" and r.fell_at_s is not None)
+        return sorted(
+            r.fell_at_s for r in self.results if r.outcome == "fell" and r.fell_at_s is not None
+        )
 
     @property
     def successes(self) -> int:
