@@ -6,7 +6,6 @@ scenario's `replica`), and what they show together: how an outcome near an edge 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 from biped_sim.experiments.sweeps import Job, run_many
 from biped_sim.sim.run import RunResult
@@ -23,8 +22,7 @@ def replicas(job: Job, n: int = REPLICAS) -> list[Job]:
 
 @dataclass(frozen=True)
 class Spread:
-    """Replicas' outcomes: how many fell and when, how many met their criterion, and the ranges
-    of their figures."""
+    """Replicas' outcomes: how many fell and when, and how many met their criterion."""
 
     results: list[RunResult]
 
@@ -38,11 +36,6 @@ class Spread:
     @property
     def successes(self) -> int:
         return sum(r.success for r in self.results)
-
-    def span(self, key: str) -> tuple[Any, Any]:
-        """The least and greatest of a summary figure over the replicas."""
-        values = [r.summary[key] for r in self.results]
-        return min(values), max(values)
 
     def text(self) -> str:
         """The spread in words: "falls in 8 of 8, at 8.1-10.9 s", or "meets its criterion in 5
