@@ -16,7 +16,14 @@ import pytest
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.frontier import replicated
-from biped_sim.experiments.results import ResultsFile, axis, facet_grids, read_rows, success_grid
+from biped_sim.experiments.results import (
+    ResultsFile,
+    as_drawn,
+    axis,
+    facet_grids,
+    read_rows,
+    success_grid,
+)
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.experiments.sweeps import Failed, run_each, run_sweep, stability_boundary
 from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
@@ -93,6 +100,44 @@ def test_replicas_run_every_run_as_its_replicas(tmp_path: Path) -> None:
     assert runs[0].overrides | {"replica": 2} == runs[1].overrides
 
 
+def test_edge_replicas_are_the_runs_whose_success_differs_from_a_grid_neighbours(
+    tmp_path: Path,
+) -> None:
+    text = PENDULUM.replace("[set]", "edge_replicas = 2\n[set]").replace(
+        "-0.2, 0.14", "-0.2, 0.1, 0.14"
+    )
+    spec = load_spec(write(tmp_path, text))
+    assert spec.axes == ["balance.kp", "balance.kf", "replica"]
+    runs = spec.runs()  # kp 5 and 10 x kf -0.2, 0.1, 0.14: the grid alone first
+    assert len(runs) == 6 and all("replica" not in r.overrides for r in runs)
+    success = {r.key: r.params["balance.kf"] > 0 for r in runs[:5]}  # kp 10, kf 0.14: not run
+    edges = spec.at_edges(success)
+    assert [
+        (r.params["balance.kp"], r.params["balance.kf"], r.params["replica"]) for r in edges
+    ] == [
+        (5.0, -0.2, 1),
+        (5.0, -0.2, 2),
+        (5.0, 0.1, 1),
+        (5.0, 0.1, 2),
+        (10.0, -0.2, 1),
+        (10.0, -0.2, 2),
+        (10.0, 0.1, 1),
+        (10.0, 0.1, 2),
+    ]  # kp's neighbours agree; 0.14 has no edge
+    assert edges[0].overrides == runs[0].overrides | {"replica": 1}
+
+
+def test_a_sweep_runs_its_edges_replicas_and_states_each_cell_by_them(tmp_path: Path) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM.replace("[set]", "edge_replicas = 2\n[set]")))
+    path, made = run_sweep(spec, tmp_path / "out", workers=2, progress=False)
+    rows = read_rows(path)
+    assert made == 4 + 4 * 2 and len(spec.own(rows)) == 12  # kf -0.2 falls, 0.14 stands: all edges
+    assert run_sweep(spec, tmp_path / "out", workers=2, progress=False)[1] == 0
+    drawn = as_drawn(rows)
+    assert len(drawn) == 8 and {r["replica"] for r in drawn} == {1, 2}
+    assert {r["outcome"] for r in drawn if r["balance.kf"] < 0} == {"fell"}
+
+
 def test_a_tables_replicated_cell_counts_and_spans() -> None:
     def row(outcome: str, fell_at_s: float | None, distance_m: float) -> dict[str, Any]:
         ok = outcome == "ok"
@@ -115,6 +160,10 @@ def test_a_tables_replicated_cell_counts_and_spans() -> None:
             "spec.toml: replica: expected it swept by `replicas` alone, not set too",
         ),
         ('scenario = "pendulum"\nreplicas = -1\n', "spec.toml: replicas: expected greater"),
+        (
+            'scenario = "pendulum"\nreplicas = 2\nedge_replicas = 2\n',
+            "spec.toml: edge_replicas: expected `replicas` or `edge_replicas`, not both",
+        ),
         ('scenario = "nope"\n', "spec.toml: scenario: nope: no such scenario file"),
         (
             'scenario = "pendulum"\n[grid]\nslope = [0.0, 40.0]\n',

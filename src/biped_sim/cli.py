@@ -446,8 +446,8 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.results import MEASURES, read_rows
-    from biped_sim.experiments.sweep_spec import load_spec, run_key
+    from biped_sim.experiments.results import MEASURES, as_drawn, read_rows
+    from biped_sim.experiments.sweep_spec import load_spec
     from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.paths import SWEEP_DIR
     from biped_sim.settings import resolve
@@ -474,8 +474,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             f" ({', '.join(others) or 'the spec sweeps no other'})",
         )
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
-    keys = {r.key for r in spec.runs()}
-    rows = [r for r in read_rows(path) if run_key(r["overrides"]) in keys]
+    rows = spec.own(read_rows(path))
     from biped_sim.sim.run import OUTCOMES
 
     outcomes = [r["outcome"] for r in rows]
@@ -487,6 +486,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         from biped_sim.show.plots import plot_success, plot_success_facets
 
         title = f"{spec.path.stem}: {spec.scenario}"
+        rows = as_drawn(rows)
         if args.facet is not None:
             panels = facet_grids(rows, axes[0], axes[1], args.facet, measure)
             plot_success_facets(panels, args.plot, title)

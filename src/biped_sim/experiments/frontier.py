@@ -1,7 +1,8 @@
-"""The frontier's tables (issue 12; README: Robustness, Frontier): each run of the `frontier_*`
-specs as one cell, "walks 3.15" (the scenario's criterion met; the distance in m), "no fall
-(speed) 1.68" (ran 60 s, missed the named parts of the criterion) or "fell 8.8 s", and a spec's
-results file as a Markdown table over two of its swept keys.
+"""The frontier's and the default's reach's tables (README: Robustness, Frontier): each run of
+the `frontier_*` specs as one cell, "walks 3.15" (the scenario's criterion met;
+the distance in m), "no fall (speed) 1.68" (ran 60 s, missed the named parts of the criterion)
+or "fell 8.8 s", or where an edge has replicas their counts and ranges; and a spec's results
+file as a Markdown table over two of its swept keys.
 
     biped-sim frontier --out out --readme README.md     # the README's tables, from out/
 """
@@ -13,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.results import read_rows
+from biped_sim.experiments.results import as_drawn, read_rows
 from biped_sim.experiments.sweep_spec import VARIANT
 
 UNMET = (
@@ -153,9 +154,19 @@ def tables(results: Path) -> dict[str, str]:
                 f"expected {path.name} (biped-sim sweep {spec} --out {results})",
             )
         rows = read_rows(path)
-        need = {*across, down, "outcome", "success", "fell_at_s", "distance_m", "unmet"}
+        need = {
+            *across,
+            down,
+            "outcome",
+            "success",
+            "fell_at_s",
+            "distance_m",
+            "unmet",
+            "overrides",
+        }
         if not rows or not need <= rows[0].keys():
             raise ConfigError(str(path), None, f"expected the results of sweeps/{spec}.toml")
         # a spec without variants is the ideal robot's
-        out[marker] = table([r for r in rows if r.get(VARIANT, "ideal") == variant], across, down)
+        rows = as_drawn([r for r in rows if r.get(VARIANT, "ideal") == variant])
+        out[marker] = table(rows, across, down)
     return out

@@ -20,7 +20,9 @@ together; every grid point runs under each, its name swept as `variant`:
 
 `replicas = 8` runs every run as its replicas 1 to 8 (the scenario's `replica` key, swept as
 `replica`: 1e-6 N more load-cell noise, seeded apart), so that an outcome near an edge reads as
-counts and ranges (docs/reproducibility.md).
+counts and ranges (docs/reproducibility.md). `edge_replicas = 8` runs the grid as it is, then
+replicas 1 to 8 of each run at an edge of success: one that met the scenario's criterion where a
+neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse.
 """
 
 from __future__ import annotations
@@ -58,6 +60,7 @@ class SpecFile(_Settings):
     random: dict[str, Any] = Field(default_factory=dict)
     variants: dict[str, dict[str, Any]] = Field(default_factory=dict)
     replicas: int = Field(0, ge=0, le=100)  # 0: each run as it is; n: its replicas 1 to n
+    edge_replicas: int = Field(0, ge=0, le=100)  # n: the runs at an edge also as replicas 1 to n
 
 
 VARIANT = "variant"
@@ -121,6 +124,7 @@ class SweepSpec:
     seed: int
     variants: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
     replicas: int = 0  # each run's replicas 1 to this; 0: the runs as they are
+    edge_replicas: int = 0  # the replicas 1 to this of each run at an edge of success
 
     def job(self, overrides: dict[str, Any]) -> tuple[str, dict[str, Any], str | None]:
         """The run of `overrides` as `load_settings` takes it: (scenario, overrides,
@@ -134,7 +138,7 @@ class SweepSpec:
             *self.grid,
             *self.ranges,
             *([VARIANT] if self.variants else []),
-            *([REPLICA] if self.replicas else []),
+            *([REPLICA] if self.replicas or self.edge_replicas else []),
         ]
 
     def runs(self) -> list[Run]:
@@ -160,6 +164,47 @@ class SweepSpec:
                         swept = {override_key(k): v for k, v in (point | draw).items()}
                         runs.append(Run(params, self.fixed | sets | swept | copy))
         return runs
+
+    def at_edges(self, success: dict[str, bool]) -> list[Run]:
+        """The replicas 1 to `edge_replicas` of each run whose `success` (by run key; a run not
+        in it has none) differs from a neighbour's along a numeric axis of the grid."""
+        runs = self.runs()
+        by_params = {run_key(r.params): r for r in runs}
+        numeric = {k: sorted(v) for k, v in self.grid.items() if all(map(is_number, v))}
+
+        def neighbours(run: Run) -> list[Run]:
+            out = []
+            for name, values in numeric.items():
+                i = values.index(run.params[name])
+                for j in (i - 1, i + 1):
+                    if 0 <= j < len(values):
+                        other = by_params.get(run_key(run.params | {name: values[j]}))
+                        out += [other] if other is not None else []
+            return out
+
+        edges = [
+            r
+            for r in runs
+            if r.key in success
+            and any(success.get(n.key, success[r.key]) != success[r.key] for n in neighbours(r))
+        ]
+        return [
+            Run(r.params | {REPLICA: k}, r.overrides | {REPLICA: k})
+            for r in edges
+            for k in range(1, self.edge_replicas + 1)
+        ]
+
+    def own(self, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+        """The rows of a results file that are this spec's runs or their edge replicas."""
+        keys = {r.key for r in self.runs()}
+
+        def base(row: dict[str, Any]) -> str:
+            overrides = dict(row["overrides"])
+            if 0 < overrides.get(REPLICA, 0) <= self.edge_replicas:
+                del overrides[REPLICA]
+            return run_key(overrides)
+
+        return [r for r in rows if base(r) in keys]
 
 
 def _draw(rng: np.random.Generator, lo: Any, hi: Any) -> Any:
@@ -244,7 +289,11 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
         for value in (lo, hi):
             check(f"random.{name}", fixed | {override_key(name): value})
     variants = _variants(source, data, ranges, check, fixed)
-    if data.replicas:
+    if data.replicas and data.edge_replicas:
+        raise ConfigError(
+            source, "edge_replicas", "expected `replicas` or `edge_replicas`, not both"
+        )
+    if data.replicas or data.edge_replicas:
         swept = [*data.set, *data.grid, *random, *(k for v in data.variants.values() for k in v)]
         if REPLICA in swept:
             raise ConfigError(source, REPLICA, "expected it swept by `replicas` alone, not set too")
@@ -259,6 +308,7 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
         seed,
         variants,
         data.replicas,
+        data.edge_replicas,
     )
 
 

@@ -30,8 +30,8 @@ from tqdm import tqdm
 from biped_sim.control.kinematics import HINGES
 from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
 from biped_sim.errors import ConfigError, Interrupted
-from biped_sim.experiments.results import FIGURES, ResultsFile
-from biped_sim.experiments.sweep_spec import SweepSpec
+from biped_sim.experiments.results import FIGURES, ResultsFile, read_rows
+from biped_sim.experiments.sweep_spec import Run, SweepSpec, run_key
 from biped_sim.settings import Gains, PendulumController, load_settings
 from biped_sim.sim.metrics import LEFT
 from biped_sim.sim.model import PendulumParams, load_scene
@@ -260,12 +260,10 @@ def run_sweep(
     progress: bool = True,
 ) -> tuple[Path, int]:
     """Run the spec's parameter sets not yet in `out/<spec name>.csv`, appending each row as it
-    finishes; on a process pool of `workers` (default: the cores) or, given a `scheduler`
-    address, on that Dask cluster (`workers` default: its threads). Returns (file, runs made)."""
+    finishes, then the replicas of its runs at an edge (`edge_replicas`); on a process pool of
+    `workers` (default: the cores) or, given a `scheduler` address, on that Dask cluster
+    (`workers` default: its threads). Returns (file, runs made)."""
     results = ResultsFile(out / f"{spec.path.stem}.csv", spec.axes)
-    done = results.done()
-    todo = [r for r in spec.runs() if r.key not in done]
-    jobs = [spec.job(r.overrides) for r in todo]
     client, executor = None, None
     if scheduler is not None:
         from dask.distributed import Client
@@ -279,10 +277,44 @@ def run_sweep(
             ) from None
         workers = workers or sum(client.nthreads().values())
         executor = lambda: client.get_executor(pure=False)
-    workers = pool_size(jobs, workers)
+    try:
+        made, of, stopped = _run_rows(
+            spec, results, spec.runs(), spec.path.stem, workers, executor, progress
+        )
+        if spec.edge_replicas and not stopped:
+            rows = read_rows(results.path)
+            edges = spec.at_edges({run_key(r["overrides"]): r["success"] is True for r in rows})
+            more, extra, stopped = _run_rows(
+                spec, results, edges, "edges", workers, executor, progress
+            )
+            made, of = made + more, of + extra
+    finally:
+        if client is not None:
+            client.close()
+    if stopped:
+        raise Interrupted(
+            f"{made} of {of} runs written to {results.path} (the same command resumes)"
+        )
+    return results.path, made
+
+
+def _run_rows(
+    spec: SweepSpec,
+    results: ResultsFile,
+    runs: list[Run],
+    desc: str,
+    workers: int | None,
+    executor: Callable[[], Executor] | None,
+    progress: bool,
+) -> tuple[int, int, bool]:
+    """Run those of `runs` not yet in `results`, appending each row as it finishes: (runs
+    made, runs to make, whether Ctrl-C stopped them)."""
+    done = results.done()
+    todo = [r for r in runs if r.key not in done]
+    jobs = [spec.job(r.overrides) for r in todo]
     made = 0
-    each = run_each(run_figures, jobs, workers, executor)
-    bar = tqdm(total=len(jobs), desc=spec.path.stem, unit="run", disable=not progress)
+    each = run_each(run_figures, jobs, pool_size(jobs, workers), executor)
+    bar = tqdm(total=len(jobs), desc=desc, unit="run", disable=not progress)
     interrupted = False
     try:
         for i, figures in each:
@@ -299,13 +331,7 @@ def run_sweep(
         with _sigint_held(replay=not interrupted):  # one Ctrl-C stops it all, the next is moot
             each.close()  # stops the pool and its workers, unless it ran to its end
             bar.close()
-            if client is not None:
-                client.close()
-    if interrupted:
-        raise Interrupted(
-            f"{made} of {len(jobs)} runs written to {results.path} (the same command resumes)"
-        )
-    return results.path, len(jobs)
+    return made, len(jobs), interrupted
 
 
 GAINS = ("balance.kp", "balance.kf")
