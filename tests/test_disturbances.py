@@ -14,7 +14,8 @@ from conftest import run_scenario
 from test_record import read
 
 from biped_sim.cli import main
-from biped_sim.settings import Fault, load_settings
+from biped_sim.scenario import Fault
+from biped_sim.settings import load_settings
 from biped_sim.sim.model import CELLS, G, home_state, load_scene, slope_quat
 from biped_sim.sim.run import build
 from biped_sim.sim.sensing import LoadCellFaults

@@ -6,10 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from biped_sim.config import read_toml
 from biped_sim.control.gait import Phase, PhaseMachine
 from biped_sim.control.walk import WalkBalance
 from biped_sim.paths import CONTROLLER_DIR
-from biped_sim.settings import ControllerSettings, read_toml, validate
+from biped_sim.settings import controller_settings
 from biped_sim.sim.model import CELLS, MOTORS
 from biped_sim.sim.plants import describe
 from biped_sim.sim.sensing import Observation
@@ -20,7 +21,7 @@ W = 40.0  # [N]
 @pytest.fixture
 def settings():
     path = CONTROLLER_DIR / "walk.toml"
-    return validate(ControllerSettings, read_toml(path), str(path))
+    return controller_settings(read_toml(path), str(path))
 
 
 def test_double_to_single_when_the_cop_reaches_the_new_foot(settings) -> None:

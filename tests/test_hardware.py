@@ -15,7 +15,7 @@ from test_readme import table, within
 from biped_sim.api import load_scenario
 from biped_sim.experiments.sweeps import run_job
 from biped_sim.paths import MODEL_DIR
-from biped_sim.settings import Hardware
+from biped_sim.scenario import Hardware
 from biped_sim.sim.actuators import driven_joints
 from biped_sim.sim.model import load_scene
 from biped_sim.sim.plants import BipedPlant

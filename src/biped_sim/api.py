@@ -14,19 +14,11 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from biped_sim.config import apply_overrides, read_toml, resolve, validate
 from biped_sim.paths import SCENARIO_DIR
-from biped_sim.settings import (
-    RUN_FLAGS,
-    Scenario,
-    apply_overrides,
-    check_scenario,
-    read_toml,
-    resolve,
-    validate,
-)
-from biped_sim.settings import (
-    load_controller as _load_controller,
-)
+from biped_sim.scenario import RUN_FLAGS, Scenario
+from biped_sim.settings import check_scenario
+from biped_sim.settings import load_controller as _load_controller
 from biped_sim.sim.run import RunResult
 from biped_sim.sim.run import simulate as _simulate
 

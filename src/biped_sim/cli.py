@@ -16,16 +16,11 @@ import time
 from pathlib import Path
 from typing import Any, NoReturn
 
+from biped_sim.config import parse_set_value
 from biped_sim.errors import BipedSimError, ConfigError, Interrupted
 from biped_sim.outputs import STDOUT, check_output, plot_suffixes, write_json
-from biped_sim.settings import (
-    RUN_FLAGS,
-    VECTOR_FLAGS,
-    PendulumController,
-    load_controller,
-    load_settings,
-    parse_set_value,
-)
+from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
+from biped_sim.settings import PendulumController, load_controller, load_settings
 from biped_sim.show.display import check_gl
 
 VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
@@ -446,11 +441,11 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    from biped_sim.config import resolve
     from biped_sim.experiments.results import MEASURES, as_drawn, read_rows
     from biped_sim.experiments.sweep_spec import load_spec
     from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.paths import SWEEP_DIR
-    from biped_sim.settings import resolve
 
     spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
     check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file

@@ -1,28 +1,28 @@
-"""Scenario and controller settings: typed, validated at load, read from TOML files.
-
-A scenario says what is simulated (model, slope, external force, sensor noise, duration); a
-controller file says how the robot is controlled (laws, gains, thresholds, filters). One
-controller file serves every slope: the scenario never tunes it.
+"""Controller settings, typed and validated at load, and a run's settings read together: a
+scenario (`biped_sim.scenario`) says what is simulated, a controller file how the robot is
+controlled (laws, gains, thresholds, filters). One controller file serves every slope: the
+scenario never tunes it.
 """
 
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
-from typing import Annotated, Any, Literal, get_args
+from typing import Any, Literal, get_args
 
-from pydantic import BaseModel, ConfigDict, Field, TypeAdapter, ValidationError
+from pydantic import ConfigDict, Field
 
+from biped_sim.config import (
+    _Settings,
+    apply_overrides,
+    read_controller,
+    read_toml,
+    resolve,
+    validate,
+)
 from biped_sim.errors import ConfigError
 from biped_sim.paths import CONTROLLER_DIR, SCENARIO_DIR
 from biped_sim.plugins import absolute, load_class
-
-MAX_SLOPE_DEG = 30.0  # [deg] beyond what the robot walks (README: robustness)
-
-
-class _Settings(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, strict=True, allow_inf_nan=False)
-
+from biped_sim.scenario import Scenario, latency_steps, load_cell_hold, substeps
 
 # --- controller settings -------------------------------------------------------------------------
 
@@ -205,298 +205,28 @@ class PythonController(_Settings):
 
     type: Literal["python"]
     class_: str = Field(alias="class", min_length=1)
-    params: dict[str, Any] = {}
+    params: dict[str, Any] = Field(default_factory=dict)
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz] control rate
     filter: Filter = Filter()
 
 
-_CONTROLLERS = (PendulumController, StandController, WalkController, PythonController)
-ControllerSettings = Annotated[
-    PendulumController | StandController | WalkController | PythonController,
-    Field(discriminator="type"),
-]
-CONTROLLER_TYPES = tuple(get_args(c.model_fields["type"].annotation)[0] for c in _CONTROLLERS)
+SCHEMAS: dict[str, type[_Settings]] = {
+    get_args(c.model_fields["type"].annotation)[0]: c
+    for c in (PendulumController, StandController, WalkController, PythonController)
+}
+"""Each controller type's settings, by the controller file's `type`."""
 FITS = {"pendulum": ("pendulum", "python"), "biped": ("stand", "walk", "python")}
 """The controller types each model can run."""
 
 
-# --- scenario settings ---------------------------------------------------------------------------
-
-
-class Success(_Settings):
-    """What a run must do to count as a success (exit code 0), besides not falling."""
-
-    settle: bool = False  # the pendulum must come to rest by the end
-    walk: bool = False  # the biped must step (touchdowns of its soles), with the bounds below
-    min_speed_mps: float = Field(0.0, ge=0.0)  # [m/s] mean speed forward along the slope
-    max_lateral_fraction: float = Field(1.0, gt=0.0)  # |lateral drift| / distance
-    min_clearance_mm: float = Field(0.0, ge=0.0)  # [mm] every step's swing clearance
-    max_saturation: float = Field(1.0, ge=0.0, le=1.0)  # fraction of control steps at a motor limit
-    settle_tol_deg: float = Field(0.02, gt=0.0)  # [deg] peak-to-peak theta in the final 2 s
-
-
-class Push(_Settings):
-    """A force impulse on the body/torso at its CoM: impulse / duration over the window."""
-
-    impulse_ns: list[float] = Field(
-        [0.0, 0.0, 0.0], min_length=3, max_length=3
-    )  # [N s] world frame; zero: no push
-    start_s: float = Field(1.0, ge=0.0)  # [s]
-    duration_s: float = Field(0.1, gt=0.0, le=5.0)  # [s]
-
-
-FaultKind = Literal["dead", "stuck", "spikes"]
-"""`dead` reads 0 N; `stuck` holds its reading at `start_s`; `spikes` adds +-`magnitude_n` at
-random samples, `rate_hz` on average (Poisson)."""
-
-
-class Fault(_Settings):
-    """A load-cell fault from `start_s` on, in what the controller reads (after the noise)."""
-
-    cell: str | int  # a load cell's name (kinematics.CELLS, or F_H, F_T) or its index
-    kind: FaultKind
-    start_s: float = Field(0.0, ge=0.0)  # [s]
-    magnitude_n: float = Field(0.0, ge=0.0, le=1000.0)  # [N] spikes only
-    rate_hz: float = Field(0.0, ge=0.0, le=1000.0)  # [Hz] spikes only
-
-
-class Physics(_Settings):
-    """MuJoCo's solver options for the scene (its `<option>`) and the floor contacts' torsion: a
-    key left out keeps the model's (the MJCF's). The timestep must divide the control period."""
-
-    timestep_s: float | None = Field(None, gt=0.0, le=0.01)  # [s]
-    cone: Literal["pyramidal", "elliptic"] | None = None  # friction cone
-    impratio: float | None = Field(None, ge=1.0, le=1000.0)  # frictional-to-normal impedance
-    iterations: int | None = Field(None, ge=1, le=10000)  # the solver's maximum
-    tolerance: float | None = Field(None, ge=0.0, le=1.0)  # the solver's early-exit tolerance
-    # [m] torsional friction of every floor contact (MuJoCo's condim 4): the moment about the
-    # contact normal it resists per newton of normal force, a contact patch's; None: the MJCF's
-    # point contacts, which resist none (a sole on one cell pivots freely)
-    torsion_m: float | None = Field(None, ge=0.0, le=0.02)
-
-
-class Hardware(_Settings):
-    """How far the robot is from ideal (README: How real it is); each key off by default."""
-
-    actuators: Literal["ideal", "geared"] = "ideal"  # torque sources, or the MJCF's `geared` drives
-    armature_scale: float = Field(1.0, gt=0.0, le=10.0)  # the geared drives' reflected inertia, x
-    latency_s: float = Field(0.0, ge=0.0, le=0.05)  # [s] each command applied this much later
-    encoder_counts: int = Field(0, ge=0, le=2**24)  # per joint turn; 0: exact angles, velocities
-    load_cell_rate_hz: float = Field(0.0, ge=0.0, le=2000.0)  # [Hz] sample-and-hold; 0: each step
-    adc_bits: int = Field(0, ge=0, le=24)  # the load cells' ADC; 0: exact
-    adc_full_scale_n: float = Field(50.0, gt=0.0, le=1000.0)  # [N] the ADC reads -this to +this
-
-
-def whole(ratio: float, source: str, key: str, expected: str) -> int:
-    """`ratio` as a whole number of at least 1; any other is a `ConfigError` on `key`."""
-    n = round(ratio)
-    if n < 1 or abs(n / ratio - 1.0) > 1e-6:
-        raise ConfigError(source, key, expected)
-    return n
-
-
-def substeps(timestep_s: float, rate_hz: float, source: str) -> int:
-    """Physics steps per control period; a timestep that does not divide it is a `ConfigError`."""
-    return whole(
-        1.0 / (rate_hz * timestep_s),
-        source,
-        "physics.timestep_s",
-        f"expected the control period ({1000.0 / rate_hz:g} ms) divided by a whole number "
-        f"(got {1000.0 * timestep_s:g} ms)",
-    )
-
-
-def latency_steps(hardware: Hardware, timestep_s: float, source: str) -> int:
-    """Physics steps of the command latency (0: none); a latency that is not a whole number of
-    them is a `ConfigError`."""
-    if not hardware.latency_s:
-        return 0
-    return whole(
-        hardware.latency_s / timestep_s,
-        source,
-        "hardware.latency_s",
-        f"expected a whole number of physics steps ({1000.0 * timestep_s:g} ms) "
-        f"(got {1000.0 * hardware.latency_s:g} ms)",
-    )
-
-
-def load_cell_hold(hardware: Hardware, rate_hz: float, source: str) -> int:
-    """Control steps between load-cell samples (1: every step); a sampling rate that does not
-    divide the control rate is a `ConfigError`."""
-    if not hardware.load_cell_rate_hz:
-        return 1
-    return whole(
-        rate_hz / hardware.load_cell_rate_hz,
-        source,
-        "hardware.load_cell_rate_hz",
-        f"expected the control rate ({rate_hz:g} Hz) divided by a whole number "
-        f"(got {hardware.load_cell_rate_hz:g} Hz)",
-    )
-
-
-class Scenario(_Settings):
-    """What is simulated."""
-
-    model: Literal["pendulum", "biped"]
-    controller: str = Field(min_length=1)  # name in controllers/ or a path
-    seconds: float = Field(gt=0.0, le=600.0)  # [s] simulated time
-    slope_deg: float = Field(0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG)  # [deg], + rises toward +x
-    cross_slope_deg: float = Field(
-        0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG
-    )  # [deg] roll about the walking direction, + rises toward +y (biped only)
-    friction: float | None = Field(
-        None, gt=0.0, le=5.0
-    )  # floor's sliding coefficient; None: MJCF's
-    force_n: list[float] = Field(
-        [0.0, 0.0, 0.0], min_length=3, max_length=3
-    )  # [N] world, at the CoM
-    force_start_s: float = Field(0.0, ge=0.0)  # [s] the force acts from this time on
-    push: Push = Push()
-    payload_kg: float = Field(0.0, ge=0.0, le=5.0)  # [kg] added to the body/torso, at its CoM
-    initial_theta_deg: float = Field(0.0, ge=-10.0, le=10.0)  # [deg] pendulum's initial ankle angle
-    noise_n: float = Field(0.0, ge=0.0, le=10.0)  # [N] std of Gaussian noise on each load cell
-    seed: int = Field(0, ge=0)
-    # 0: the run itself; k > 0: its replica k, 1e-6 N more noise on each cell from a stream seeded
-    # by the seed and k (sensing.REPLICA_N): how an outcome near an edge is stated
-    replica: int = Field(0, ge=0)
-    faults: list[Fault] = []
-    success: Success = Success()
-    physics: Physics = Physics()
-    hardware: Hardware = Hardware()
-
-
-RUN_FLAGS = {
-    "seconds": "seconds",
-    "slope": "slope_deg",
-    "cross_slope": "cross_slope_deg",
-    "payload": "payload_kg",
-    "friction": "friction",
-    "noise": "noise_n",
-    "seed": "seed",
-    "replica": "replica",
-}
-"""The `run` command's scalar flags (`--cross-slope` is `cross_slope`) and the scenario keys they
-set; `force` and `push` (three numbers each) set `force_n` and `push.impulse_ns`."""
-VECTOR_FLAGS = {"force": "force_n", "push": "push.impulse_ns"}
-
-
-# --- loading -------------------------------------------------------------------------------------
-
-
-def resolve(name_or_path: str, directory: Path, what: str) -> Path:
-    """Find a settings file by name in `directory`, or as a path."""
-    path = Path(name_or_path)
-    candidates = [path] if path.suffix == ".toml" else [directory / f"{name_or_path}.toml", path]
-    for candidate in candidates:
-        if candidate.is_file():
-            return candidate
-    names = ", ".join(sorted(p.stem for p in directory.glob("*.toml")))
-    raise ConfigError(
-        name_or_path,
-        None,
-        f"no such {what} file (expected a name in {directory.name}/: {names}; or a path)",
-    )
-
-
-def read_toml(path: Path) -> dict[str, Any]:
-    """Parse a TOML file, turning syntax errors into one-line `ConfigError`s."""
-    try:
-        with path.open("rb") as f:
-            return tomllib.load(f)
-    except tomllib.TOMLDecodeError as e:
-        raise ConfigError(str(path), None, f"malformed TOML ({e})") from None
-    except UnicodeDecodeError as e:
-        raise ConfigError(
-            str(path),
-            None,
-            f"expected a UTF-8 text file (byte {e.object[e.start]:#04x} at offset {e.start})",
-        ) from None
-    except OSError as e:
-        raise ConfigError(str(path), None, f"cannot read ({e.strerror})") from None
-
-
-def read_controller(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
-    """A controller file's table, on top of its `base` file's when it names one (a shipped
-    controller's name, or a `.toml` path from the file's folder): tables merged key by key, the
-    file's values winning."""
-    data = read_toml(path)
-    base = data.pop("base", None)
-    if base is None:
-        return data
-    if not isinstance(base, str) or not base:
-        raise ConfigError(str(path), "base", f"expected a controller's name or path (got {base!r})")
-    name = str(path.parent / base) if Path(base).suffix == ".toml" else base
-    try:
-        base_path = resolve(name, CONTROLLER_DIR, "controller")
-    except ConfigError as e:
-        raise ConfigError(str(path), "base", str(e)) from None
-    if base_path.resolve() in (path.resolve(), *seen):
-        raise ConfigError(str(path), "base", f"expected no cycle of base files (at {base})")
-    return _merged(read_controller(base_path, (*seen, path.resolve())), data)
-
-
-def _merged(base: dict[str, Any], data: dict[str, Any]) -> dict[str, Any]:
-    out = _deep_copy(base)
-    for key, value in data.items():
-        both = isinstance(value, dict) and isinstance(out.get(key), dict)
-        out[key] = _merged(out[key], value) if both else value
-    return out
-
-
-def validate(kind: Any, data: dict[str, Any], source: str) -> Any:
-    """Validate `data` against `kind`; the first problem becomes a one-line `ConfigError`."""
-    try:
-        return TypeAdapter(kind).validate_python(data)
-    except ValidationError as e:
-        err = e.errors()[0]
-        key = ".".join(str(p) for p in err["loc"] if not _is_union_tag(p)) or None
-        kind_ = err["type"]
-        if kind_ == "extra_forbidden":
-            expected = "unknown key"
-        elif kind_ == "missing":
-            expected = "missing (required)"
-        elif kind_ in ("union_tag_invalid", "union_tag_not_found"):
-            key = f"{key}.type" if key else "type"
-            got = err["input"].get("type") if isinstance(err["input"], dict) else None
-            expected = f"expected one of {', '.join(map(repr, CONTROLLER_TYPES))} (got {got!r})"
-        elif kind_ in ("too_short", "too_long"):
-            length = err["ctx"]["min_length" if kind_ == "too_short" else "max_length"]
-            expected = f"expected {length} numbers (got {err['input']!r})"
-        else:
-            msg = err["msg"].removeprefix("Input should be ")
-            expected = f"expected {msg[0].lower()}{msg[1:]} (got {err['input']!r})"
-        raise ConfigError(source, key, expected) from None
-
-
-def _is_union_tag(part: object) -> bool:
-    return part in CONTROLLER_TYPES
-
-
-def apply_overrides(data: dict[str, Any], overrides: dict[str, Any], source: str) -> dict[str, Any]:
-    """Set dotted keys (`balance.kf`) in a nested dict; the result is validated by the caller."""
-    out = _deep_copy(data)
-    for dotted, value in overrides.items():
-        node = out
-        *parents, leaf = dotted.split(".")
-        for part in parents:
-            child = node.setdefault(part, {})
-            if not isinstance(child, dict):
-                raise ConfigError(source, dotted, f"'{part}' is not a table")
-            node = child
-        node[leaf] = value
-    return out
-
-
-def _deep_copy(data: dict[str, Any]) -> dict[str, Any]:
-    return {k: _deep_copy(v) if isinstance(v, dict) else v for k, v in data.items()}
-
-
-def parse_set_value(text: str) -> Any:
-    """A `--set` value as TOML (`0.4`, `true`, `"eq1"`, `[1, 2]`); bare words are strings."""
-    try:
-        return tomllib.loads(f"v = {text}")["v"]
-    except tomllib.TOMLDecodeError:
-        return text
+def controller_settings(data: dict[str, Any], source: str) -> Any:
+    """A controller file's table validated against its `type`'s schema (`SCHEMAS`)."""
+    kind = data.get("type")
+    schema = SCHEMAS.get(kind) if isinstance(kind, str) else None
+    if schema is None:
+        expected = f"expected one of {', '.join(map(repr, SCHEMAS))} (got {kind!r})"
+        raise ConfigError(source, "type", expected)
+    return validate(schema, data, source)
 
 
 def load_settings(
@@ -517,7 +247,7 @@ def load_settings(
     check_scenario(scenario, str(scenario_path))
     controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_controller(controller_path), theirs, str(controller_path))
-    controller = checked(validate(ControllerSettings, data, str(controller_path)), controller_path)
+    controller = checked(controller_settings(data, str(controller_path)), controller_path)
     if controller.type not in FITS[scenario.model]:
         kinds = " or ".join(map(repr, FITS[scenario.model]))
         raise ConfigError(
@@ -584,7 +314,7 @@ def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
     """Read and validate a controller file alone, with dotted-key overrides applied."""
     path = resolve(name, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_controller(path), overrides, str(path))
-    return checked(validate(ControllerSettings, data, str(path)), path), path
+    return checked(controller_settings(data, str(path)), path), path
 
 
 def checked(controller: Any, path: Path) -> Any:

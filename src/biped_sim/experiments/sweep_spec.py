@@ -37,16 +37,11 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
+from biped_sim.config import _Settings, read_toml, validate
 from biped_sim.errors import ConfigError
 from biped_sim.paths import CONTROLLER_DIR
-from biped_sim.settings import (
-    RUN_FLAGS,
-    VECTOR_FLAGS,
-    _Settings,
-    load_settings,
-    read_toml,
-    validate,
-)
+from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
+from biped_sim.settings import load_settings
 
 
 class SpecFile(_Settings):

@@ -20,7 +20,7 @@ import trimesh
 from biped_sim import arith
 from biped_sim.control.gait import Phase
 from biped_sim.errors import DisplayError
-from biped_sim.settings import Scenario
+from biped_sim.scenario import Scenario
 from biped_sim.show.display import has_display
 from biped_sim.sim.plants import PLANTS, scene_model
 from biped_sim.sim.run import RunResult

@@ -22,7 +22,7 @@ from tqdm import tqdm
 
 from biped_sim.errors import ConfigError, DisplayError
 from biped_sim.outputs import check_output
-from biped_sim.settings import Scenario
+from biped_sim.scenario import Scenario
 from biped_sim.show.display import INSTALL_HINT, glfw_reason
 from biped_sim.sim.model import BODY
 from biped_sim.sim.plants import scene_model

@@ -21,7 +21,7 @@ import mujoco.viewer
 import numpy as np
 
 from biped_sim.errors import DisplayError
-from biped_sim.settings import Scenario
+from biped_sim.scenario import Scenario
 from biped_sim.show.display import glfw_reason, has_display
 from biped_sim.sim.run import build, control, substeps
 

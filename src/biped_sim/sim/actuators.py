@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import mujoco
 
-from biped_sim.settings import Hardware
+from biped_sim.scenario import Hardware
 
 GEARED = "geared"
 """The MJCF default class that holds the geared drive."""

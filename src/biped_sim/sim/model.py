@@ -15,7 +15,7 @@ import numpy as np
 
 from biped_sim.arith import mat_mat
 from biped_sim.paths import MODEL_DIR
-from biped_sim.settings import Hardware, latency_steps
+from biped_sim.scenario import Hardware, latency_steps
 from biped_sim.sim.actuators import drive
 from biped_sim.sim.robots import cell_names, load_robot, motor_names
 

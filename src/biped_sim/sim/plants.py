@@ -13,7 +13,7 @@ import mujoco
 import numpy as np
 
 from biped_sim.arith import arccos, arctan2, rotated, rows_times, times
-from biped_sim.settings import Scenario, load_cell_hold
+from biped_sim.scenario import Scenario, load_cell_hold
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.metrics import frame_sole, on_floor, support
 from biped_sim.sim.model import (

@@ -12,8 +12,8 @@ import mujoco
 import numpy as np
 
 from biped_sim.arith import dot
-from biped_sim.settings import Scenario
-from biped_sim.settings import substeps as physics_substeps
+from biped_sim.scenario import Scenario
+from biped_sim.scenario import substeps as physics_substeps
 from biped_sim.sim.controller import Controller, Robot, make
 from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.metrics import walk_metrics

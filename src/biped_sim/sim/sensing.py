@@ -17,7 +17,7 @@ import numpy as np
 
 from biped_sim.arith import mat_mat
 from biped_sim.jit import njit
-from biped_sim.settings import Fault
+from biped_sim.scenario import Fault
 
 
 @dataclass(frozen=True)
