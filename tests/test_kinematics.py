@@ -19,7 +19,7 @@ from biped_sim.control.kinematics import (
     sole_frame,
     vector_in,
 )
-from biped_sim.control.sway import ROLLS, frontal_closure
+from biped_sim.control.walk.sway import ROLLS, frontal_closure
 from biped_sim.sim.model import G
 from biped_sim.sim.robots import load_robot
 

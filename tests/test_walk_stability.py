@@ -1,4 +1,4 @@
-"""The walking phases' linear models (control.walk_stability) against MuJoCo's dynamics, their
+"""The walking phases' linear models (control.walk.stability) against MuJoCo's dynamics, their
 polynomials, windows and the simulated held phases, and the walk's online gain keeping."""
 
 from __future__ import annotations
@@ -11,8 +11,7 @@ import pytest
 
 from biped_sim.control.kinematics import LEFT, Kinematics, ankle, com, point_in, sole_frame
 from biped_sim.control.stability import kf_interval
-from biped_sim.control.sway import sway_direction
-from biped_sim.control.walk_stability import (
+from biped_sim.control.walk.stability import (
     PHASES,
     analyse,
     characteristic,
@@ -23,6 +22,7 @@ from biped_sim.control.walk_stability import (
     operating_point,
     window_table,
 )
+from biped_sim.control.walk.sway import sway_direction
 from biped_sim.experiments.held_phases import grid
 from biped_sim.experiments.replicas import Spread, replicas, spread
 from biped_sim.experiments.sweeps import run_job, run_many

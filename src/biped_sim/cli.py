@@ -283,7 +283,7 @@ PHASE_NAMES = {"double": ("double support", "phi"), "single": ("single support",
 
 def walk_stability(args: argparse.Namespace) -> int:
     """`biped-sim stability --phase double|single`: eq. (24) in a walking phase."""
-    from biped_sim.control.walk_stability import analyse
+    from biped_sim.control.walk.stability import analyse
     from biped_sim.settings import WalkController
     from biped_sim.sim.robots import load_robot
 

@@ -33,11 +33,11 @@ SOURCES = (
     "control/laws.py",
     "control/stability.py",
     "control/references.py",
-    "control/sway.py",
-    "control/walk.py",
-    "control/walk_stability.py",
-    "control/stand.py",
-    "control/balance.py",
+    "control/walk/sway.py",
+    "control/walk/controller.py",
+    "control/walk/stability.py",
+    "control/stand/controller.py",
+    "control/pendulum/controller.py",
 )
 """What the compiled functions are made of: the modules that define them, and what they read."""
 STAMP = PACKAGE / "__pycache__" / "numba-sources.sha256"

@@ -1,4 +1,4 @@
-"""The walking phases' Routh-Hurwitz windows (`control.walk_stability`) against simulation, as the
+"""The walking phases' Routh-Hurwitz windows (`control.walk.stability`) against simulation, as the
 32-triple grid checks the two-link model: each phase held, its gains set, a small lateral push.
 
 - Double support from the walk's first instant (the home posture: soles flat side by side, the
@@ -20,11 +20,17 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim.control.gait import Phase
 from biped_sim.control.kinematics import HINGES, LEFT, RIGHT, SIDES
 from biped_sim.control.laws import gains_of
-from biped_sim.control.walk import NO_START, WalkBalance, double_support, single_support, switching
-from biped_sim.control.walk_stability import WalkPhase, WalkStabilityReport, analyse
+from biped_sim.control.walk.controller import (
+    NO_START,
+    WalkBalance,
+    double_support,
+    single_support,
+    switching,
+)
+from biped_sim.control.walk.gait import Phase
+from biped_sim.control.walk.stability import WalkPhase, WalkStabilityReport, analyse
 from biped_sim.experiments.sweeps import RH_FRACTIONS
 from biped_sim.settings import Gains, WalkController, load_settings
 from biped_sim.sim.controller import Robot
@@ -216,6 +222,6 @@ def held_report(
     robot: Any, settings: WalkController, phase: WalkPhase, kp: float, kd: float, kf: float
 ) -> WalkStabilityReport:
     """The analysis at the held phase's operating point: double support with the home posture's
-    hip_swing (0), single support as `walk_stability.motion` has it."""
+    hip_swing (0), single support as `walk.stability.motion` has it."""
     swing = 0.0 if phase == "double" else None
     return analyse(robot, settings, phase, LEFT, gains=Gains(kp=kp, kd=kd, kf=kf), swing_rad=swing)

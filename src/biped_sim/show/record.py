@@ -18,7 +18,7 @@ import rerun.blueprint as rrb
 import trimesh
 
 from biped_sim import arith
-from biped_sim.control.gait import Phase
+from biped_sim.control.walk.gait import Phase
 from biped_sim.errors import DisplayError
 from biped_sim.scenario import Scenario
 from biped_sim.show.display import has_display
@@ -205,7 +205,7 @@ class Recorder:
         angles = qpos[:, [adr for _, adr in self.hinges]]
         self._scalars("joints", t, angles, [name for name, _ in self.hinges])
         rolls = [i for i, (name, _) in enumerate(self.hinges) if name.endswith("ankle_roll")]
-        if len(rolls) == 2:  # sway.py: phi is the legs' mean lean on their soles
+        if len(rolls) == 2:  # walk/sway.py: phi is the legs' mean lean on their soles
             self._scalars("series/phi", t, angles[:, rolls].mean(axis=1, keepdims=True), ["phi"])
 
     # --- the 3-D scene ---------------------------------------------------------------------

@@ -54,9 +54,9 @@ class Controller(Protocol):
 
 Factory = Callable[[Any], Controller]
 REGISTRY: dict[str, Factory | str] = {
-    "pendulum": "biped_sim.control.balance:PendulumBalance",
-    "stand": "biped_sim.control.stand:StandBalance",
-    "walk": "biped_sim.control.walk:WalkBalance",
+    "pendulum": "biped_sim.control.pendulum.controller:PendulumBalance",
+    "stand": "biped_sim.control.stand.controller:StandBalance",
+    "walk": "biped_sim.control.walk.controller:WalkBalance",
 }
 """Controller factories (settings -> an unreset controller) by the controller file's `type`; a
 `"module:Class"` string is imported when first made, as Gymnasium's entry points are."""

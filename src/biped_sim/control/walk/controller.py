@@ -31,7 +31,6 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim.control.gait import Phase, PhaseMachine
 from biped_sim.control.kinematics import (
     LEFT,
     RIGHT,
@@ -58,8 +57,15 @@ from biped_sim.control.laws import (
     gravity_model,
 )
 from biped_sim.control.references import blend, lift_bump, quintic_from
-from biped_sim.control.sway import ROLL_HINGES, dot4, sway_actuators, sway_direction, sway_torques
-from biped_sim.control.walk_stability import PHASES, WalkPhase, kept_kf, window_table
+from biped_sim.control.walk.gait import Phase, PhaseMachine
+from biped_sim.control.walk.stability import PHASES, WalkPhase, kept_kf, window_table
+from biped_sim.control.walk.sway import (
+    ROLL_HINGES,
+    dot4,
+    sway_actuators,
+    sway_direction,
+    sway_torques,
+)
 from biped_sim.jit import njit
 from biped_sim.settings import WalkController
 from biped_sim.sim.controller import Robot
