@@ -13,6 +13,7 @@ import pytest
 
 import biped_sim
 from biped_sim.cli import main
+from biped_sim.settings import load_settings
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -146,6 +147,50 @@ def test_a_bad_base_is_one_line_and_exit_2(
 
 def test_the_papers_controllers_are_found_by_their_type() -> None:
     assert {"pendulum", "stand", "walk", "python"} <= set(biped_sim.REGISTRY)
+
+
+class Limp:
+    """A controller type of one's own: zero torque on every motor."""
+
+    def __init__(self, settings: Any) -> None:
+        self.settings = settings
+
+    def reset(self, robot: biped_sim.Robot) -> None:
+        self.n = len(robot.motors)
+
+    def step(self, obs: biped_sim.Observation) -> np.ndarray:
+        return np.zeros(self.n)
+
+
+def test_a_type_of_ones_own_registers_its_schema_and_factory(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from typing import Literal
+
+    from pydantic import BaseModel, ConfigDict
+
+    class LimpSettings(BaseModel):
+        model_config = ConfigDict(extra="forbid")
+        type: Literal["limp"]
+        rate_hz: float = 500.0
+
+    monkeypatch.setitem(biped_sim.REGISTRY, "walk", biped_sim.REGISTRY["walk"])  # restored after
+    biped_sim.register("limp", LimpSettings, robots=("biped",))(Limp)
+    try:
+        path = tmp_path / "limp.toml"
+        path.write_text('type = "limp"\nrate_hz = 250.0\n')
+        result = biped_sim.simulate(
+            biped_sim.load_scenario("flat", seconds=0.5), biped_sim.load_controller(str(path))
+        )
+        assert result.summary["outcome"] in ("ok", "fell")
+        path.write_text('type = "limp"\ngain = 1.0\n')
+        with pytest.raises(biped_sim.ConfigError, match="limp.toml: gain: unknown key"):
+            biped_sim.load_controller(str(path))
+        path.write_text('type = "limp"\n')
+        with pytest.raises(biped_sim.ConfigError, match="type: expected 'pendulum' or 'python'"):
+            load_settings("pendulum", {}, str(path))
+    finally:
+        del biped_sim.REGISTRY["limp"]
 
 
 def test_a_sweep_ranges_over_controllers_side_by_side(tmp_path: Path) -> None:

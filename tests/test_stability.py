@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from conftest import run_scenario
 
+from biped_sim.control.settings import Gains
 from biped_sim.control.stability import (
     analyse,
     characteristic,
@@ -18,7 +19,6 @@ from biped_sim.control.stability import (
     routh_hurwitz,
 )
 from biped_sim.experiments.sweeps import RH_FRACTIONS, rh_job, rh_point, rh_row, run_job
-from biped_sim.settings import Gains
 from biped_sim.sim.model import G, PendulumParams, load_scene
 
 FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]

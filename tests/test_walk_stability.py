@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from biped_sim.control.kinematics import LEFT, Kinematics, ankle, com, point_in, sole_frame
+from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_interval
 from biped_sim.control.walk.stability import (
     PHASES,
@@ -26,7 +27,7 @@ from biped_sim.control.walk.sway import sway_direction
 from biped_sim.experiments.held_phases import grid
 from biped_sim.experiments.replicas import Spread, replicas, spread
 from biped_sim.experiments.sweeps import run_job, run_many
-from biped_sim.settings import Gains, load_controller
+from biped_sim.settings import load_controller
 from biped_sim.sim.model import G
 from biped_sim.sim.robots import load_robot
 

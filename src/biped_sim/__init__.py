@@ -28,8 +28,8 @@ _PUBLIC = {
     "ConfigError": "biped_sim.errors",
     "Controller": "biped_sim.sim.controller",
     "Robot": "biped_sim.sim.controller",
-    "REGISTRY": "biped_sim.sim.controller",
-    "register": "biped_sim.sim.controller",
+    "REGISTRY": "biped_sim.control.registry",
+    "register": "biped_sim.control.registry",
     "RunResult": "biped_sim.sim.run",
     "OUTCOMES": "biped_sim.sim.run",
     "Observation": "biped_sim.sim.sensing",
@@ -63,8 +63,9 @@ if TYPE_CHECKING:  # what type checkers see of the names loaded on first use
         write_rrd,
         write_video,
     )
+    from biped_sim.control.registry import REGISTRY, register
     from biped_sim.errors import BipedSimError, ConfigError
-    from biped_sim.sim.controller import REGISTRY, Controller, Robot, register
+    from biped_sim.sim.controller import Controller, Robot
     from biped_sim.sim.run import OUTCOMES, RunResult
     from biped_sim.sim.sensing import Observation
 

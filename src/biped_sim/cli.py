@@ -17,10 +17,11 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from biped_sim.config import parse_set_value
+from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.errors import BipedSimError, ConfigError, Interrupted
 from biped_sim.outputs import STDOUT, check_output, plot_suffixes, write_json
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
-from biped_sim.settings import PendulumController, load_controller, load_settings
+from biped_sim.settings import load_controller, load_settings
 from biped_sim.show.display import check_gl
 
 VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
@@ -283,8 +284,8 @@ PHASE_NAMES = {"double": ("double support", "phi"), "single": ("single support",
 
 def walk_stability(args: argparse.Namespace) -> int:
     """`biped-sim stability --phase double|single`: eq. (24) in a walking phase."""
+    from biped_sim.control.walk.settings import WalkController
     from biped_sim.control.walk.stability import analyse
-    from biped_sim.settings import WalkController
     from biped_sim.sim.robots import load_robot
 
     if args.force:

@@ -18,8 +18,8 @@ from __future__ import annotations
 
 import math
 
+from biped_sim.control.settings import Gains
 from biped_sim.jit import njit
-from biped_sim.settings import Gains
 from biped_sim.sim.model import G
 
 GRAVITY = ("model", "cop", "none")

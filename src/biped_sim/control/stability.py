@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from biped_sim.control.settings import Gains, GravityTerm
 from biped_sim.jit import njit
-from biped_sim.settings import Gains, GravityTerm
 from biped_sim.sim.model import G, PendulumParams
 
 

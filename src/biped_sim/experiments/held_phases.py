@@ -22,6 +22,7 @@ import numpy as np
 
 from biped_sim.control.kinematics import HINGES, LEFT, RIGHT, SIDES
 from biped_sim.control.laws import gains_of
+from biped_sim.control.settings import Gains
 from biped_sim.control.walk.controller import (
     NO_START,
     WalkBalance,
@@ -30,9 +31,10 @@ from biped_sim.control.walk.controller import (
     switching,
 )
 from biped_sim.control.walk.gait import Phase
+from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import WalkPhase, WalkStabilityReport, analyse
 from biped_sim.experiments.sweeps import RH_FRACTIONS
-from biped_sim.settings import Gains, WalkController, load_settings
+from biped_sim.settings import load_settings
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.metrics import CONTACT_N
 from biped_sim.sim.model import MOTORS

@@ -28,11 +28,13 @@ import numpy as np
 from tqdm import tqdm
 
 from biped_sim.control.kinematics import HINGES
+from biped_sim.control.pendulum.settings import PendulumController
+from biped_sim.control.settings import Gains
 from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
 from biped_sim.errors import ConfigError, Interrupted
 from biped_sim.experiments.results import FIGURES, ResultsFile, read_rows
 from biped_sim.experiments.sweep_spec import Run, SweepSpec, run_key
-from biped_sim.settings import Gains, PendulumController, load_settings
+from biped_sim.settings import load_settings
 from biped_sim.sim.metrics import LEFT
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult, simulate

@@ -4,19 +4,18 @@
 limits, the load cells and where they sit on the soles, the control rate, and the robot-only
 MuJoCo model for kinematics (no floor, no slope, no payload). `Observation` (sim.sensing) is what
 it senses. The paper's controllers and a user's alike implement `Controller`; a controller file's
-`type` names its factory in `REGISTRY` (`register`), so the run loop dispatches on nothing else.
+`type` names its settings and factory in `control.registry`, so the run loop dispatches on
+nothing else.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import Protocol, runtime_checkable
 
 import mujoco
 import numpy as np
 
-from biped_sim.plugins import load_class
 from biped_sim.sim.sensing import Observation
 
 Probe = tuple[str, int, type]
@@ -52,40 +51,6 @@ class Controller(Protocol):
     def step(self, obs: Observation) -> np.ndarray: ...
 
 
-Factory = Callable[[Any], Controller]
-REGISTRY: dict[str, Factory | str] = {
-    "pendulum": "biped_sim.control.pendulum.controller:PendulumBalance",
-    "stand": "biped_sim.control.stand.controller:StandBalance",
-    "walk": "biped_sim.control.walk.controller:WalkBalance",
-}
-"""Controller factories (settings -> an unreset controller) by the controller file's `type`; a
-`"module:Class"` string is imported when first made, as Gymnasium's entry points are."""
-
-
-def register(kind: str) -> Callable[[Factory], Factory]:
-    """Register a factory (a class taking its settings) for controller files of `type = kind`."""
-
-    def add(factory: Factory) -> Factory:
-        REGISTRY[kind] = factory
-        return factory
-
-    return add
-
-
-def make(settings: Any) -> Controller:
-    """The controller a controller file's settings describe, from the registry."""
-    factory = REGISTRY[settings.type]
-    if isinstance(factory, str):
-        factory = REGISTRY[settings.type] = load_class(factory, f"registry entry {settings.type!r}")
-    return factory(settings)
-
-
 def probes(controller: Controller) -> tuple[Probe, ...]:
     """The controller's recorded series, if it declares any."""
     return tuple(getattr(controller, "probes", ()))
-
-
-@register("python")
-def python_controller(settings: Any) -> Controller:
-    """A `type = "python"` controller file: its `class`, built with its `params`."""
-    return load_class(settings.class_, f"controller class {settings.class_}")(**settings.params)

@@ -12,9 +12,10 @@ import mujoco
 import numpy as np
 
 from biped_sim.arith import dot
+from biped_sim.control.registry import make
 from biped_sim.scenario import Scenario
 from biped_sim.scenario import substeps as physics_substeps
-from biped_sim.sim.controller import Controller, Robot, make
+from biped_sim.sim.controller import Controller, Robot
 from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.metrics import walk_metrics
 from biped_sim.sim.model import physics_of
@@ -59,7 +60,10 @@ def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot
     ctrl = controller if isinstance(controller, Controller) else make(controller)
     settings = None if ctrl is controller else controller
     rate_hz = float(getattr(settings or ctrl, "rate_hz", DEFAULT_RATE_HZ))
-    cutoff_hz = settings.filter.cutoff_hz if settings else getattr(ctrl, "filter_cutoff_hz", 0.0)
+    if settings is None:
+        cutoff_hz = getattr(ctrl, "filter_cutoff_hz", 0.0)
+    else:  # a registered type's settings may leave the filter out: off
+        cutoff_hz = getattr(getattr(settings, "filter", None), "cutoff_hz", 0.0)
     plant = PLANTS[scenario.model](scenario, cutoff_hz, rate_hz)
     robot = plant.robot(rate_hz)
     ctrl.reset(robot)

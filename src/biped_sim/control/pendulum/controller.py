@@ -17,9 +17,10 @@ from biped_sim.control.laws import (
     gravity_cop,
     gravity_pendulum,
 )
+from biped_sim.control.pendulum.settings import PendulumController
+from biped_sim.control.settings import Gains
 from biped_sim.control.stability import external_force, tuned_gains
 from biped_sim.jit import njit
-from biped_sim.settings import Gains, PendulumController
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import PendulumParams
 from biped_sim.sim.sensing import Observation, cop_1d, first_order

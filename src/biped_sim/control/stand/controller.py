@@ -32,8 +32,8 @@ from biped_sim.control.laws import (
     gravity_cop,
     gravity_model,
 )
+from biped_sim.control.stand.settings import StandController
 from biped_sim.jit import njit
-from biped_sim.settings import StandController
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS
 from biped_sim.sim.sensing import Observation, cop

@@ -58,6 +58,7 @@ from biped_sim.control.laws import (
 )
 from biped_sim.control.references import blend, lift_bump, quintic_from
 from biped_sim.control.walk.gait import Phase, PhaseMachine
+from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import PHASES, WalkPhase, kept_kf, window_table
 from biped_sim.control.walk.sway import (
     ROLL_HINGES,
@@ -67,7 +68,6 @@ from biped_sim.control.walk.sway import (
     sway_torques,
 )
 from biped_sim.jit import njit
-from biped_sim.settings import WalkController
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS, G
 from biped_sim.sim.sensing import LowPass, Observation, cop, first_order, lowpass

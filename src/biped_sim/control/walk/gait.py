@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import IntEnum
 
-from biped_sim.settings import WalkController
+from biped_sim.control.walk.settings import WalkController
 
 
 class Phase(IntEnum):

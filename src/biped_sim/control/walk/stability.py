@@ -61,9 +61,10 @@ from biped_sim.control.kinematics import (
     vector_in,
 )
 from biped_sim.control.references import blend, lift_bump
+from biped_sim.control.settings import Gains, GravityTerm
 from biped_sim.control.stability import cubic_roots, kept_in_window, kf_interval, routh_hurwitz
+from biped_sim.control.walk.settings import WalkController
 from biped_sim.jit import njit
-from biped_sim.settings import Gains, GravityTerm, WalkController
 from biped_sim.sim.model import BODY, G
 
 WalkPhase = Literal["double", "single"]
