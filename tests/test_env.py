@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import biped_sim
+from biped_sim.control.walk.controller import WalkBalance
 from biped_sim.sim.sensing import Observation
 
 gymnasium = pytest.importorskip("gymnasium", reason="the gym extra: pip install -e '.[gym]'")
@@ -29,7 +30,7 @@ def test_the_papers_walk_as_the_policy_gives_the_walk_of_simulate() -> None:
     env = gymnasium.make(
         "biped_sim/Walk-v0", scenario="uphill_5deg", overrides={"seconds": 3.0, "noise_n": 1.0}
     ).unwrapped
-    policy = biped_sim.control.walk.WalkBalance(settings)
+    policy = WalkBalance(settings)
     policy.reset(env.robot)
     obs, info = env.reset()
     start = env.x  # [m] the torso along the floor

@@ -23,14 +23,10 @@ import numpy as np
 from biped_sim.control.kinematics import HINGES, LEFT, RIGHT, SIDES
 from biped_sim.control.laws import gains_of
 from biped_sim.control.settings import Gains
-from biped_sim.control.walk.controller import (
-    NO_START,
-    WalkBalance,
-    double_support,
-    single_support,
-    switching,
-)
+from biped_sim.control.walk.controller import NO_START, WalkBalance
 from biped_sim.control.walk.gait import Phase
+from biped_sim.control.walk.params import plain
+from biped_sim.control.walk.phases import switching
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import WalkPhase, WalkStabilityReport, analyse
 from biped_sim.experiments.sweeps import RH_FRACTIONS
@@ -68,6 +64,17 @@ class HeldPhase(WalkBalance):
         self.held_since: float | None = None
         self.steps = 0  # single supports entered
         self.start = NO_START
+        gains = gains_of(self.gains)
+        self.held_laws = plain(
+            self.laws._replace(
+                double=self.laws.double._replace(gains=gains),
+                single=self.laws.single._replace(gains=gains),
+            )
+        )
+
+    def kept(self, phase: WalkPhase, side: int, q: np.ndarray) -> tuple[Any, ...]:
+        """The walk's laws until the hold, then the hold's gains (never tuned)."""
+        return super().kept(phase, side, q) if self.held_since is None else self.held_laws
 
     def step(self, obs: Observation) -> np.ndarray:
         s = self.settings
@@ -78,26 +85,7 @@ class HeldPhase(WalkBalance):
                     return np.zeros(len(MOTORS))
                 target_y, _ = switching(self.kin.pose, self.kin.tree, RIGHT, LEFT, obs.load)
                 self.held_since, self.start = obs.time, (target_y / 2, target_y / 2, 0.0)
-            double = (gains_of(self.gains), *self.double_support[1:])
-            u, _, self.integral, self.sag_integral, self.record = double_support(
-                self.kin.pose,
-                self.kin.tree,
-                RIGHT,
-                LEFT,
-                obs.q,
-                obs.qd,
-                obs.load,
-                0.0,
-                self.start,
-                math.nan,
-                self.integral,
-                self.sag_integral,
-                double,
-                self.sagittal,
-                self.gravity,
-                self.dt,
-            )
-            return u
+            return self.double(obs, RIGHT, LEFT, 0.0, self.start)
         machine, hold_s = self.machine, s.hips.lift_s / 2
         if self.held_since is None:
             before = machine.phase
@@ -108,26 +96,7 @@ class HeldPhase(WalkBalance):
                 return u
             self.held_since = obs.time
         self.kin.update(obs.q)
-        single = (gains_of(self.gains), *self.single_support[1:])
-        u, self.integral, self.sag_integral, self.record = single_support(
-            self.kin.pose,
-            self.kin.tree,
-            SIDES.index(machine.support),
-            obs.q,
-            obs.qd,
-            obs.load,
-            hold_s,
-            self.swing_start,
-            self.integral,
-            self.sag_integral,
-            single,
-            self.hips,
-            self.swing_ankle,
-            self.sagittal,
-            self.gravity,
-            self.dt,
-        )
-        return u
+        return self.single(obs, SIDES.index(machine.support), hold_s)
 
 
 SUPPORTS = (Phase.LEFT_SUPPORT, Phase.RIGHT_SUPPORT)

@@ -1,0 +1,309 @@
+"""The walk's compiled laws, one function a phase (`biped_sim.jit`), on the pose MuJoCo's
+kinematics leaves (`Kinematics.pose`, `Kinematics.tree`), the motors' encoders and the load
+cells: double support, eq. (24) on the sway coordinate phi (eqs. 25-26); single support, eq.
+(24) on the support ankle roll; the ankle pitches held square or on the sagittal CoP; the
+switching rule's inputs and the gravity terms.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from biped_sim.control.kinematics import (
+    LEFT,
+    RIGHT,
+    TOTAL_MASS,
+    ankle,
+    cells,
+    com,
+    com_rate,
+    joint_angles,
+    mass_without,
+    point_in,
+    sole_frame,
+    vector_in,
+)
+from biped_sim.control.laws import (
+    COP_GRAVITY,
+    MODEL_GRAVITY,
+    balance_torque,
+    gravity_cop,
+    gravity_model,
+)
+from biped_sim.control.references import blend, lift_bump, quintic_from
+from biped_sim.control.walk.params import Gravity, Record, SagittalLaw, Sensed, named
+from biped_sim.control.walk.sway import (
+    ROLL_HINGES,
+    dot4,
+    sway_actuators,
+    sway_direction,
+    sway_torques,
+)
+from biped_sim.jit import njit
+from biped_sim.sim.model import MOTORS, G
+from biped_sim.sim.sensing import cop, lowpass
+
+# Indices into the eight hinge angles (see kinematics.joint_angles), by side.
+HIP_ROLL = (0, 4)
+HIP_PITCH = (1, 5)
+ANKLE_PITCH = (2, 6)
+ANKLE_ROLL = (3, 7)
+# Indices into the six motors, by side.
+U_ROLL = (MOTORS.index("left_ankle_roll"), MOTORS.index("right_ankle_roll"))
+U_PITCH = (MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch"))
+U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
+
+
+@njit
+def cop_in(frame: Any, forces: np.ndarray, points: np.ndarray) -> tuple[float, float, float]:
+    """The CoP of `forces` at `points` (torso frame) in `frame` (eq. 23 on each axis); zeros
+    when they are unloaded."""
+    total = 0.0
+    for f in forces:
+        total += f
+    return point_in(frame, cop(forces, points)) if total > 0.0 else (0.0, 0.0, 0.0)
+
+
+@njit
+def switching(
+    pose: Any, tree: Any, side: int, target: int, load: np.ndarray
+) -> tuple[float, float]:
+    """Double support's switching inputs, lateral (y) in the `side` sole's frame: the new support
+    foot's centre and the CoP of all eight cells [m]."""
+    sole = sole_frame(pose, tree, side)
+    target_y = point_in(sole, sole_frame(pose, tree, target).origin)[1]
+    return target_y, cop_in(sole, load, cells(pose, tree))[1]
+
+
+@njit
+def gravity_term(gravity: Any, model_term: float, p_cop: float, mass: float, filter: int) -> float:
+    """The selected gravity term: the model's, the paper's M g P_CoP (its CoP through low-pass
+    `filter` of `gravity`), or none (eq. 1)."""
+    mode = gravity.mode
+    if mode == MODEL_GRAVITY:
+        return model_term
+    if mode == COP_GRAVITY:
+        on, step, steady, state = gravity.filters[filter]
+        p = lowpass(step, steady, state, np.array([p_cop]))[0] if on else p_cop
+        return gravity_cop(mass, p)
+    return 0.0
+
+
+@njit
+def sagittal(
+    pose: Any,
+    tree: Any,
+    q: np.ndarray,
+    qd: np.ndarray,
+    load: np.ndarray,
+    feet: np.ndarray,
+    side: int,
+    law: SagittalLaw,
+    integral: float,
+    gravity: Gravity,
+    dt: float,
+) -> tuple[float, float, float]:
+    """Eq. (24) on the sagittal CoP of the loaded `feet` (each cell in its own sole's frame, x),
+    kp/kd on the torso's lean toward +x relative to the soles, -(hip pitch + ankle pitch), in the
+    `side` sole's frame. Returns the body torque tau about +y (each ankle joint takes
+    -tau / len(feet)), the CoP x and the integral."""
+    n = len(feet)
+    forces, points, at = np.empty(4 * n), np.empty((4 * n, 1)), cells(pose, tree)
+    theta = theta_dot = ankle_x = 0.0
+    sole = sole_frame(pose, tree, side)
+    for i in range(n):
+        foot = feet[i]
+        own = sole_frame(pose, tree, foot)
+        for c in range(4):
+            forces[4 * i + c] = load[4 * foot + c]
+            points[4 * i + c, 0] = point_in(own, at[4 * foot + c])[0]
+        theta += q[HIP_PITCH[foot]] + q[ANKLE_PITCH[foot]]
+        theta_dot += qd[HIP_PITCH[foot]] + qd[ANKLE_PITCH[foot]]
+        ankle_x += point_in(sole, ankle(pose, tree, foot))[0]
+    p_x = cop(forces, points)[0]
+    theta, theta_dot, ankle_x = -theta / n, -theta_dot / n, ankle_x / n
+    mass = mass_without(tree, feet)
+    x_offset = point_in(sole, com(pose, tree, feet))[0] - ankle_x
+    integral += (p_x - law.p_d_m) * dt
+    g = gravity_term(gravity, gravity_model(mass, x_offset), p_x, mass, 1)
+    return balance_torque(law.gains, law.theta_d - theta, theta_dot, integral, g), p_x, integral
+
+
+@njit
+def hold_square(kp: float, kd: float, q: np.ndarray, qd: np.ndarray, foot: int) -> float:
+    """PD holding a sole square to the torso: hip pitch + ankle pitch = 0."""
+    a, h = ANKLE_PITCH[foot], HIP_PITCH[foot]
+    return kp * (-q[h] - q[a]) - kd * (qd[a] + qd[h])
+
+
+@njit
+def double_support(
+    sensed: Any,
+    side: int,
+    target: int,
+    elapsed: float,
+    start: tuple[float, float, float],
+    support_cop: float,
+    integral: float,
+    sag_integral: float,
+    plain_laws: Any,
+) -> Any:
+    """Double support in the `side` sole's frame, shifting toward the `target` foot, `elapsed`
+    [s] into the phase, from the motors' encoders and the load cells: eq. (24) on phi (eqs.
+    25-26), P_d(t) a quintic from `start`'s CoP (NaN: take the support sole's low-passed CoP,
+    else this one) to the target's centre, kp, kd on a CoM quintic to the same point. Returns the
+    torques, the start, the lateral and sagittal integrals and the `Record`. `sensed` and
+    `plain_laws` are a `Sensed` and `WalkLaws` as plain tuples (`plain`)."""
+    sensed, laws = Sensed(*sensed), named(plain_laws)
+    pose, tree, load = sensed.pose, sensed.tree, sensed.load
+    law, gravity, dt = laws.double, laws.gravity, laws.dt
+    q, qd = joint_angles(sensed.q), joint_angles(sensed.qd)  # the eight hinges'
+    sole = sole_frame(pose, tree, side)
+    target_y = point_in(sole, sole_frame(pose, tree, target).origin)[1]
+    p_cop = cop_in(sole, load, cells(pose, tree))[1]
+    no_feet, both_feet, rolls = (
+        np.empty(0, np.int64),
+        np.array([LEFT, RIGHT]),
+        np.array(ROLL_HINGES),
+    )
+    com_y = point_in(sole, com(pose, tree, no_feet))[1]
+    j = sway_direction(pose, tree)
+    phi_dot = dot4(j, qd[rolls]) / dot4(j, j)
+    # The CoM seen from the sole as phi moves (Theta = J phi): [m/rad]
+    rate = vector_in(sole, com_rate(pose, tree, side, rolls, j, no_feet))
+    dcom = rate[1]
+    if math.isnan(start[0]):
+        start = (p_cop if math.isnan(support_cop) else support_cop, com_y, dcom * phi_dot)
+    p_d, _ = blend(start[0], target_y, law.duration_s, elapsed)
+    com_d, com_rate_d = quintic_from(start[1], start[2], target_y, law.duration_s, elapsed)
+    # The model's gravity term, -dV/dphi, V the potential with gravity normal to the sole:
+    # V = M G (com - origin).z in the sole's frame.
+    g = -tree[TOTAL_MASS] * G * rate[2]
+    if gravity.mode != MODEL_GRAVITY:  # the paper's M g P_CoP (from the ankles' midpoint), or none
+        ankles_y = (
+            point_in(sole, ankle(pose, tree, LEFT))[1] + point_in(sole, ankle(pose, tree, RIGHT))[1]
+        ) / 2
+        g = gravity_term(gravity, g, p_cop - ankles_y, mass_without(tree, both_feet), 0)
+    integral += (p_cop - p_d) * dt
+    tau_phi = balance_torque(
+        law.gains, (com_d - com_y) / dcom, phi_dot - com_rate_d / dcom, integral, g
+    )
+    u = np.zeros(len(MOTORS))
+    sway_actuators(sway_torques(j, tau_phi), u)
+    u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
+    cop_x = math.nan
+    if laws.sagittal.cop:
+        tau_x, cop_x, sag_integral = sagittal(
+            pose, tree, q, qd, load, both_feet, side, laws.sagittal, sag_integral, gravity, dt
+        )
+        for foot in (LEFT, RIGHT):
+            u[U_PITCH[foot]] = -tau_x / 2.0  # the body gets minus the joint torque
+    else:
+        for foot in (LEFT, RIGHT):
+            u[U_PITCH[foot]] = hold_square(law.pitch_kp, law.pitch_kd, q, qd, foot)
+    return u, start, integral, sag_integral, Record(cop_x, p_cop, p_d, side, tau_phi, g)
+
+
+@njit
+def single_support(
+    sensed: Any,
+    support: int,
+    elapsed: float,
+    swing_start: float,
+    integral: float,
+    sag_integral: float,
+    plain_laws: Any,
+) -> Any:
+    """Single support on the `support` foot, `elapsed` [s] into the phase, from the motors'
+    encoders and the load cells: eq. (24) on its ankle roll with a constant P_d (more inward late
+    in the phase), the hip motors on PD trajectories (hip_swing from `swing_start`, its torque
+    scaled by the sole's grip, its second-most-loaded cell over `hips.swing_grip_n`, if that is set), the swing
+    sole parallel to the support sole. Returns the torques, the lateral and sagittal integrals
+    and the `Record` (`sensed` and `plain_laws` as `double_support`'s)."""
+    sensed, laws = Sensed(*sensed), named(plain_laws)
+    pose, tree, load = sensed.pose, sensed.tree, sensed.load
+    law, hips, swing_ankle, gravity, dt = (
+        laws.single,
+        laws.hips,
+        laws.swing_ankle,
+        laws.gravity,
+        laws.dt,
+    )
+    q, qd = joint_angles(sensed.q), joint_angles(sensed.qd)  # the eight hinges'
+    total_mass = tree[TOTAL_MASS]
+    swing = 1 - support
+    toward_support = 1.0 if support == LEFT else -1.0  # the support foot's side, in y
+    sole = sole_frame(pose, tree, support)
+    at = 4 * support
+    p_cop = cop_in(sole, load[at : at + 4], cells(pose, tree)[at : at + 4])[1]
+    foot = np.array([support])
+    mass_above = mass_without(tree, foot)
+    # [m] the CoM above the support ankle, laterally from it, in the support sole's frame,
+    # and its rate with the support ankle roll [m/rad] (the ankle, on the support foot, does
+    # not move seen from its sole).
+    y_offset = (
+        point_in(sole, com(pose, tree, foot))[1] - point_in(sole, ankle(pose, tree, support))[1]
+    )
+    roll = np.array([ANKLE_ROLL[support]])
+    d_offset = vector_in(sole, com_rate(pose, tree, support, roll, np.ones(1), foot))[1]
+    inward = -toward_support
+    p_d = inward * (law.p_d_m + (law.slant_m if elapsed > law.slant_start_s else 0.0))
+    integral += (p_cop - p_d) * dt
+    # The posture target: statically the CoP sits under the whole CoM (the foot's CoM is
+    # under its ankle), so aim the CoM above the ankle at P_d.
+    com_y = mass_above * y_offset / total_mass
+    theta_error = (p_d - com_y) / (d_offset * mass_above / total_mass)
+    g = gravity_term(gravity, gravity_model(mass_above, y_offset), p_cop, mass_above, 0)
+    u = np.zeros(len(MOTORS))
+    u[U_ROLL[support]] = balance_torque(
+        law.gains, theta_error, qd[ANKLE_ROLL[support]], integral, g
+    )
+    cop_x = math.nan
+    if laws.sagittal.cop:
+        tau_x, cop_x, sag_integral = sagittal(
+            pose, tree, q, qd, load, foot, support, laws.sagittal, sag_integral, gravity, dt
+        )
+        u[U_PITCH[support]] = -tau_x  # the body gets minus the joint torque
+    else:
+        u[U_PITCH[support]] = hold_square(law.pitch_kp, law.pitch_kd, q, qd, support)
+    # Hip swing: a quintic to +-swing_rad, PD without gravity compensation.
+    h_d, h_rate = blend(swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed)
+    h = HIP_PITCH[LEFT]
+    u[U_SWING] = hips.swing_kp * (h_d - q[h]) - hips.swing_kd * (qd[h] - h_rate)
+    if hips.swing_grip_n > 0.0:  # the sole's grip: its second-most-loaded cell
+        sole_loads = np.sort(load[at : at + 4])
+        u[U_SWING] *= min(1.0, sole_loads[2] / hips.swing_grip_n)
+    # Hip sway: the torso's roll relative to the support sole, with a lift bump.
+    hip_roll = 0.5 * (q[HIP_ROLL[LEFT]] + q[HIP_ROLL[RIGHT]])
+    hip_roll_rate = 0.5 * (qd[HIP_ROLL[LEFT]] + qd[HIP_ROLL[RIGHT]])
+    torso_roll = -(q[ANKLE_ROLL[support]] + hip_roll)
+    torso_roll_rate = -(qd[ANKLE_ROLL[support]] + hip_roll_rate)
+    lift = -toward_support * lift_bump(hips.lift_rad, hips.lift_s, elapsed)
+    ff = 0.0
+    if hips.sway_feedforward:
+        # dV/d(hip rolls), V the potential with gravity normal to the support sole
+        both = np.array([HIP_ROLL[LEFT], HIP_ROLL[RIGHT]])
+        ff = (
+            total_mass
+            * G
+            * vector_in(
+                sole, com_rate(pose, tree, support, both, np.ones(2), np.empty(0, np.int64))
+            )[2]
+        )
+    u[U_SWAY] = hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + ff
+    # Swing ankle: the swing sole parallel to the support sole.
+    k = swing_ankle.kp * (swing_ankle.soften if elapsed > swing_ankle.soften_after_s else 1.0)
+    a_sup, a_sw = ANKLE_ROLL[support], ANKLE_ROLL[swing]
+    u[U_ROLL[swing]] = k * (q[a_sup] - q[a_sw]) - swing_ankle.kd * (qd[a_sw] - qd[a_sup])
+    pitch_target = q[HIP_PITCH[support]] + q[ANKLE_PITCH[support]] - q[HIP_PITCH[swing]]
+    pitch_rate = (
+        qd[ANKLE_PITCH[swing]]
+        + qd[HIP_PITCH[swing]]
+        - qd[HIP_PITCH[support]]
+        - qd[ANKLE_PITCH[support]]
+    )
+    u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - swing_ankle.kd * pitch_rate
+    return u, integral, sag_integral, Record(cop_x, p_cop, p_d, support, u[U_ROLL[support]], g)
