@@ -14,14 +14,14 @@ from test_readme import table, within
 
 from biped_sim.api import load_scenario
 from biped_sim.experiments.sweeps import run_job
-from biped_sim.paths import MODEL_DIR
+from biped_sim.paths import ROBOT_DIR
+from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.scenario import Hardware
 from biped_sim.sim.actuators import driven_joints
 from biped_sim.sim.model import load_scene
-from biped_sim.sim.plants import BipedPlant
 from biped_sim.sim.sensing import Encoders, LoadCellADC
 
-SCENE = MODEL_DIR / "biped" / "scene.xml"
+SCENE = ROBOT_DIR / "biped" / "scene.xml"
 GEARED = Hardware(actuators="geared")
 
 

@@ -19,7 +19,7 @@ from biped_sim import paths
 
 PROJECT = Path(__file__).resolve().parents[1]
 PACKAGE = PROJECT / "src" / "biped_sim"
-DATA = ("models", "scenarios", "controllers", "sweeps", "examples")
+DATA = ("robots", "scenarios", "controllers", "sweeps", "examples")
 
 
 @pytest.fixture(scope="module")
@@ -61,17 +61,20 @@ def test_the_wheel_holds_every_shipped_file(wheel: Path) -> None:
         inside = {n.removeprefix("biped_sim/") for n in z.namelist()}
     data = {n for n in inside if n.split("/")[0] in DATA}
     assert data == shipped()
-    for name in ("scenarios/flat.toml", "models/biped/biped.xml", "models/biped/scene.xml"):
+    for name in ("scenarios/flat.toml", "robots/biped/biped.xml", "robots/biped/scene.xml"):
         assert name in data
     assert {"controllers/walk.toml", "sweeps/faults.toml", "py.typed"} <= inside
 
 
 def test_the_top_level_folders_are_the_packages() -> None:
-    """The README's `scenarios/` and the rest are the files the package (editable here) reads."""
-    for folder, directory in zip(
+    """The README's `scenarios/` and the rest are the files the package (editable here) reads;
+    `models/` holds the robots' folders (`robots/` in the package)."""
+    tops = ("models", "scenarios", "controllers", "sweeps", "examples")
+    for top, folder, directory in zip(
+        tops,
         DATA,
         (
-            paths.MODEL_DIR,
+            paths.ROBOT_DIR,
             paths.SCENARIO_DIR,
             paths.CONTROLLER_DIR,
             paths.SWEEP_DIR,
@@ -79,7 +82,7 @@ def test_the_top_level_folders_are_the_packages() -> None:
         ),
         strict=True,
     ):
-        assert (PROJECT / folder).resolve() == directory.resolve() == PACKAGE / folder
+        assert (PROJECT / top).resolve() == directory.resolve() == PACKAGE / folder
 
 
 def run_installed(site: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:

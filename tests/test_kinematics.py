@@ -20,8 +20,8 @@ from biped_sim.control.kinematics import (
     vector_in,
 )
 from biped_sim.control.walk.sway import ROLLS, frontal_closure
+from biped_sim.robots import load_robot
 from biped_sim.sim.model import G
-from biped_sim.sim.robots import load_robot
 
 POSES = [
     np.zeros(6),

@@ -286,7 +286,7 @@ def walk_stability(args: argparse.Namespace) -> int:
     """`biped-sim stability --phase double|single`: eq. (24) in a walking phase."""
     from biped_sim.control.walk.settings import WalkController
     from biped_sim.control.walk.stability import analyse
-    from biped_sim.sim.robots import load_robot
+    from biped_sim.robots import load_robot
 
     if args.force:
         raise ConfigError(

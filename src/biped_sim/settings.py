@@ -51,7 +51,7 @@ def load_settings(
 
 def check_scenario(scenario: Scenario, source: str) -> None:
     """What the field types cannot say: the model's own cells, the pendulum's plane."""
-    from biped_sim.sim.robots import cell_names, load_robot  # MuJoCo: imported only when needed
+    from biped_sim.robots import cell_names, load_robot  # MuJoCo: imported only when needed
 
     if scenario.model == "pendulum" and scenario.cross_slope_deg:
         raise ConfigError(

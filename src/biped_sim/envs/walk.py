@@ -20,9 +20,10 @@ import numpy as np
 
 from biped_sim.api import load_controller, load_scenario
 from biped_sim.arith import dot
+from biped_sim.robots import ROBOTS
+from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.sim.controller import Robot
-from biped_sim.sim.model import BODY
-from biped_sim.sim.plants import BipedPlant, describe
+from biped_sim.sim.plant import describe
 from biped_sim.sim.run import advance, substeps
 from biped_sim.sim.sensing import Observation
 
@@ -102,7 +103,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if self._renderer is None:
             model = self.plant.model
             self._renderer = renderer(model, VideoSettings(25.0, *self.size))
-            self._camera = tracking_camera(model, model.body(BODY["biped"]).id)
+            self._camera = tracking_camera(model, model.body(ROBOTS["biped"].body).id)
         self._renderer.update_scene(self.plant.data, self._camera)
         return self._renderer.render()
 

@@ -20,9 +20,10 @@ import trimesh
 from biped_sim import arith
 from biped_sim.control.walk.gait import Phase
 from biped_sim.errors import DisplayError
+from biped_sim.robots import plant_class
 from biped_sim.scenario import Scenario
 from biped_sim.show.display import has_display
-from biped_sim.sim.plants import PLANTS, scene_model
+from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult
 
 TIMELINE = "sim_time"
@@ -92,7 +93,7 @@ class Recorder:
         self.rec, self.whole_run = rec, whole_run
         self.model = scene_model(scenario)
         self.data = mujoco.MjData(self.model)
-        self.cells = PLANTS[scenario.model].cells
+        self.cells = plant_class(scenario.model).cells
         m = self.model
         self.cell_sites = np.array([m.sensor_objid[m.sensor(c).id] for c in self.cells])
         feet = m.site_bodyid[self.cell_sites]

@@ -22,10 +22,10 @@ from tqdm import tqdm
 
 from biped_sim.errors import ConfigError, DisplayError
 from biped_sim.outputs import check_output
+from biped_sim.robots import ROBOTS
 from biped_sim.scenario import Scenario
 from biped_sim.show.display import INSTALL_HINT, glfw_reason
-from biped_sim.sim.model import BODY
-from biped_sim.sim.plants import scene_model
+from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult
 
 SUFFIXES = (".gif", ".mp4")
@@ -132,7 +132,7 @@ def write_video(
     time, qpos = result.series["time"], result.series["qpos"]
     fps = settings.frame_rate(path.suffix)
     rows = frame_rows(time, fps)
-    camera = tracking_camera(model, model.body(BODY[scenario.model]).id)
+    camera = tracking_camera(model, model.body(ROBOTS[scenario.model].body).id)
     path.parent.mkdir(parents=True, exist_ok=True)
     with renderer(model, settings) as render, _writer(path, fps) as out:
         for k in tqdm(

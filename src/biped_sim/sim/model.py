@@ -14,24 +14,20 @@ import mujoco
 import numpy as np
 
 from biped_sim.arith import mat_mat
-from biped_sim.paths import MODEL_DIR
+from biped_sim.paths import ROBOT_DIR
+from biped_sim.robots import ROBOTS, plant_class
 from biped_sim.scenario import Hardware, latency_steps
 from biped_sim.sim.actuators import drive
-from biped_sim.sim.robots import cell_names, load_robot, motor_names
 
 G = 9.81  # [m/s^2], the models' default gravity (checked at load)
 IDEAL = Hardware()
 """The MJCF's own robot: ideal torque sources, exact sensors, no latency."""
 
-BODY = {"pendulum": "body", "biped": "torso"}
-"""The segment that carries the external force and the payload in each model."""
-
-
-_BIPED = load_robot("biped")
-MOTORS = motor_names(_BIPED)
+_BIPED = mujoco.MjSpec.from_file(str(ROBOT_DIR / "biped" / "biped.xml"))  # parsed, not compiled
+MOTORS = tuple(a.name for a in _BIPED.actuators)
 """The biped's six motors, in actuator order; their encoders are the controller's joint angles."""
-CELLS = cell_names(_BIPED)
-"""The biped's eight load cells, left foot first."""
+CELLS = tuple(s.name for s in _BIPED.sensors if s.type == mujoco.mjtSensor.mjSENS_TOUCH)
+"""The biped's eight load cells (its `touch` sensors), left foot first."""
 
 
 def slope_quat(slope_deg: float, cross_slope_deg: float = 0.0) -> np.ndarray:
@@ -56,11 +52,11 @@ def load_scene(
     hardware: Hardware = IDEAL,
     timestep_s: float | None = None,
 ) -> mujoco.MjModel:
-    """Compile `models/<kind>/scene.xml` with its floor tilted, a payload on the body, if given
+    """Compile `robots/<kind>/scene.xml` with its floor tilted, a payload on the body, if given
     the floor's sliding friction (the floor then takes priority in every contact, so its
     coefficient is the contact's; the other contact parameters are the same on both sides), and
     the drives of `hardware` (`actuators.drive`) for a timestep of `timestep_s` (None: the MJCF's)."""
-    spec = mujoco.MjSpec.from_file(str(MODEL_DIR / kind / "scene.xml"))
+    spec = mujoco.MjSpec.from_file(str(ROBOT_DIR / kind / "scene.xml"))
     step = timestep_s or spec.option.timestep
     drive(spec, hardware, latency_steps(hardware, step, kind), step)
     floor = spec.geom("floor")
@@ -69,7 +65,7 @@ def load_scene(
         floor.friction[0] = friction
         floor.priority = 1
     if payload_kg:
-        spec.body(BODY[kind]).mass += payload_kg
+        spec.body(ROBOTS[kind].body).mass += payload_kg
     model = spec.compile()
     if not math.isclose(-model.opt.gravity[2], G):
         raise ValueError(f"{kind}: gravity {model.opt.gravity} differs from {G} m/s^2")
@@ -125,20 +121,8 @@ def home_state(
     slope_deg: float,
     cross_slope_deg: float = 0.0,
 ) -> None:
-    """Reset to the `home` keyframe, square to the floor (rotated about the world origin)."""
-    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-    rot = slope_quat(slope_deg, cross_slope_deg)
-    if kind == "pendulum":
-        data.qpos[model.joint("foot_pitch").qposadr[0]] = -math.radians(slope_deg)
-    else:
-        adr = model.joint("root").qposadr[0]
-        pos = np.empty(3)
-        mujoco.mju_rotVecQuat(pos, data.qpos[adr : adr + 3].copy(), rot)
-        quat = np.empty(4)
-        mujoco.mju_mulQuat(quat, rot, data.qpos[adr + 3 : adr + 7].copy())
-        data.qpos[adr : adr + 3] = pos
-        data.qpos[adr + 3 : adr + 7] = quat
-    mujoco.mj_forward(model, data)
+    """Reset to the `home` keyframe, square to the floor (robot `kind`'s plant's `home`)."""
+    plant_class(kind).home(model, data, slope_deg, cross_slope_deg)
 
 
 @dataclass(frozen=True)

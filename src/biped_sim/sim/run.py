@@ -13,13 +13,14 @@ import numpy as np
 
 from biped_sim.arith import dot
 from biped_sim.control.registry import make
+from biped_sim.robots import plant_class
 from biped_sim.scenario import Scenario
 from biped_sim.scenario import substeps as physics_substeps
 from biped_sim.sim.controller import Controller, Robot
 from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.metrics import walk_metrics
 from biped_sim.sim.model import physics_of
-from biped_sim.sim.plants import PLANTS, Plant
+from biped_sim.sim.plant import Plant
 from biped_sim.sim.sensing import Observation
 
 OUTCOMES = {
@@ -64,7 +65,7 @@ def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot
         cutoff_hz = getattr(ctrl, "filter_cutoff_hz", 0.0)
     else:  # a registered type's settings may leave the filter out: off
         cutoff_hz = getattr(getattr(settings, "filter", None), "cutoff_hz", 0.0)
-    plant = PLANTS[scenario.model](scenario, cutoff_hz, rate_hz)
+    plant = plant_class(scenario.model)(scenario, cutoff_hz, rate_hz)
     robot = plant.robot(rate_hz)
     ctrl.reset(robot)
     return plant, ctrl, robot

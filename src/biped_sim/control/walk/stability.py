@@ -65,7 +65,8 @@ from biped_sim.control.settings import Gains, GravityTerm
 from biped_sim.control.stability import cubic_roots, kept_in_window, kf_interval, routh_hurwitz
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.jit import njit
-from biped_sim.sim.model import BODY, G
+from biped_sim.robots import ROBOTS
+from biped_sim.sim.model import G
 
 WalkPhase = Literal["double", "single"]
 PHASES: tuple[WalkPhase, ...] = ("double", "single")
@@ -169,7 +170,7 @@ def motion(
     h = s.hips
     name = ("left", "right")[side]
     feet = [float(model.body(f"{n}_foot").mass[0]) for n in ("left", "right")]
-    total = float(model.body_subtreemass[model.body(BODY["biped"]).id])
+    total = float(model.body_subtreemass[model.body(ROBOTS["biped"].body).id])
     if phase == "double":
         swing = toward * h.swing_rad if swing_rad is None else swing_rad
         return Motion(
@@ -196,7 +197,7 @@ class _Rates:
 
     def __init__(self, model: mujoco.MjModel) -> None:
         self.model, self.data = model, mujoco.MjData(model)
-        self.torso = int(model.body(BODY["biped"]).id)
+        self.torso = int(model.body(ROBOTS["biped"].body).id)
         self.mass = float(model.body_subtreemass[self.torso])
         self.sites = [int(model.site(f"{n}_sole").id) for n in ("left", "right")]
 
@@ -305,7 +306,7 @@ def with_payload(model: mujoco.MjModel, payload_kg: float) -> mujoco.MjModel:
     """A copy of the robot-only model with `payload_kg` more on the torso at its CoM (as a
     scenario's payload is), its subtree masses recomputed."""
     out = copy.deepcopy(model)
-    out.body_mass[out.body(BODY["biped"]).id] += payload_kg
+    out.body_mass[out.body(ROBOTS["biped"].body).id] += payload_kg
     mujoco.mj_setConst(out, mujoco.MjData(out))
     return out
 

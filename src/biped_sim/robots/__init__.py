@@ -1,0 +1,58 @@
+"""The robots: a folder each, `robots/<name>/`, with the robot alone (`<name>.xml`: its motors
+and load cells, no floor), its scene (`scene.xml`), a README, its plant (`plant.py`: sensor wiring,
+fall test, ground truth) and its judge (`judge.py`: what its runs are measured by); `ROBOTS`
+names each one's parts, imported when first used."""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import mujoco
+
+from biped_sim.paths import ROBOT_DIR
+from biped_sim.plugins import load_class
+
+if TYPE_CHECKING:
+    from biped_sim.sim.plant import Plant
+
+
+@dataclass(frozen=True)
+class RobotKind:
+    """A robot's parts: the segment an external force and a payload act on, and its plant as
+    `"module:Class"`."""
+
+    body: str
+    plant: str
+
+
+ROBOTS = {
+    "pendulum": RobotKind("body", "biped_sim.robots.pendulum.plant:PendulumPlant"),
+    "biped": RobotKind("torso", "biped_sim.robots.biped.plant:BipedPlant"),
+}
+"""Every robot, by the scenario's `model`."""
+
+
+@functools.cache
+def plant_class(kind: str) -> type[Plant]:
+    """The plant of robot `kind`."""
+    return load_class(ROBOTS[kind].plant, f"robot {kind!r}")  # type: ignore[no-any-return]
+
+
+def load_robot(kind: str = "biped") -> mujoco.MjModel:
+    """The robot alone (`robots/<kind>/<kind>.xml`): no floor, no slope, no payload."""
+    return mujoco.MjModel.from_xml_path(str(ROBOT_DIR / kind / f"{kind}.xml"))
+
+
+def motor_names(model: mujoco.MjModel) -> tuple[str, ...]:
+    """The actuators' names in actuator (command) order."""
+    return tuple(model.actuator(i).name for i in range(model.nu))
+
+
+def cell_names(model: mujoco.MjModel) -> tuple[str, ...]:
+    """The load cells (the `touch` sensors) in sensor order."""
+    touch = mujoco.mjtSensor.mjSENS_TOUCH
+    return tuple(
+        model.sensor(i).name for i in range(model.nsensor) if model.sensor_type[i] == touch
+    )
