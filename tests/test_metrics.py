@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from biped_sim.experiments.sweeps import ablation_table, write_between_markers
-from biped_sim.sim.metrics import (
+from biped_sim.robots.biped.metrics import (
     DOUBLE,
     LEFT,
     RIGHT,

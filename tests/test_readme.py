@@ -38,7 +38,7 @@ from biped_sim.experiments.sweeps import (
     walk_row,
 )
 from biped_sim.paths import SWEEP_DIR
-from biped_sim.sim.metrics import LEFT, RIGHT, flights
+from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS
 
 README = Path(__file__).resolve().parents[1] / "README.md"

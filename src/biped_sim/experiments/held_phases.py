@@ -31,9 +31,9 @@ from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import WalkPhase, WalkStabilityReport, analyse
 from biped_sim.experiments.sweeps import RH_FRACTIONS
 from biped_sim.robots import load_robot
+from biped_sim.robots.biped.metrics import CONTACT_N
 from biped_sim.settings import load_settings
 from biped_sim.sim.controller import Robot
-from biped_sim.sim.metrics import CONTACT_N
 from biped_sim.sim.model import MOTORS
 from biped_sim.sim.run import RunResult, simulate
 from biped_sim.sim.sensing import Observation

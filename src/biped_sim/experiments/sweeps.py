@@ -34,8 +34,8 @@ from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
 from biped_sim.errors import ConfigError, Interrupted
 from biped_sim.experiments.results import FIGURES, ResultsFile, read_rows
 from biped_sim.experiments.sweep_spec import Run, SweepSpec, run_key
+from biped_sim.robots.biped.metrics import LEFT
 from biped_sim.settings import load_settings
-from biped_sim.sim.metrics import LEFT
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult, simulate
 

@@ -6,7 +6,9 @@ names each one's parts, imported when first used."""
 from __future__ import annotations
 
 import functools
+import importlib
 from dataclasses import dataclass
+from types import ModuleType
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -20,16 +22,21 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class RobotKind:
-    """A robot's parts: the segment an external force and a payload act on, and its plant as
-    `"module:Class"`."""
+    """A robot's parts: the segment an external force and a payload act on, its plant as
+    `"module:Class"` and its judge's module (`judge` and `unmet`)."""
 
     body: str
     plant: str
+    judge: str
 
 
 ROBOTS = {
-    "pendulum": RobotKind("body", "biped_sim.robots.pendulum.plant:PendulumPlant"),
-    "biped": RobotKind("torso", "biped_sim.robots.biped.plant:BipedPlant"),
+    "pendulum": RobotKind(
+        "body", "biped_sim.robots.pendulum.plant:PendulumPlant", "biped_sim.robots.pendulum.judge"
+    ),
+    "biped": RobotKind(
+        "torso", "biped_sim.robots.biped.plant:BipedPlant", "biped_sim.robots.biped.judge"
+    ),
 }
 """Every robot, by the scenario's `model`."""
 
@@ -38,6 +45,13 @@ ROBOTS = {
 def plant_class(kind: str) -> type[Plant]:
     """The plant of robot `kind`."""
     return load_class(ROBOTS[kind].plant, f"robot {kind!r}")  # type: ignore[no-any-return]
+
+
+@functools.cache
+def robot_judge(kind: str) -> ModuleType:
+    """The judge of robot `kind`: its `judge` (its part of a run's summary) and `unmet` (the
+    parts of the scenario's success criterion a run missed)."""
+    return importlib.import_module(ROBOTS[kind].judge)
 
 
 def load_robot(kind: str = "biped") -> mujoco.MjModel:

@@ -16,7 +16,7 @@ import matplotlib.ticker
 import numpy as np
 
 from biped_sim.experiments.results import MEASURES, SuccessGrid
-from biped_sim.sim.metrics import DOUBLE, at_reference
+from biped_sim.robots.biped.metrics import DOUBLE, at_reference
 from biped_sim.sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0

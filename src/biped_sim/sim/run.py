@@ -11,14 +11,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biped_sim.arith import dot
 from biped_sim.control.registry import make
-from biped_sim.robots import plant_class
+from biped_sim.robots import plant_class, robot_judge
 from biped_sim.scenario import Scenario
 from biped_sim.scenario import substeps as physics_substeps
 from biped_sim.sim.controller import Controller, Robot
 from biped_sim.sim.controller import probes as probes_of
-from biped_sim.sim.metrics import walk_metrics
 from biped_sim.sim.model import physics_of
 from biped_sim.sim.plant import Plant
 from biped_sim.sim.sensing import Observation
@@ -30,8 +28,6 @@ OUTCOMES = {
     "unsettled": "ran its whole time but was still moving where the scenario asks it to settle",
 }
 """What each outcome word means; one meaning each, whatever controller ran."""
-SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be still
-SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
 
 
 DEFAULT_RATE_HZ = 1000.0  # [Hz] a controller object's control rate when it states none
@@ -214,8 +210,8 @@ def scenario_label(names: tuple[str, str]) -> str:
 
 
 def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float) -> dict[str, Any]:
-    s = result.series
-    t = s["time"]
+    """The run's summary: what was simulated, the outcome and timings, then its robot's judge's
+    part (`robots.robot_judge`) and the parts of the success criterion it missed."""
     summary: dict[str, Any] = {
         "scenario": result.scenario,
         "controller": result.controller,
@@ -235,75 +231,10 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "physics": physics_of(plant.model),
         "hardware": scenario.hardware.model_dump(),
     }
-    if scenario.model == "pendulum":
-        theta = s["theta"]
-        summary["final"] = {
-            "theta_deg": math.degrees(theta[-1]),
-            "ankle_torque_nm": float(s["ankle_torque"][-1]),
-            "cop_mm": 1000.0 * float(s["cop"][-1]),
-        }
-        summary["settling_s"] = settling_time(t, theta, scenario.force_start_s)
-        if result.outcome == "ok" and scenario.success.settle:
-            last = theta[t >= t[-1] - SETTLE_WINDOW_S]
-            if math.degrees(float(np.ptp(last))) > scenario.success.settle_tol_deg:
-                result.outcome = summary["outcome"] = "unsettled"
-    else:
-        last = t >= t[-1] - SETTLE_WINDOW_S
-        load_sum = float(s["load_raw"][last].sum(axis=1).mean())
-        weight = summary["model"]["weight_n"]
-        torso = s["torso"]
-        settled = t >= min(5.0, t[-1] / 2)
-        drift = torso[-1] - torso[settled][0]
-        summary |= {
-            "load_sum_n": load_sum,
-            "load_error_pct": 100.0 * (load_sum / weight - 1.0),
-            "torso_drift_mm": 1000.0 * math.sqrt(dot(drift, drift)),
-            "final": {
-                "tilt_deg": math.degrees(float(s["tilt"][-1])),
-                # from the soles' midpoint: the mean of its coordinates in the two soles' frames
-                "cop_mm": (1000.0 * s["cop_in_sole"][-1].mean(axis=0)).tolist(),
-            },
-        }
-        summary |= walk_metrics(
-            s, plant.model.actuator_ctrlrange[:, 1], summary["sim_s"], result.outcome != "ok"
-        )
-    summary["unmet"] = unmet(summary, scenario) if result.outcome == "ok" else [result.outcome]
+    judge = robot_judge(scenario.model)
+    summary |= judge.judge(scenario, plant, result, summary)
+    summary["unmet"] = (
+        judge.unmet(summary, scenario) if result.outcome == "ok" else [result.outcome]
+    )
     summary["success"] = not summary["unmet"]
     return summary
-
-
-def unmet(summary: dict[str, Any], scenario: Scenario) -> list[str]:
-    """The parts of the scenario's success criterion a run that did not fall missed."""
-    c, out = scenario.success, list[str]()
-    if "distance_m" not in summary or not c.walk:
-        return out
-    distance, clearance = summary["distance_m"], summary["min_swing_clearance_mm"]
-    if not summary["steps"]:
-        out.append("no steps")
-    if summary["speed_mps"] < c.min_speed_mps:
-        out.append(
-            f"speed {round(1000 * summary['speed_mps'], 1) + 0.0:.1f} mm/s < "
-            f"{1000 * c.min_speed_mps:.1f} mm/s ({round(distance, 2) + 0.0:.2f} m in "
-            f"{summary['sim_s']:g} s)"
-        )
-    if summary["steps"] and abs(summary["lateral_m"]) > c.max_lateral_fraction * max(distance, 0):
-        out.append(
-            f"lateral drift {summary['lateral_m']:.3f} m > {c.max_lateral_fraction:.0%} of the distance"
-        )
-    if clearance is not None and clearance < c.min_clearance_mm:
-        out.append(f"swing clearance {clearance:.1f} mm < {c.min_clearance_mm} mm")
-    if summary["saturation"] > c.max_saturation:
-        out.append(f"saturation {summary['saturation']:.3f} > {c.max_saturation}")
-    return out
-
-
-def settling_time(t: np.ndarray, theta: np.ndarray, start_s: float) -> float | None:
-    """[s] after `start_s`, when theta last left a band of 5 % of its change around its final value."""
-    after = t >= start_s
-    if not after.any():
-        return None
-    change = abs(theta[-1] - theta[after][0])
-    if change == 0.0:
-        return 0.0
-    outside = np.nonzero(after & (np.abs(theta - theta[-1]) > SETTLING_BAND * change))[0]
-    return float(t[outside[-1]] - start_s) if outside.size else 0.0

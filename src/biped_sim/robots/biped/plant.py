@@ -10,8 +10,8 @@ import mujoco
 import numpy as np
 
 from biped_sim.arith import arccos, arctan2, rotated, rows_times, times
+from biped_sim.robots.biped.metrics import frame_sole, on_floor, support
 from biped_sim.scenario import Scenario
-from biped_sim.sim.metrics import frame_sole, on_floor, support
 from biped_sim.sim.model import CELLS, MOTORS, G, slope_quat
 from biped_sim.sim.plant import FALLEN_RAD, Plant
 
