@@ -9,6 +9,7 @@ quoted figures within the bands beside them.
 
 from __future__ import annotations
 
+import math
 import re
 from pathlib import Path
 from typing import Any
@@ -22,7 +23,7 @@ from biped_sim.experiments.replicas import Spread, replicas
 from biped_sim.experiments.sweep_spec import VARIANT, load_spec
 from biped_sim.experiments.sweeps import run_many
 from biped_sim.paths import SWEEP_DIR
-from biped_sim.sim.metrics import DOUBLE, LEFT, RIGHT
+from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 NUMBER = r"[-+]?\d+\.\d+"
@@ -162,17 +163,39 @@ def results() -> dict[str, Any]:
     return dict(zip(jobs, run_many(list(jobs.values())), strict=True))
 
 
+REPLICATED = re.compile(rf"(?P<verdict>.+) \d+/\d+ (?P<low>{NUMBER})(?:-(?P<high>{NUMBER}))?( s)?")
+"""A verdict of a cell stated by its replicas: "walks 5/8 3.05-3.09", "fell 3/8 3.2-3.9 s"."""
+
+
+def spans(text: str) -> dict[str, tuple[float, float]]:
+    """A replicated cell's verdicts, each with the range of its distances or fall moments."""
+    out = {}
+    for part in text.split("; "):
+        m = REPLICATED.fullmatch(part)
+        assert m, f"not a replicated cell: {text}"
+        out[m["verdict"]] = (float(m["low"]), float(m["high"] or m["low"]))
+    return out
+
+
 @pytest.mark.parametrize("name", list(CASES))
 def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
+    """A single run's cell reads as the table does; a cell stated by its replicas (at an edge)
+    holds the run itself (replica 0) among them: one of their verdicts, within its range."""
     marker, line, column, quoted = CASES[name]
     readme = readme_table(marker)[1][line][column]
     s = results[name].summary
     now = cell(s)
-    words = [re.sub(NUMBER, "#", x) for x in (readme, now)]
-    assert words[0] == words[1], (name, readme, now)
-    was, got = (float(re.findall(NUMBER, x)[0]) for x in (readme, now))
-    band = 0.5 if readme.startswith("fell") else 0.05 * abs(was)
-    assert abs(got - was) <= band, (name, readme, now)
+    got = float(re.findall(NUMBER, now)[0])
+    band = 0.5 if now.startswith("fell") else 0.05 * abs(got)
+    if "/" in readme:
+        verdict = now.rsplit(" ", 2 if now.startswith("fell") else 1)[0]
+        low, high = spans(readme).get(verdict, (math.inf, -math.inf))
+        assert low - band <= got <= high + band, (name, readme, now)
+    else:
+        words = [re.sub(NUMBER, "#", x) for x in (readme, now)]
+        assert words[0] == words[1], (name, readme, now)
+        was = float(re.findall(NUMBER, readme)[0])
+        assert abs(got - was) <= band, (name, readme, now)
     for key, (value, tolerance) in quoted.items():
         assert s[key] is not None and abs(s[key] - value) <= tolerance, (name, key, s[key], value)
 
