@@ -50,22 +50,11 @@ def load_settings(
 
 
 def check_scenario(scenario: Scenario, source: str) -> None:
-    """What the field types cannot say: the model's own cells, the pendulum's plane."""
-    from biped_sim.robots import cell_names, load_robot  # MuJoCo: imported only when needed
+    """What the field types cannot say: the robot's own checks (`robots.ROBOTS`), its cells."""
+    from biped_sim.robots import cell_names, load_robot, robot_check  # MuJoCo: only when needed
 
-    if scenario.model == "pendulum" and scenario.cross_slope_deg:
-        raise ConfigError(
-            source,
-            "cross_slope_deg",
-            f"expected 0 for the planar pendulum model (got {scenario.cross_slope_deg!r})",
-        )
+    robot_check(scenario.model)(scenario, source)
     hardware = scenario.hardware
-    if scenario.model == "pendulum" and hardware.actuators != "ideal":
-        raise ConfigError(
-            source,
-            "hardware.actuators",
-            f"expected 'ideal' for the two-link model of Fig. 2 (got {hardware.actuators!r})",
-        )
     if hardware.actuators == "ideal" and hardware.armature_scale != 1.0:
         raise ConfigError(
             source,

@@ -17,22 +17,30 @@ from biped_sim.paths import ROBOT_DIR
 from biped_sim.plugins import load_class
 
 if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from biped_sim.scenario import Scenario
     from biped_sim.sim.plant import Plant
 
 
 @dataclass(frozen=True)
 class RobotKind:
     """A robot's parts: the segment an external force and a payload act on, its plant as
-    `"module:Class"` and its judge's module (`judge` and `unmet`)."""
+    `"module:Class"`, its judge's module (`judge` and `unmet`) and the checks of a scenario of
+    it beyond the settings' types (`"module:function"`, or None)."""
 
     body: str
     plant: str
     judge: str
+    check: str | None = None
 
 
 ROBOTS = {
     "pendulum": RobotKind(
-        "body", "biped_sim.robots.pendulum.plant:PendulumPlant", "biped_sim.robots.pendulum.judge"
+        "body",
+        "biped_sim.robots.pendulum.plant:PendulumPlant",
+        "biped_sim.robots.pendulum.judge",
+        "biped_sim.robots.pendulum:check",
     ),
     "biped": RobotKind(
         "torso", "biped_sim.robots.biped.plant:BipedPlant", "biped_sim.robots.biped.judge"
@@ -52,6 +60,12 @@ def robot_judge(kind: str) -> ModuleType:
     """The judge of robot `kind`: its `judge` (its part of a run's summary) and `unmet` (the
     parts of the scenario's success criterion a run missed)."""
     return importlib.import_module(ROBOTS[kind].judge)
+
+
+def robot_check(kind: str) -> Callable[[Scenario, str], None]:
+    """Robot `kind`'s own checks of a scenario (a one-line `ConfigError`), if it has any."""
+    name = ROBOTS[kind].check
+    return load_class(name, f"robot {kind!r}") if name else lambda scenario, source: None
 
 
 def load_robot(kind: str = "biped") -> mujoco.MjModel:
