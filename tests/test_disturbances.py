@@ -17,8 +17,8 @@ from biped_sim.cli import main
 from biped_sim.scenario import Fault
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import CELLS, G, home_state, load_scene, slope_quat
-from biped_sim.sim.run import build
 from biped_sim.sim.sensing import LoadCellFaults
+from biped_sim.sim.stepper import build
 
 
 def floor_axes(slope_deg: float, cross_slope_deg: float) -> np.ndarray:

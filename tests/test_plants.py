@@ -14,7 +14,7 @@ from biped_sim.api import load_scenario, simulate
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import CELLS, PendulumParams, load_scene
-from biped_sim.sim.run import build
+from biped_sim.sim.stepper import build
 
 
 @pytest.mark.parametrize("slope_deg", [0.0, 5.0])

@@ -4,6 +4,7 @@ moving, and one-line errors where the machine cannot draw."""
 from __future__ import annotations
 
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -179,10 +180,13 @@ def test_view_without_a_display_says_so_in_one_line(
     )
 
 
-@pytest.mark.skipif(
+needs_xvfb = pytest.mark.skipif(
     shutil.which("Xvfb") is None, reason="Xvfb is not installed (apt-get install xvfb)"
 )
-def test_view_runs_the_walking_controller_under_xvfb() -> None:
+
+
+def view_under_xvfb(*args: str) -> subprocess.CompletedProcess[str]:
+    """`biped-sim view ARGS` on a virtual display."""
     xvfb = subprocess.Popen(
         ["Xvfb", "-displayfd", "1", "-screen", "0", "640x480x24", "-nolisten", "tcp"],
         stdout=subprocess.PIPE,
@@ -192,8 +196,8 @@ def test_view_runs_the_walking_controller_under_xvfb() -> None:
     try:
         assert xvfb.stdout is not None
         display = f":{xvfb.stdout.readline().strip()}"
-        out = subprocess.run(
-            [sys.executable, "-m", "biped_sim.cli", "view", "flat", "--seconds", "1"],
+        return subprocess.run(
+            [sys.executable, "-m", "biped_sim.cli", "view", *args],
             env=_env(DISPLAY=display, MUJOCO_GL="glfw", WAYLAND_DISPLAY=None),
             capture_output=True,
             text=True,
@@ -203,5 +207,20 @@ def test_view_runs_the_walking_controller_under_xvfb() -> None:
     finally:
         xvfb.terminate()
         xvfb.wait(timeout=10)
+
+
+@needs_xvfb
+def test_view_runs_the_walking_controller_under_xvfb() -> None:
+    out = view_under_xvfb("flat", "--seconds", "1")
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("flat / walk: 1.0 s simulated in the viewer in ")
+    assert "fell" not in out.stdout
+
+
+@needs_xvfb
+def test_the_viewer_runs_the_scenarios_push_and_judges_the_fall() -> None:
+    """The viewer steps as `simulate` does: a 6 N s push to the left at 0.5 s fells the robot."""
+    sets = ["--set", "push.impulse_ns=[0.0, 6.0, 0.0]", "--set", "push.start_s=0.5"]
+    out = view_under_xvfb("flat", "--seconds", "3", *sets)
+    assert out.returncode == 0, out.stderr
+    assert re.search(r", fell at [0-9.]+ s$", out.stdout.strip()), out.stdout

@@ -177,7 +177,7 @@ def cmd_view(args: argparse.Namespace) -> int:
         args.scenario, _sets(args.set), args.controller
     )
     v = view(scenario, controller, args.seconds)
-    fell = f", fell at {v.fell_at_s:.2f} s" if v.fell_at_s is not None else ""
+    fell = f", {v.outcome} at {v.fell_at_s:.2f} s" if v.fell_at_s is not None else ""
     print(
         f"{spath.stem} / {cpath.stem}: {v.sim_s:.1f} s simulated in the viewer in {v.wall_s:.1f} s{fell}"
     )

@@ -24,8 +24,7 @@ from biped_sim.robots import ROBOTS
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.plant import describe
-from biped_sim.sim.run import advance, substeps
-from biped_sim.sim.sensing import Observation
+from biped_sim.sim.stepper import Stepper
 
 FALL_PENALTY = -1.0  # [m-equivalent] added to the reward of the step that falls
 
@@ -67,27 +66,23 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             self.scenario if seed is None else self.scenario.model_copy(update={"seed": seed})
         )
         self.plant = BipedPlant(scenario, self.cutoff_hz, self.rate_hz)
-        self.plant.reset()
-        self.k, self.nsub = 0, substeps(self.plant, self.rate_hz)
+        self.stepper = Stepper(self.plant, self.rate_hz)
         self.x = self._forward()
         return self._observe()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        plant, data = self.plant, self.plant.data
         limits = self.robot.torque_limits
-        data.ctrl[:] = np.clip(np.asarray(action, dtype=float), -limits, limits)
-        outcome = advance(plant, self.nsub)  # the judge's, as in `simulate`
-        self.k += 1
+        self.stepper.act(np.clip(np.asarray(action, dtype=float), -limits, limits))
+        outcome = self.stepper.advance()  # the judge's, as in `simulate`
         x, self.x = self.x, self._forward()
         reward = self.x - x + (FALL_PENALTY if outcome == "fell" else 0.0)
         obs, info = self._observe()
         info["outcome"] = outcome
-        return obs, reward, outcome != "ok", self.k >= self.nsteps, info
+        return obs, reward, outcome != "ok", self.stepper.k >= self.nsteps, info
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
         """The sensors now, after the external force of this control step is set."""
-        self.plant.apply_forces(self.k)
-        obs: Observation = self.plant.sensors.observe(self.plant.data)
+        obs = self.stepper.observe()
         return np.concatenate([obs.q, obs.qd, obs.load]), {"time": obs.time}
 
     def _forward(self) -> float:

@@ -32,7 +32,8 @@ import mujoco
 
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import home_state, load_scene
-from biped_sim.sim.run import build, simulate
+from biped_sim.sim.run import simulate
+from biped_sim.sim.stepper import build
 
 REFERENCE_PHYSICS = {
     "timestep": 0.0005,  # [s]

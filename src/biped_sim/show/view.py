@@ -3,7 +3,8 @@ the robot can be pushed with the mouse and seen to recover.
 
 Push: double-click a body to select it, then Ctrl + right-drag to pull it (Ctrl + left-drag to
 twist it). The viewer applies the push through `xfrc_applied` at each sync, which clears it first;
-the scenario's own constant force is added back after each sync.
+the run is the stepper's (`sim.stepper`), as `simulate`'s: the scenario's force, push and faults,
+the fall test and the divergence check, with the mouse's pull added on the torso.
 """
 
 from __future__ import annotations
@@ -18,12 +19,11 @@ from typing import Any
 import glfw
 import mujoco
 import mujoco.viewer
-import numpy as np
 
 from biped_sim.errors import DisplayError
 from biped_sim.scenario import Scenario
 from biped_sim.show.display import glfw_reason, has_display
-from biped_sim.sim.run import build, control, substeps
+from biped_sim.sim.stepper import Stepper, build
 
 SYNC_HZ = 60.0  # [1/s] how often the viewer takes the state and the mouse's push
 
@@ -34,7 +34,8 @@ class Viewed:
 
     sim_s: float  # [s] simulated
     wall_s: float  # [s] on the clock, from the window's opening (more than sim_s if it lagged)
-    fell_at_s: float | None  # [s] when the robot first fell, None if it did not
+    fell_at_s: float | None  # [s] when the robot first fell or MuJoCo diverged, None if neither
+    outcome: str = "ok"  # the stepper's: "ok", "fell" or "diverged" (it ran on after either)
 
 
 def view(scenario: Scenario, controller: Any, seconds: float | None = None) -> Viewed:
@@ -47,10 +48,8 @@ def view(scenario: Scenario, controller: Any, seconds: float | None = None) -> V
         )
     plant, ctrl, robot = build(scenario, controller)
     model, data = plant.model, plant.data
-    plant.reset()
-    nsub = substeps(plant, robot.rate_hz)
+    stepper = Stepper(plant, robot.rate_hz)
     steps_per_sync = max(1, round(robot.rate_hz / SYNC_HZ))
-    force = np.array(scenario.force_n, dtype=float)
     with warnings.catch_warnings(record=True) as caught:  # GLFW warns why it cannot start
         warnings.simplefilter("always")
         if not glfw.init():
@@ -60,7 +59,6 @@ def view(scenario: Scenario, controller: Any, seconds: float | None = None) -> V
     before = set(threading.enumerate())
     handle = mujoco.viewer.launch_passive(model, data)
     ui_threads = set(threading.enumerate()) - before
-    fell_at = None
     with handle as viewer:
         with viewer.lock():
             viewer.cam.type = mujoco.mjtCamera.mjCAMERA_TRACKING
@@ -68,14 +66,14 @@ def view(scenario: Scenario, controller: Any, seconds: float | None = None) -> V
         wall0, sim0 = time.perf_counter(), data.time
         while viewer.is_running() and (seconds is None or data.time - sim0 < seconds):
             viewer.sync()
-            if data.time >= scenario.force_start_s:
-                data.xfrc_applied[plant.body_id, :3] += force
+            pull = data.xfrc_applied[plant.body_id, :3].copy()  # the mouse's, on the torso
             for _ in range(steps_per_sync):
-                control(plant, ctrl)
-                mujoco.mj_step(model, data, nsub)
-            if fell_at is None and plant.fallen():
-                fell_at = data.time
+                obs = stepper.observe()
+                data.xfrc_applied[plant.body_id, :3] += pull
+                stepper.act(ctrl.step(obs))
+                stepper.advance()
             time.sleep(max(0.0, data.time - sim0 - (time.perf_counter() - wall0)))
     for thread in ui_threads:  # let the window close before the interpreter exits
         thread.join(timeout=10.0)
-    return Viewed(data.time - sim0, time.perf_counter() - wall0, fell_at)
+    wall_s = time.perf_counter() - wall0
+    return Viewed(data.time - sim0, wall_s, stepper.fell_at, stepper.outcome)

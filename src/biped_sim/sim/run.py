@@ -1,4 +1,4 @@
-"""The run loop: sense, control, step; detect falls and divergence; summarise the run."""
+"""A run: the stepper's control periods (`sim.stepper`) recorded, and the run summarised."""
 
 from __future__ import annotations
 
@@ -11,15 +11,12 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from biped_sim.control.registry import make
-from biped_sim.robots import plant_class, robot_judge
+from biped_sim.robots import robot_judge
 from biped_sim.scenario import Scenario
-from biped_sim.scenario import substeps as physics_substeps
-from biped_sim.sim.controller import Controller, Robot
 from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.model import physics_of
 from biped_sim.sim.plant import Plant
-from biped_sim.sim.sensing import Observation
+from biped_sim.sim.stepper import Stepper, build
 
 OUTCOMES = {
     "ok": "ran its whole time without falling (and, where the scenario asks, settled)",
@@ -28,9 +25,6 @@ OUTCOMES = {
     "unsettled": "ran its whole time but was still moving where the scenario asks it to settle",
 }
 """What each outcome word means; one meaning each, whatever controller ran."""
-
-
-DEFAULT_RATE_HZ = 1000.0  # [Hz] a controller object's control rate when it states none
 
 
 @dataclass
@@ -51,44 +45,6 @@ class RunResult:
         return bool(self.summary["success"])
 
 
-def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot]:
-    """The plant of the scenario's model, the controller (from a controller file's settings,
-    through the registry, or a `Controller` object as it is) reset for the robot it runs."""
-    ctrl = controller if isinstance(controller, Controller) else make(controller)
-    settings = None if ctrl is controller else controller
-    rate_hz = float(getattr(settings or ctrl, "rate_hz", DEFAULT_RATE_HZ))
-    if settings is None:
-        cutoff_hz = getattr(ctrl, "filter_cutoff_hz", 0.0)
-    else:  # a registered type's settings may leave the filter out: off
-        cutoff_hz = getattr(getattr(settings, "filter", None), "cutoff_hz", 0.0)
-    plant = plant_class(scenario.model)(scenario, cutoff_hz, rate_hz)
-    robot = plant.robot(rate_hz)
-    ctrl.reset(robot)
-    return plant, ctrl, robot
-
-
-def substeps(plant: Plant, rate_hz: float) -> int:
-    """Physics steps per control period (`settings.substeps`)."""
-    return physics_substeps(float(plant.model.opt.timestep), rate_hz, "scenario")
-
-
-def control(plant: Plant, ctrl: Controller) -> tuple[Observation, np.ndarray]:
-    """Sense and command: the controller's motor torques from what the robot senses now."""
-    obs = plant.sensors.observe(plant.data)
-    u = ctrl.step(obs)
-    plant.data.ctrl[:] = u
-    return obs, u
-
-
-def advance(plant: Plant, nsub: int) -> str:
-    """One control period of physics, `nsub` MuJoCo steps, and the outcome it leaves the run in:
-    "ok", "diverged" (MuJoCo warned; it has reset the state) or "fell" (the plant's fall test)."""
-    mujoco.mj_step(plant.model, plant.data, nsub)
-    if any(plant.data.warning.number.tolist()):  # a list: numpy's any() costs 1 us more
-        return "diverged"
-    return "fell" if plant.fallen() else "ok"
-
-
 Monitor = Callable[[dict[str, np.ndarray]], None]
 """Receives the latest recorded row of every series (a live viewer)."""
 
@@ -107,8 +63,7 @@ def simulate(
     rate_hz, spec = robot.rate_hz, probes_of(ctrl)
     probe = getattr(ctrl, "probe", None) if spec else None
     model, data = plant.model, plant.data
-    plant.reset()
-    nsub = substeps(plant, rate_hz)
+    stepper = Stepper(plant, rate_hz)
     nsteps = math.ceil(scenario.seconds * rate_hz)
     # Preallocated rows, filled in place each control step (`k` rows by the end).
     times = np.empty(nsteps)
@@ -118,14 +73,13 @@ def simulate(
     buffers = {"time": times, "ctrl": applied, "load": loads}
     plant.start_recording(nsteps)
     forces_out = data.actuator_force  # a view, read in place
-    outcome, fell_at, warning = "ok", None, None
     watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
     wall0 = time.perf_counter()
     bar = progress_bar(scenario.seconds, names) if progress else None
     k = -1
     for k in range(nsteps):
-        plant.apply_forces(k)
-        obs, u = control(plant, ctrl)
+        obs = stepper.observe()
+        u = stepper.act(ctrl.step(obs))
         times[k] = data.time
         applied[k] = forces_out if k else u
         loads[k] = obs.load
@@ -135,13 +89,7 @@ def simulate(
         if watch is not None and k % every == 0:
             row = slice(k, k + 1)
             watch(columns(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
-        start = data.time
-        outcome = advance(plant, nsub)
-        if outcome == "diverged":  # MuJoCo resets the state on a bad qpos, qvel or qacc
-            fell_at, warning = start, mujoco_warning(data, start)
-            break
-        if outcome == "fell":
-            fell_at = data.time
+        if stepper.advance() != "ok":
             break
         if bar is not None and k % 100 == 0:
             bar.update(round(min(100, nsteps - k) / rate_hz, 3))
@@ -149,21 +97,12 @@ def simulate(
         bar.close()
     n = k + 1
     series = columns(buffers, probes, spec, slice(0, n)) | plant.truth(n)
-    result = RunResult(names[0], names[1], outcome, fell_at, series, settings=scenario)
+    result = RunResult(
+        names[0], names[1], stepper.outcome, stepper.fell_at, series, settings=scenario
+    )
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
-    result.summary["warning"] = warning
+    result.summary["warning"] = stepper.warning
     return result
-
-
-def mujoco_warning(data: mujoco.MjData, start_s: float) -> dict[str, Any]:
-    """The first MuJoCo warning that fired: its `mjtWarning` name, MuJoCo's text, and the start
-    of the control step [s] in which it fired."""
-    kind = int(np.flatnonzero(data.warning.number)[0])
-    return {
-        "kind": mujoco.mjtWarning(kind).name,
-        "text": mujoco.mju_warningText(kind, int(data.warning.lastinfo[kind])),
-        "at_s": start_s,
-    }
 
 
 def progress_bar(seconds: float, names: tuple[str, str]) -> Any:

@@ -1,0 +1,89 @@
+"""The one stepper: a run's control periods as the real robot lives them, used by `simulate`,
+the viewer and the Gymnasium environment alike. Each period: `observe` (the scenario's force and
+push applied, the sensors read), `act` (the motors' command), `advance` (the physics, then the
+judge's outcome: the fall test and MuJoCo's divergence check)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+
+from biped_sim.control.registry import make
+from biped_sim.robots import plant_class
+from biped_sim.scenario import Scenario
+from biped_sim.scenario import substeps as physics_substeps
+from biped_sim.sim.controller import Controller, Robot
+from biped_sim.sim.plant import Plant
+from biped_sim.sim.sensing import Observation
+
+DEFAULT_RATE_HZ = 1000.0  # [Hz] a controller object's control rate when it states none
+
+
+class Stepper:
+    """A plant reset to its home pose, stepped a control period at a time; `outcome` is "ok"
+    until the plant falls or MuJoCo diverges (`fell_at`, the moment; `warning`, MuJoCo's)."""
+
+    def __init__(self, plant: Plant, rate_hz: float) -> None:
+        self.plant, self.data = plant, plant.data
+        plant.reset()
+        self.nsub = substeps(plant, rate_hz)
+        self.k = 0  # the control period
+        self.outcome, self.fell_at = "ok", None
+        self.warning: dict[str, Any] | None = None
+
+    def observe(self) -> Observation:
+        """The sensors now, after this period's external force and push are set."""
+        self.plant.apply_forces(self.k)
+        return self.plant.sensors.observe(self.data)
+
+    def act(self, u: np.ndarray) -> np.ndarray:
+        """Command the motors' torques [N m] for this period."""
+        self.data.ctrl[:] = u
+        return u
+
+    def advance(self) -> str:
+        """One control period of physics and the outcome it leaves the run in: "ok", "diverged"
+        (MuJoCo warned; it has reset the state) or "fell" (the plant's fall test)."""
+        start = self.data.time
+        mujoco.mj_step(self.plant.model, self.data, self.nsub)
+        self.k += 1
+        if any(self.data.warning.number.tolist()):  # a list: numpy's any() costs 1 us more
+            self.outcome, self.fell_at = "diverged", start
+            self.warning = mujoco_warning(self.data, start)
+        elif self.plant.fallen():
+            self.outcome, self.fell_at = "fell", self.data.time
+        return self.outcome
+
+
+def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot]:
+    """The plant of the scenario's model, the controller (from a controller file's settings,
+    through the registry, or a `Controller` object as it is) reset for the robot it runs."""
+    ctrl = controller if isinstance(controller, Controller) else make(controller)
+    settings = None if ctrl is controller else controller
+    rate_hz = float(getattr(settings or ctrl, "rate_hz", DEFAULT_RATE_HZ))
+    if settings is None:
+        cutoff_hz = getattr(ctrl, "filter_cutoff_hz", 0.0)
+    else:  # a registered type's settings may leave the filter out: off
+        cutoff_hz = getattr(getattr(settings, "filter", None), "cutoff_hz", 0.0)
+    plant = plant_class(scenario.model)(scenario, cutoff_hz, rate_hz)
+    robot = plant.robot(rate_hz)
+    ctrl.reset(robot)
+    return plant, ctrl, robot
+
+
+def substeps(plant: Plant, rate_hz: float) -> int:
+    """Physics steps per control period (`settings.substeps`)."""
+    return physics_substeps(float(plant.model.opt.timestep), rate_hz, "scenario")
+
+
+def mujoco_warning(data: mujoco.MjData, start_s: float) -> dict[str, Any]:
+    """The first MuJoCo warning that fired: its `mjtWarning` name, MuJoCo's text, and the start
+    of the control step [s] in which it fired."""
+    kind = int(np.flatnonzero(data.warning.number)[0])
+    return {
+        "kind": mujoco.mjtWarning(kind).name,
+        "text": mujoco.mju_warningText(kind, int(data.warning.lastinfo[kind])),
+        "at_s": start_s,
+    }
