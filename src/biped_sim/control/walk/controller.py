@@ -36,20 +36,10 @@ from biped_sim.control.kinematics import (
     SIDES,
     Kinematics,
 )
-from biped_sim.control.laws import (
-    GRAVITY,
-    gains_of,
-)
 from biped_sim.control.walk.gait import Phase, PhaseMachine
 from biped_sim.control.walk.params import (
-    DoubleLaw,
-    Gravity,
-    HipsLaw,
     Record,
-    SagittalLaw,
-    SingleLaw,
-    SwingAnkleLaw,
-    WalkLaws,
+    laws_of,
     plain,
 )
 from biped_sim.control.walk.phases import U_ROLL, U_SWING, double_support, single_support, switching
@@ -57,7 +47,7 @@ from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import PHASES, WalkPhase, kept_kf, window_table
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS, G
-from biped_sim.sim.sensing import LowPass, Observation, first_order
+from biped_sim.sim.sensing import Observation, first_order
 
 PROBES = (
     ("phase", 0, int),
@@ -83,42 +73,12 @@ class WalkBalance:
     def reset(self, robot: Robot) -> None:
         """A fresh gait, in double support shifting toward the left foot, for `robot`."""
         s = self.settings
-        ds, ss, sg, hips, sw = s.double_support, s.single_support, s.sagittal, s.hips, s.swing_ankle
+        sg = s.sagittal
         self.kin = Kinematics(robot.model)
         self.weight = self.kin.total_mass * G
         self.machine = PhaseMachine(s, self.weight)
         self.dt = 1.0 / s.rate_hz
-        filters = [LowPass(s.gravity_cop_cutoff_hz, s.rate_hz, 1) for _ in range(2)]
-        lowpassed = tuple((f.on, f.step, f.steady, f.state) for f in filters)
-        self.laws = WalkLaws(  # the settings as the phases' compiled functions take them
-            double=DoubleLaw(gains_of(ds.balance), ds.duration_s, ds.pitch_kp, ds.pitch_kd),
-            single=SingleLaw(
-                gains_of(ss.balance),
-                ss.p_d_m,
-                ss.slant_m,
-                ss.slant_start_s,
-                ss.pitch_kp,
-                ss.pitch_kd,
-            ),
-            hips=HipsLaw(
-                hips.swing_rad,
-                hips.swing_s,
-                hips.swing_kp,
-                hips.swing_kd,
-                hips.sway_kp,
-                hips.sway_kd,
-                hips.lift_rad,
-                hips.lift_s,
-                hips.sway_feedforward,
-                hips.swing_grip_n,
-            ),
-            swing_ankle=SwingAnkleLaw(sw.kp, sw.kd, sw.soften_after_s, sw.soften),
-            sagittal=SagittalLaw(
-                sg.mode == "cop", gains_of(sg.balance), sg.balance.theta_d, sg.p_d_m
-            ),
-            gravity=Gravity(GRAVITY.index(s.gravity), (lowpassed[0], lowpassed[1])),
-            dt=self.dt,
-        )
+        self.laws = laws_of(s)
         self.plain_laws = plain(self.laws)
         # Online gain keeping: each phase's kf window by side, tabulated from the own model.
         self.windows = (

@@ -8,7 +8,10 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from biped_sim.control.laws import GRAVITY, gains_of
+from biped_sim.control.walk.settings import WalkController
 from biped_sim.jit import njit
+from biped_sim.sim.sensing import LowPass
 
 Gains3 = tuple[float, float, float]  # (kp, kd, kf), `laws.gains_of`
 
@@ -95,6 +98,36 @@ class WalkLaws(NamedTuple):
     sagittal: SagittalLaw
     gravity: Gravity
     dt: float
+
+
+def laws_of(s: WalkController) -> WalkLaws:
+    """A walk controller file's settings as the compiled laws take them, each filter of `cop`'s
+    P_CoP fresh."""
+    ds, ss, sg, hips, sw = s.double_support, s.single_support, s.sagittal, s.hips, s.swing_ankle
+    filters = [LowPass(s.gravity_cop_cutoff_hz, s.rate_hz, 1) for _ in range(2)]
+    lowpassed = tuple((f.on, f.step, f.steady, f.state) for f in filters)
+    return WalkLaws(
+        double=DoubleLaw(gains_of(ds.balance), ds.duration_s, ds.pitch_kp, ds.pitch_kd),
+        single=SingleLaw(
+            gains_of(ss.balance), ss.p_d_m, ss.slant_m, ss.slant_start_s, ss.pitch_kp, ss.pitch_kd
+        ),
+        hips=HipsLaw(
+            hips.swing_rad,
+            hips.swing_s,
+            hips.swing_kp,
+            hips.swing_kd,
+            hips.sway_kp,
+            hips.sway_kd,
+            hips.lift_rad,
+            hips.lift_s,
+            hips.sway_feedforward,
+            hips.swing_grip_n,
+        ),
+        swing_ankle=SwingAnkleLaw(sw.kp, sw.kd, sw.soften_after_s, sw.soften),
+        sagittal=SagittalLaw(sg.mode == "cop", gains_of(sg.balance), sg.balance.theta_d, sg.p_d_m),
+        gravity=Gravity(GRAVITY.index(s.gravity), (lowpassed[0], lowpassed[1])),
+        dt=1.0 / s.rate_hz,
+    )
 
 
 def plain(laws: WalkLaws) -> tuple[Any, ...]:

@@ -34,7 +34,16 @@ from biped_sim.control.laws import (
     gravity_model,
 )
 from biped_sim.control.references import blend, lift_bump, quintic_from
-from biped_sim.control.walk.params import Gravity, Record, SagittalLaw, Sensed, named
+from biped_sim.control.walk.params import (
+    Gravity,
+    HipsLaw,
+    Record,
+    SagittalLaw,
+    Sensed,
+    SwingAnkleLaw,
+    WalkLaws,
+    named,
+)
 from biped_sim.control.walk.sway import (
     ROLL_HINGES,
     dot4,
@@ -194,17 +203,48 @@ def double_support(
     u = np.zeros(len(MOTORS))
     sway_actuators(sway_torques(j, tau_phi), u)
     u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
-    cop_x = math.nan
-    if laws.sagittal.cop:
-        tau_x, cop_x, sag_integral = sagittal(
-            pose, tree, q, qd, load, both_feet, side, laws.sagittal, sag_integral, gravity, dt
-        )
-        for foot in (LEFT, RIGHT):
-            u[U_PITCH[foot]] = -tau_x / 2.0  # the body gets minus the joint torque
-    else:
-        for foot in (LEFT, RIGHT):
-            u[U_PITCH[foot]] = hold_square(law.pitch_kp, law.pitch_kd, q, qd, foot)
+    pitches = (law.pitch_kp, law.pitch_kd)
+    cop_x, sag_integral = ankle_pitches(
+        sensed, q, qd, both_feet, side, laws, pitches, sag_integral, u
+    )
     return u, start, integral, sag_integral, Record(cop_x, p_cop, p_d, side, tau_phi, g)
+
+
+@njit
+def ankle_pitches(
+    sensed: Sensed,
+    q: np.ndarray,
+    qd: np.ndarray,
+    feet: np.ndarray,
+    side: int,
+    laws: WalkLaws,
+    square: tuple[float, float],
+    sag_integral: float,
+    u: np.ndarray,
+) -> tuple[float, float]:
+    """The support `feet`'s ankle pitches into `u`: eq. (24) on their sagittal CoP, each taking
+    its share, or each sole held square to the torso (PD `square`, kp and kd). Returns the
+    sagittal CoP (NaN when held square) and the sagittal integral."""
+    if not laws.sagittal.cop:
+        for foot in feet:
+            u[U_PITCH[foot]] = hold_square(square[0], square[1], q, qd, foot)
+        return math.nan, sag_integral
+    tau_x, cop_x, sag_integral = sagittal(
+        sensed.pose,
+        sensed.tree,
+        q,
+        qd,
+        sensed.load,
+        feet,
+        side,
+        laws.sagittal,
+        sag_integral,
+        laws.gravity,
+        laws.dt,
+    )
+    for foot in feet:
+        u[U_PITCH[foot]] = -tau_x / len(feet)  # the body gets minus the joint torque
+    return cop_x, sag_integral
 
 
 @njit
@@ -225,16 +265,9 @@ def single_support(
     and the `Record` (`sensed` and `plain_laws` as `double_support`'s)."""
     sensed, laws = Sensed(*sensed), named(plain_laws)
     pose, tree, load = sensed.pose, sensed.tree, sensed.load
-    law, hips, swing_ankle, gravity, dt = (
-        laws.single,
-        laws.hips,
-        laws.swing_ankle,
-        laws.gravity,
-        laws.dt,
-    )
+    law, gravity, dt = laws.single, laws.gravity, laws.dt
     q, qd = joint_angles(sensed.q), joint_angles(sensed.qd)  # the eight hinges'
     total_mass = tree[TOTAL_MASS]
-    swing = 1 - support
     toward_support = 1.0 if support == LEFT else -1.0  # the support foot's side, in y
     sole = sole_frame(pose, tree, support)
     at = 4 * support
@@ -261,22 +294,54 @@ def single_support(
     u[U_ROLL[support]] = balance_torque(
         law.gains, theta_error, qd[ANKLE_ROLL[support]], integral, g
     )
-    cop_x = math.nan
-    if laws.sagittal.cop:
-        tau_x, cop_x, sag_integral = sagittal(
-            pose, tree, q, qd, load, foot, support, laws.sagittal, sag_integral, gravity, dt
-        )
-        u[U_PITCH[support]] = -tau_x  # the body gets minus the joint torque
-    else:
-        u[U_PITCH[support]] = hold_square(law.pitch_kp, law.pitch_kd, q, qd, support)
-    # Hip swing: a quintic to +-swing_rad, PD without gravity compensation.
+    pitches = (law.pitch_kp, law.pitch_kd)
+    cop_x, sag_integral = ankle_pitches(
+        sensed, q, qd, foot, support, laws, pitches, sag_integral, u
+    )
+    u[U_SWING] = hip_swing(laws.hips, q, qd, load[at : at + 4], support, elapsed, swing_start)
+    u[U_SWAY] = hip_sway(laws.hips, sensed, q, qd, sole, support, elapsed)
+    swing_sole(laws.swing_ankle, q, qd, support, elapsed, u)
+    return u, integral, sag_integral, Record(cop_x, p_cop, p_d, support, u[U_ROLL[support]], g)
+
+
+@njit
+def hip_swing(
+    hips: HipsLaw,
+    q: np.ndarray,
+    qd: np.ndarray,
+    sole_load: np.ndarray,
+    support: int,
+    elapsed: float,
+    swing_start: float,
+) -> float:
+    """The hip swing's torque: a quintic from `swing_start` to +-swing_rad, PD without gravity
+    compensation, scaled by the support sole's grip (its second-most-loaded cell over
+    `swing_grip_n`) if that is set."""
+    toward_support = 1.0 if support == LEFT else -1.0
     h_d, h_rate = blend(swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed)
     h = HIP_PITCH[LEFT]
-    u[U_SWING] = hips.swing_kp * (h_d - q[h]) - hips.swing_kd * (qd[h] - h_rate)
+    torque = hips.swing_kp * (h_d - q[h]) - hips.swing_kd * (qd[h] - h_rate)
     if hips.swing_grip_n > 0.0:  # the sole's grip: its second-most-loaded cell
-        sole_loads = np.sort(load[at : at + 4])
-        u[U_SWING] *= min(1.0, sole_loads[2] / hips.swing_grip_n)
-    # Hip sway: the torso's roll relative to the support sole, with a lift bump.
+        sole_loads = np.sort(sole_load)
+        torque *= min(1.0, sole_loads[2] / hips.swing_grip_n)
+    return torque
+
+
+@njit
+def hip_sway(
+    hips: HipsLaw,
+    sensed: Sensed,
+    q: np.ndarray,
+    qd: np.ndarray,
+    sole: Any,
+    support: int,
+    elapsed: float,
+) -> float:
+    """The hip sway's torque: PD on the torso's roll relative to the support sole, with the lift
+    bump, and with `sway_feedforward` the swing leg's weight held."""
+    pose, tree = sensed.pose, sensed.tree
+    total_mass = tree[TOTAL_MASS]
+    toward_support = 1.0 if support == LEFT else -1.0
     hip_roll = 0.5 * (q[HIP_ROLL[LEFT]] + q[HIP_ROLL[RIGHT]])
     hip_roll_rate = 0.5 * (qd[HIP_ROLL[LEFT]] + qd[HIP_ROLL[RIGHT]])
     torso_roll = -(q[ANKLE_ROLL[support]] + hip_roll)
@@ -293,8 +358,21 @@ def single_support(
                 sole, com_rate(pose, tree, support, both, np.ones(2), np.empty(0, np.int64))
             )[2]
         )
-    u[U_SWAY] = hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + ff
-    # Swing ankle: the swing sole parallel to the support sole.
+    return hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + ff
+
+
+@njit
+def swing_sole(
+    swing_ankle: SwingAnkleLaw,
+    q: np.ndarray,
+    qd: np.ndarray,
+    support: int,
+    elapsed: float,
+    u: np.ndarray,
+) -> None:
+    """The swing ankle's roll and pitch into `u`: the swing sole parallel to the support sole,
+    softened late in the swing."""
+    swing = 1 - support
     k = swing_ankle.kp * (swing_ankle.soften if elapsed > swing_ankle.soften_after_s else 1.0)
     a_sup, a_sw = ANKLE_ROLL[support], ANKLE_ROLL[swing]
     u[U_ROLL[swing]] = k * (q[a_sup] - q[a_sw]) - swing_ankle.kd * (qd[a_sw] - qd[a_sup])
@@ -306,4 +384,3 @@ def single_support(
         - qd[ANKLE_PITCH[support]]
     )
     u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - swing_ankle.kd * pitch_rate
-    return u, integral, sag_integral, Record(cop_x, p_cop, p_d, support, u[U_ROLL[support]], g)
