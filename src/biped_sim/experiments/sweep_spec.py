@@ -239,29 +239,8 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
     data: SpecFile = validate(SpecFile, read_toml(path), source)
     random = dict(data.random)
     count, seed = random.pop("samples", 0), random.pop("draw_seed", 0)
-    for key, value in (("random.samples", count), ("random.draw_seed", seed)):
-        if not isinstance(value, int) or isinstance(value, bool) or value < 0:
-            raise ConfigError(source, key, f"expected a whole number >= 0 (got {value!r})")
-    count = count if samples is None else samples
-    ranges = {name: _range(source, f"random.{name}", v) for name, v in random.items()}
-    if ranges and not count:
-        raise ConfigError(source, "random.samples", "expected >= 1 with ranges to draw from")
-    for name, values in data.grid.items():
-        if not values:
-            raise ConfigError(source, f"grid.{name}", "expected a non-empty list of values")
-        if name in ranges:
-            raise ConfigError(source, f"random.{name}", "expected a key not also in [grid]")
-
-    if data.controller is not None:
-        tables = {"set": data.set, "grid": data.grid, "random": random}
-        tables |= {f"variants.{name}": sets for name, sets in data.variants.items()}
-        for table, keys in tables.items():
-            if "controller" in keys:
-                raise ConfigError(
-                    source,
-                    f"{table}.controller",
-                    "expected the controller at the top level or here, not both",
-                )
+    count, ranges = _draws(source, data, random, count, seed, samples)
+    _check_controller(source, data, random)
 
     def check(key: str, overrides: dict[str, Any]) -> None:
         try:
@@ -284,14 +263,7 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
         for value in (lo, hi):
             check(f"random.{name}", fixed | {override_key(name): value})
     variants = _variants(source, data, ranges, check, fixed)
-    if data.replicas and data.edge_replicas:
-        raise ConfigError(
-            source, "edge_replicas", "expected `replicas` or `edge_replicas`, not both"
-        )
-    if data.replicas or data.edge_replicas:
-        swept = [*data.set, *data.grid, *random, *(k for v in data.variants.values() for k in v)]
-        if REPLICA in swept:
-            raise ConfigError(source, REPLICA, "expected it swept by `replicas` alone, not set too")
+    _check_replicas(source, data, random)
     return SweepSpec(
         path,
         data.scenario,
@@ -305,6 +277,58 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
         data.replicas,
         data.edge_replicas,
     )
+
+
+def _draws(
+    source: str,
+    data: SpecFile,
+    random: dict[str, Any],
+    count: Any,
+    seed: Any,
+    samples: int | None,
+) -> tuple[int, dict[str, tuple[Any, Any]]]:
+    """The `[random]` table's count of draws (or `samples`) and its ranges, each checked, and
+    the grid's lists: none empty, none also drawn."""
+    for key, value in (("random.samples", count), ("random.draw_seed", seed)):
+        if not isinstance(value, int) or isinstance(value, bool) or value < 0:
+            raise ConfigError(source, key, f"expected a whole number >= 0 (got {value!r})")
+    count = count if samples is None else samples
+    ranges = {name: _range(source, f"random.{name}", v) for name, v in random.items()}
+    if ranges and not count:
+        raise ConfigError(source, "random.samples", "expected >= 1 with ranges to draw from")
+    for name, values in data.grid.items():
+        if not values:
+            raise ConfigError(source, f"grid.{name}", "expected a non-empty list of values")
+        if name in ranges:
+            raise ConfigError(source, f"random.{name}", "expected a key not also in [grid]")
+    return count, ranges
+
+
+def _check_controller(source: str, data: SpecFile, random: dict[str, Any]) -> None:
+    """A controller named at the top level is named in no table."""
+    if data.controller is None:
+        return
+    tables = {"set": data.set, "grid": data.grid, "random": random}
+    tables |= {f"variants.{name}": sets for name, sets in data.variants.items()}
+    for table, keys in tables.items():
+        if "controller" in keys:
+            raise ConfigError(
+                source,
+                f"{table}.controller",
+                "expected the controller at the top level or here, not both",
+            )
+
+
+def _check_replicas(source: str, data: SpecFile, random: dict[str, Any]) -> None:
+    """`replicas` or `edge_replicas`, not both, and `replica` swept by them alone."""
+    if data.replicas and data.edge_replicas:
+        raise ConfigError(
+            source, "edge_replicas", "expected `replicas` or `edge_replicas`, not both"
+        )
+    if data.replicas or data.edge_replicas:
+        swept = [*data.set, *data.grid, *random, *(k for v in data.variants.values() for k in v)]
+        if REPLICA in swept:
+            raise ConfigError(source, REPLICA, "expected it swept by `replicas` alone, not set too")
 
 
 def _variants(
