@@ -110,8 +110,8 @@ def test_edge_replicas_are_the_runs_whose_success_differs_from_a_grid_neighbours
     assert spec.axes == ["balance.kp", "balance.kf", "replica"]
     runs = spec.runs()  # kp 5 and 10 x kf -0.2, 0.1, 0.14: the grid alone first
     assert len(runs) == 6 and all("replica" not in r.overrides for r in runs)
-    success = {r.key: r.params["balance.kf"] > 0 for r in runs[:5]}  # kp 10, kf 0.14: not run
-    edges = spec.at_edges(success)
+    rows = [{"overrides": r.overrides, "success": r.params["balance.kf"] > 0} for r in runs[:5]]
+    edges = spec.at_edges(rows)  # kp 10, kf 0.14: not run
     assert [
         (r.params["balance.kp"], r.params["balance.kf"], r.params["replica"]) for r in edges
     ] == [
@@ -125,6 +125,15 @@ def test_edge_replicas_are_the_runs_whose_success_differs_from_a_grid_neighbours
         (10.0, 0.1, 2),
     ]  # kp's neighbours agree; 0.14 has no edge
     assert edges[0].overrides == runs[0].overrides | {"replica": 1}
+    # The replicas of kf 0.1 fail in one of two: it is mixed, so kf 0.14 joins the edge; those
+    # of -0.2 all fail, as its own run did.
+    rows += [{"overrides": r.overrides, "success": r.params["balance.kf"] > 0} for r in edges]
+    rows[-1]["success"] = rows[-5]["success"] = False  # kp 10 and 5, kf 0.1, replica 2
+    verdict, replicated = spec.verdicts(rows)
+    assert verdict[runs[1].key] is None and verdict[runs[0].key] is False
+    assert len(replicated) == 4
+    again = {(r.params["balance.kp"], r.params["balance.kf"]) for r in spec.at_edges(rows)}
+    assert again == {(5.0, -0.2), (5.0, 0.1), (5.0, 0.14), (10.0, -0.2), (10.0, 0.1)}
 
 
 def test_a_sweep_runs_its_edges_replicas_and_states_each_cell_by_them(tmp_path: Path) -> None:

@@ -22,7 +22,9 @@ together; every grid point runs under each, its name swept as `variant`:
 `replica`: 1e-6 N more load-cell noise, seeded apart), so that an outcome near an edge reads as
 counts and ranges (docs/reproducibility.md). `edge_replicas = 8` runs the grid as it is, then
 replicas 1 to 8 of each run at an edge of success: one that met the scenario's criterion where a
-neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse.
+neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse; and
+again, with a replicated run's verdict its replicas' (all met it, none did, or mixed), until the
+replicas move the edge no further.
 """
 
 from __future__ import annotations
@@ -160,9 +162,31 @@ class SweepSpec:
                         runs.append(Run(params, self.fixed | sets | swept | copy))
         return runs
 
-    def at_edges(self, success: dict[str, bool]) -> list[Run]:
-        """The replicas 1 to `edge_replicas` of each run whose `success` (by run key; a run not
-        in it has none) differs from a neighbour's along a numeric axis of the grid."""
+    def verdicts(self, rows: list[dict[str, Any]]) -> tuple[dict[str, bool | None], set[str]]:
+        """Each run's verdict as a results file's `rows` show it, by run key: its success, or
+        where it has edge replicas, True if all of them succeeded, False if none did, None if
+        they differ; and the runs that have replicas."""
+        single: dict[str, bool] = {}
+        copies: dict[str, list[bool]] = {}
+        for row in rows:
+            overrides = dict(row["overrides"])
+            k = overrides.pop(REPLICA, 0)
+            success = row["success"] is True
+            if not k:
+                single[run_key(overrides)] = success
+            elif k <= self.edge_replicas:
+                copies.setdefault(run_key(overrides), []).append(success)
+        out: dict[str, bool | None] = dict(single)
+        for key, said in copies.items():
+            out[key] = said[0] if len(set(said)) == 1 else None
+        return out, set(copies)
+
+    def at_edges(self, rows: list[dict[str, Any]]) -> list[Run]:
+        """The replicas 1 to `edge_replicas` of each run at an edge: one whose verdict
+        (`verdicts`) differs from a neighbour's along a numeric axis of the grid (the other
+        values equal), and each run replicated before. As replicas move an edge (a cell that
+        walked alone falls in most of its replicas), its new neighbours join in turn."""
+        verdict, replicated = self.verdicts(rows)
         runs = self.runs()
         by_params = {run_key(r.params): r for r in runs}
         numeric = {k: sorted(v) for k, v in self.grid.items() if all(map(is_number, v))}
@@ -177,15 +201,19 @@ class SweepSpec:
                         out += [other] if other is not None else []
             return out
 
-        edges = [
-            r
-            for r in runs
-            if r.key in success
-            and any(success.get(n.key, success[r.key]) != success[r.key] for n in neighbours(r))
-        ]
+        def at_edge(run: Run) -> bool:
+            if run.key in replicated:
+                return True
+            if run.key not in verdict:
+                return False
+            return any(
+                n.key in verdict and verdict[n.key] != verdict[run.key] for n in neighbours(run)
+            )
+
         return [
             Run(r.params | {REPLICA: k}, r.overrides | {REPLICA: k})
-            for r in edges
+            for r in runs
+            if at_edge(r)
             for k in range(1, self.edge_replicas + 1)
         ]
 

@@ -33,7 +33,7 @@ from biped_sim.control.settings import Gains
 from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
 from biped_sim.errors import ConfigError, Interrupted
 from biped_sim.experiments.results import FIGURES, ResultsFile, read_rows
-from biped_sim.experiments.sweep_spec import Run, SweepSpec, run_key
+from biped_sim.experiments.sweep_spec import Run, SweepSpec
 from biped_sim.robots.biped.metrics import LEFT
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import PendulumParams, load_scene
@@ -283,13 +283,14 @@ def run_sweep(
         made, of, stopped = _run_rows(
             spec, results, spec.runs(), spec.path.stem, workers, executor, progress
         )
-        if spec.edge_replicas and not stopped:
-            rows = read_rows(results.path)
-            edges = spec.at_edges({run_key(r["overrides"]): r["success"] is True for r in rows})
+        while spec.edge_replicas and not stopped:  # until the replicas move no edge
+            edges = spec.at_edges(read_rows(results.path))
             more, extra, stopped = _run_rows(
                 spec, results, edges, "edges", workers, executor, progress
             )
             made, of = made + more, of + extra
+            if not extra:
+                break
     finally:
         if client is not None:
             client.close()
