@@ -443,10 +443,11 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.config import resolve
-    from biped_sim.experiments.results import MEASURES, as_drawn, read_rows
+    from biped_sim.experiments.results import as_drawn, read_rows
     from biped_sim.experiments.sweep_spec import load_spec
     from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.paths import SWEEP_DIR
+    from biped_sim.show.heatmap import MEASURES
 
     spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
     check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
@@ -477,8 +478,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     counts = ", ".join(f"{o} {outcomes.count(o)}" for o in (*OUTCOMES, "failed"))
     print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
     if args.plot:
-        from biped_sim.experiments.results import facet_grids, success_grid
         from biped_sim.experiments.sweeps import stability_boundary
+        from biped_sim.show.heatmap import facet_grids, success_grid
         from biped_sim.show.plots import plot_success, plot_success_facets
 
         title = f"{spec.path.stem}: {spec.scenario}"

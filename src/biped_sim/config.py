@@ -124,3 +124,8 @@ def parse_set_value(text: str) -> Any:
         return tomllib.loads(f"v = {text}")["v"]
     except tomllib.TOMLDecodeError:
         return text
+
+
+def is_number(v: Any) -> bool:
+    """A number of a settings file (an int or a float, not a bool)."""
+    return isinstance(v, int | float) and not isinstance(v, bool)

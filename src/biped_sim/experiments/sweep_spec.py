@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from biped_sim.config import _Settings, read_toml, validate
+from biped_sim.config import _Settings, is_number, read_toml, validate
 from biped_sim.errors import ConfigError
 from biped_sim.paths import CONTROLLER_DIR
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
@@ -236,10 +236,6 @@ def _draw(rng: np.random.Generator, lo: Any, hi: Any) -> Any:
     if isinstance(lo, int) and isinstance(hi, int):
         return int(rng.integers(lo, hi, endpoint=True))
     return float(rng.uniform(lo, hi))
-
-
-def is_number(v: Any) -> bool:
-    return isinstance(v, int | float) and not isinstance(v, bool)
 
 
 def _range(source: str, key: str, value: Any) -> tuple[Any, Any]:

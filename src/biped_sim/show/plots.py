@@ -15,8 +15,8 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
-from biped_sim.experiments.results import MEASURES, SuccessGrid
 from biped_sim.robots.biped.metrics import DOUBLE, at_reference
+from biped_sim.show.heatmap import MEASURES, SuccessGrid
 from biped_sim.sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
