@@ -1,4 +1,5 @@
-"""The README's frontier (issue 12; Robustness, Frontier; How real it is), held at its endpoints.
+"""The README's frontier and the default's reach (Robustness, Frontier; How real it is), held at
+their endpoints.
 
 Each case is one cell of a frontier table in the README: the run it names is made from its spec
 in `sweeps/` (the same overrides a sweep runs), all in one process pool, and must read as the
@@ -116,6 +117,9 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "default geared, down": ("frontier-slopes-geared", ("walk",), "-6", {}),
     "reach geared, down": ("frontier-slopes-geared", ("walk_reach",), "-7", {}),
     "reach geared, next down": ("frontier-slopes-geared", ("walk_reach",), "-8", {}),
+    "default, 1.5 N s right at 5.5 s": ("robust-push", ("walk", "1.5 N s right"), "5.5", {}),
+    "default, 2 N s forward at 5.25 s": ("robust-push", ("walk", "2 N s forward"), "5.25", {}),
+    "default, 1 kg down": ("robust-payload", ("walk", "-5"), "1", {}),
 }
 """The cells held, with the figures the README's text quotes for them."""
 
@@ -147,9 +151,8 @@ def job(marker: str, line: tuple[str, ...], column: str) -> tuple[str, dict[str,
     variant = "ideal" if name == marker else GEARED
     keys, _ = readme_table(marker)
     for run in spec.runs():
-        if run.params.get(VARIANT, "ideal") == variant and tuple(
-            label(run.params[k]) for k in keys
-        ) == (
+        params = {"controller": spec.controller} | run.params  # a spec may name it at its top
+        if params.get(VARIANT, "ideal") == variant and tuple(label(params[k]) for k in keys) == (
             *line,
             column,
         ):
@@ -180,7 +183,9 @@ def spans(text: str) -> dict[str, tuple[float, float]]:
 @pytest.mark.parametrize("name", list(CASES))
 def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
     """A single run's cell reads as the table does; a cell stated by its replicas (at an edge)
-    holds the run itself (replica 0) among them: one of their verdicts, within its range."""
+    holds the run itself (replica 0) among them: one of their verdicts, within its range
+    widened by the band or the range's own width, whichever is more (8 draws of a chaotic edge
+    need not span a ninth)."""
     marker, line, column, quoted = CASES[name]
     readme = readme_table(marker)[1][line][column]
     s = results[name].summary
@@ -190,7 +195,8 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
     if "/" in readme:
         verdict = now.rsplit(" ", 2 if now.startswith("fell") else 1)[0]
         low, high = spans(readme).get(verdict, (math.inf, -math.inf))
-        assert low - band <= got <= high + band, (name, readme, now)
+        wide = max(band, high - low)
+        assert low - wide <= got <= high + wide, (name, readme, now)
     else:
         words = [re.sub(NUMBER, "#", x) for x in (readme, now)]
         assert words[0] == words[1], (name, readme, now)
@@ -273,3 +279,22 @@ def test_the_sagittal_law_finds_the_slope_over_tens_of_seconds() -> None:
     t, pitch = d["time"], d["pitch"]
     means = [float(np.mean(pitch[(t >= a) & (t < a + 5.0)])) for a in (0.0, 25.0, 50.0)]
     assert means == pytest.approx([-0.317, -0.102, -0.005], abs=0.02)
+
+
+def test_a_target_is_held_when_every_run_of_every_cell_meets_the_criterion() -> None:
+    from biped_sim.experiments.frontier import held
+
+    def row(slope: float, ok: bool, replica: int = 0) -> dict[str, Any]:
+        overrides = {"slope_deg": slope} | ({"replica": replica} if replica else {})
+        outcome, fell = ("ok", None) if ok else ("fell", 3.0)
+        return {"slope": slope, "success": ok, "outcome": outcome, "fell_at_s": fell} | {
+            "distance_m": 3.1,
+            "unmet": "",
+            "overrides": overrides,
+        }
+
+    assert held([row(-6.0, True), row(-7.0, True)], ["slope"]) == "**yes**, 2 of 2"
+    replicated = [row(-7.0, True, 1), row(-7.0, False, 2)]
+    assert held([row(-6.0, True), *replicated], ["slope"]) == (
+        "no, 1 of 2; missed slope -7: walks 1/2 3.10; fell 1/2 3.0 s"
+    )

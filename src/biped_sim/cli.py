@@ -106,9 +106,9 @@ def check_outputs(args: argparse.Namespace) -> None:
         check_output("--readme", args.readme)
         names = [args.marker or args.command]
         if args.command == "frontier":
-            from biped_sim.experiments.frontier import TABLES
+            from biped_sim.experiments.frontier import SUMMARIES, TABLES
 
-            names = list(TABLES)
+            names = [*TABLES, *SUMMARIES]
         for name in names:
             check_markers("--readme", Path(args.readme), name)
 

@@ -1,5 +1,5 @@
 """The frontier's and the default's reach's tables (README: Robustness, Frontier): each run of
-the `frontier_*` specs as one cell, "walks 3.15" (the scenario's criterion met;
+the `frontier_*` and `robust_*` specs as one cell, "walks 3.15" (the scenario's criterion met;
 the distance in m), "no fall (speed) 1.68" (ran 60 s, missed the named parts of the criterion)
 or "fell 8.8 s", or where an edge has replicas their counts and ranges; and a spec's results
 file as a Markdown table over two of its swept keys.
@@ -136,37 +136,92 @@ TABLES |= {
     for marker, (spec, across, down, _) in TABLES.items()
 }
 TABLES["torsion-cross"] = ("torsion_cross", ["controller", "slope"], "cross_slope", "ideal")
+TABLES |= {
+    "robust-cross": ("robust_cross", ["controller", "slope"], "cross_slope", "ideal"),
+    "robust-push": ("robust_push", ["controller", "push"], "push.start_s", "ideal"),
+    "robust-sensing": ("robust_sensing", ["controller"], "noise", "ideal"),
+    "robust-payload": ("robust_payload", ["controller", "slope"], "payload", "ideal"),
+}
 """The README's frontier tables: the ideal robot's, and with `-geared` the geared drives' (2 ms);
-and the cross-slopes with torsional friction on the floor contacts (`physics.torsion_m`)."""
+the cross-slopes with torsional friction on the floor contacts (`physics.torsion_m`); and the
+default controller's reach (`robust_*`, Robustness)."""
+
+
+TARGETS: dict[str, tuple[str, Callable[[dict[str, Any]], bool]]] = {
+    "slopes -12 to +16 deg": ("frontier_slopes", lambda r: -12.0 <= r["slope"] <= 16.0),
+    "cross-slopes +-6 on 0 and +-5 deg": ("frontier_cross", lambda r: abs(r["cross_slope"]) <= 6),
+    "0.82 kg on 0 and +-5 deg": ("frontier_payload", lambda r: r["payload"] == 0.82),
+    "1.5 N s, 4 directions x 4 instants": ("frontier_push", lambda r: True),
+    "friction 0.3": ("frontier_friction", lambda r: r["friction"] == 0.3),
+    "noise 3 N, 4 seeds": ("frontier_noise", lambda r: r["noise"] == 3.0),
+}
+"""The frontier's six targets (60 s, the scenario's criterion): each one's spec and its cells."""
+SUMMARIES = {"frontier-summary": "ideal", "frontier-summary-geared": "geared, 2 ms"}
+"""The README's tables of the targets held, by variant."""
+SHOWN_MISSES = 2  # a summary cell names at most this many of the cells missed
+
+
+def held(rows: list[dict[str, Any]], keys: list[str]) -> str:
+    """A target's runs (as drawn: a cell's run or its replicas) as a summary cell: "**yes**" and
+    the cells held, when every run of every cell met the criterion; else the count and the
+    first cells missed, by their `keys`' values, as their table cells read."""
+    by_cell: dict[str, list[dict[str, Any]]] = {}
+    for r in rows:
+        name = ", ".join(f"{k} {label(r[k])}" for k in keys)
+        by_cell.setdefault(name, []).append(r)
+    missed = {n: c for n, c in by_cell.items() if not all(r["success"] is True for r in c)}
+    count = f"{len(by_cell) - len(missed)} of {len(by_cell)}"
+    if not missed:
+        return f"**yes**, {count}"
+    shown = [f"{name}: {cells(c)}" for name, c in list(missed.items())[:SHOWN_MISSES]]
+    more = len(missed) - len(shown)
+    return f"no, {count}; missed {'; '.join(shown)}" + (f"; {more} more" if more else "")
+
+
+def summary(results: Path, variant: str) -> str:
+    """The targets x controller files: which targets each holds (`held`) on `variant`."""
+    by_target = {}
+    for target, (spec, inside) in TARGETS.items():
+        marker = next(m for m, v in TABLES.items() if v[0] == spec and v[3] == variant)
+        _, across, down, _ = TABLES[marker]
+        keys = [k for k in (*across, down) if k != "controller"]
+        rows = [r for r in _rows(results, spec, across, down, variant) if inside(r)]
+        by_target[target] = (rows, keys)
+    controllers = sorted({r["controller"] for rows, _ in by_target.values() for r in rows})
+    out = [
+        f"| target | {' | '.join(f'`{c}`' for c in controllers)} |",
+        "|---" * (len(controllers) + 1) + "|",
+    ]
+    for target, (rows, keys) in by_target.items():
+        texts = [held([r for r in rows if r["controller"] == c], keys) for c in controllers]
+        out.append(f"| {target} | {' | '.join(texts)} |")
+    return "\n".join(out)
+
+
+def _rows(
+    results: Path, spec: str, across: list[str], down: str, variant: str
+) -> list[dict[str, Any]]:
+    """A spec's results in the folder `results` on `variant`, as drawn; a missing file or one
+    of another spec is a one-line `ConfigError`."""
+    path = results / f"{spec}.csv"
+    if not path.is_file():
+        raise ConfigError(
+            "--out", str(results), f"expected {path.name} (biped-sim sweep {spec} --out {results})"
+        )
+    rows = read_rows(path)
+    need = {*across, down, "outcome", "success", "fell_at_s", "distance_m", "unmet", "overrides"}
+    if not rows or not need <= rows[0].keys():
+        raise ConfigError(str(path), None, f"expected the results of sweeps/{spec}.toml")
+    # a spec without variants is the ideal robot's
+    return as_drawn([r for r in rows if r.get(VARIANT, "ideal") == variant])
 
 
 def tables(results: Path) -> dict[str, str]:
-    """Each README frontier table, by its marker, made from the results files in the folder
-    `results` (`biped-sim sweep frontier_... --out results`); a missing file or one of another
-    spec is a one-line `ConfigError`."""
-    out = {}
-    for marker, (spec, across, down, variant) in TABLES.items():
-        path = results / f"{spec}.csv"
-        if not path.is_file():
-            raise ConfigError(
-                "--out",
-                str(results),
-                f"expected {path.name} (biped-sim sweep {spec} --out {results})",
-            )
-        rows = read_rows(path)
-        need = {
-            *across,
-            down,
-            "outcome",
-            "success",
-            "fell_at_s",
-            "distance_m",
-            "unmet",
-            "overrides",
-        }
-        if not rows or not need <= rows[0].keys():
-            raise ConfigError(str(path), None, f"expected the results of sweeps/{spec}.toml")
-        # a spec without variants is the ideal robot's
-        rows = as_drawn([r for r in rows if r.get(VARIANT, "ideal") == variant])
-        out[marker] = table(rows, across, down)
-    return out
+    """Each README frontier table and summary, by its marker, made from the results files in
+    the folder `results` (`biped-sim sweep frontier_... --out results`); a missing file or one
+    of another spec is a one-line `ConfigError`."""
+    out = {
+        marker: table(_rows(results, spec, across, down, variant), across, down)
+        for marker, (spec, across, down, variant) in TABLES.items()
+    }
+    return out | {marker: summary(results, variant) for marker, variant in SUMMARIES.items()}
