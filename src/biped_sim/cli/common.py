@@ -1,0 +1,170 @@
+"""What the commands share: their flags' parsing, the checks made before any work, and writing
+tables and messages."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+from biped_sim.config import parse_set_value
+from biped_sim.errors import ConfigError
+from biped_sim.outputs import STDOUT, check_output, plot_suffixes, write_json
+
+VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
+
+
+def vector(text: str, flag: str = "force") -> list[float]:
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 3 or not all(math.isfinite(v) for v in values):
+        raise ConfigError(
+            f"--{flag}", None, f"expected three numbers {VECTORS[flag]} (got {text!r})"
+        )
+    return values
+
+
+def plot_window(text: str | None, seconds: float) -> tuple[float, float] | None:
+    """`--plot-window START,END`: a window inside the run's `seconds`."""
+    if text is None:
+        return None
+    try:
+        start, end = (float(v) for v in text.split(","))
+    except ValueError:
+        start = end = math.nan
+    if not 0.0 <= start < end <= seconds:
+        raise ConfigError(
+            "--plot-window",
+            None,
+            f"expected START,END in seconds with 0 <= START < END <= {seconds:g}, the run's "
+            f"length (got {text!r})",
+        )
+    return start, end
+
+
+def sets(pairs: list[str]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep or not key:
+            raise ConfigError(
+                "--set", pair, "expected KEY=VALUE with a dotted KEY (balance.kf=0.4)"
+            )
+        out[key.strip()] = parse_set_value(value.strip())
+    return out
+
+
+def say(args: argparse.Namespace, text: str) -> None:
+    """Print `text` for the user: on standard error when `--json -` has standard output."""
+    print(text, file=sys.stderr if getattr(args, "json", None) == STDOUT else sys.stdout)
+
+
+LEAST = {"workers": 1, "repeats": 1, "samples": 0}
+"""The least value of each whole-number flag, whichever command takes it."""
+
+
+def check_numbers(args: argparse.Namespace) -> None:
+    """Before any work: every count at least its LEAST, every --seconds a positive duration."""
+    for flag, least in LEAST.items():
+        value = getattr(args, flag, None)
+        if value is not None and value < least:
+            raise ConfigError(f"--{flag}", None, f"expected at least {least} (got {value})")
+    seconds = getattr(args, "seconds", None)
+    if seconds is not None and not (math.isfinite(seconds) and seconds > 0):
+        raise ConfigError("--seconds", None, f"expected a positive duration (got {seconds:g})")
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Before any work: every file or folder the command will write can be written (the
+    command's own flags among --json, --rrd, --plot, --out, --readme); --video is checked with
+    its renderer (`video.check_video`)."""
+    if getattr(args, "json", None) != STDOUT:
+        check_output("--json", getattr(args, "json", None))
+    check_output("--rrd", getattr(args, "rrd", None))
+    if getattr(args, "plot", None) is not None:
+        check_output("--plot", args.plot, plot_suffixes())
+    if getattr(args, "out", None) is not None:
+        check_output("--out", args.out, directory=True)
+    if getattr(args, "readme", None) is not None:
+        from biped_sim.experiments.sweeps import check_markers
+
+        check_output("--readme", args.readme)
+        names = [args.marker or args.command]
+        if args.command == "frontier":
+            from biped_sim.experiments.frontier import SUMMARIES, TABLES
+
+            names = [*TABLES, *SUMMARIES]
+        for name in names:
+            check_markers("--readme", Path(args.readme), name)
+
+
+def tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], table: str) -> int:
+    if args.json:
+        write_json(args.json, {"rows": rows})
+    readme(args, name, table)
+    return 0
+
+
+def readme(args: argparse.Namespace, name: str, table: str) -> None:
+    """Print `table`; with `--readme`, write it between the `name` (or `--marker`) markers."""
+    from biped_sim.experiments.sweeps import write_between_markers
+
+    if args.readme:
+        try:
+            write_between_markers(Path(args.readme), args.marker or name, table)
+        except (OSError, ValueError) as e:
+            raise ConfigError(args.readme, None, f"cannot update the {name} table ({e})") from None
+    say(args, table)
+
+
+def saved_study(path: str) -> dict[str, Any]:
+    """A study written by `convergence --json`, or a one-line `ConfigError`."""
+    import json
+
+    try:
+        out = json.loads(Path(path).read_text())
+    except OSError as e:
+        raise ConfigError("--from", None, f"cannot read {path!r} ({e.strerror})") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise ConfigError("--from", None, f"expected a JSON file (got {path!r}: {e})") from None
+    if not isinstance(out, dict) or not {"rows", "replicas"} <= out.keys():
+        raise ConfigError("--from", None, f"expected a study written by --json (got {path!r})")
+    return out
+
+
+def scenario_command(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
+    """A subcommand on one scenario: SCENARIO, --controller and --set."""
+    sp = sub.add_parser(name, help=help_)
+    sp.add_argument("scenario", help="a name in scenarios/ or a path to a TOML file")
+    sp.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenario's)"
+    )
+    sp.add_argument(
+        "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
+    )
+    sp.set_defaults(func=func)
+    return sp
+
+
+def sweep_command(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
+    """A sweep subcommand with the options every sweep takes."""
+    sp = sub.add_parser(name, help=help_)
+    sp.add_argument(
+        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
+    )
+    sp.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
+    sp.add_argument("--workers", type=int, help="processes (default: the cores)")
+    sp.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a setting in every run",
+    )
+    sp.add_argument("--json", metavar="FILE", help="write the results as JSON")
+    sp.set_defaults(func=func)
+    return sp

@@ -1,0 +1,177 @@
+"""`biped-sim run` and `biped-sim view`: one scenario, judged, recorded or watched."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+from typing import Any
+
+from biped_sim.cli.common import plot_window, say, scenario_command, sets, vector
+from biped_sim.errors import ConfigError
+from biped_sim.outputs import write_json
+from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
+from biped_sim.settings import load_settings
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from biped_sim.sim.run import simulate
+
+    overrides = sets(args.set)
+    for flag, key in RUN_FLAGS.items():
+        if getattr(args, flag) is not None:
+            overrides[key] = getattr(args, flag)
+    for flag, key in VECTOR_FLAGS.items():
+        if getattr(args, flag) is not None:
+            overrides[key] = vector(getattr(args, flag), flag)
+    scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
+    if args.plot_window is not None and not args.plot:
+        raise ConfigError("--plot-window", args.plot_window, "expected with --plot FILE")
+    window = plot_window(args.plot_window, scenario.seconds)
+    if args.video:
+        from biped_sim.show.video import VideoSettings, check_video
+
+        video = VideoSettings.from_flags(args.fps, args.size)
+        check_video(args.video, video, scenario)
+    viewer = None
+    if args.spawn:
+        from biped_sim.show.record import LIVE_HZ, live
+
+        viewer = live(scenario)
+    result = simulate(
+        scenario,
+        controller,
+        (spath.stem, cpath.stem),
+        progress=not args.quiet,
+        monitor=None if viewer is None else (viewer.send, LIVE_HZ),
+    )
+    if viewer is not None:
+        viewer.finish(result.summary)
+    if args.json:
+        write_json(args.json, result.summary)
+    if args.rrd:
+        from biped_sim.show.record import write_rrd
+
+        write_rrd(result, args.rrd, scenario)
+    if args.plot:
+        from biped_sim.show.plots import plot_run
+
+        plot_run(result, args.plot, window)
+    if args.video:
+        from biped_sim.show.video import write_video
+
+        wall0 = time.perf_counter()
+        frames = write_video(result, scenario, args.video, video, progress=not args.quiet)
+        wall_s = time.perf_counter() - wall0
+        say(
+            args,
+            f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame",
+        )
+    say(args, one_line(result.summary))
+    return 0 if result.summary["success"] else 1
+
+
+def cmd_view(args: argparse.Namespace) -> int:
+    from biped_sim.show.view import view
+
+    scenario, controller, spath, cpath = load_settings(
+        args.scenario, sets(args.set), args.controller
+    )
+    v = view(scenario, controller, args.seconds)
+    fell = f", {v.outcome} at {v.fell_at_s:.2f} s" if v.fell_at_s is not None else ""
+    print(
+        f"{spath.stem} / {cpath.stem}: {v.sim_s:.1f} s simulated in the viewer in {v.wall_s:.1f} s{fell}"
+    )
+    return 0
+
+
+def one_line(summary: dict[str, Any]) -> str:
+    """A run's outcome in one line for the terminal."""
+    s, f = summary, summary.get("final", {})
+    head = f"{s['scenario']} / {s['controller']}: slope {s['slope_deg']:+.1f} deg, {s['outcome']}"
+    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] is not None else ""
+    parts = [f"{s['sim_s']:.1f} s simulated in {s['wall_s']:.1f} s"]
+    if s.get("warning"):
+        parts.insert(0, f"MuJoCo {s['warning']['kind']}: {s['warning']['text']}")
+    if s["outcome"] == "ok" and not s["success"]:
+        parts.append("criterion not met: " + "; ".join(s["unmet"]))
+    if s.get("steps") or "no steps" in s["unmet"]:  # a walk, or a run that should have been
+        clearance = s["min_swing_clearance_mm"]
+        parts += [
+            f"{s['steps']} steps, {s['distance_m']:.2f} m, lateral {s['lateral_m']:+.3f} m",
+            f"clearance >= {clearance:.1f} mm" if clearance is not None else "no complete step",
+            f"saturation {100 * s['saturation']:.2f} %",
+        ]
+        if math.isfinite(s["cop_ds_rms_mm"]):
+            parts.append(
+                f"double-support CoP error {s['cop_ds_rms_mm']:.1f} mm RMS, "
+                f"lag {s['cop_ds_lag_ms']:+.0f} ms"
+            )
+    elif "theta_deg" in f:
+        parts.append(
+            f"theta {f['theta_deg']:+.3f} deg, ankle torque {f['ankle_torque_nm']:+.4f} N m, CoP {f['cop_mm']:+.2f} mm"
+        )
+    elif "tilt_deg" in f:
+        parts.append(
+            f"torso tilt {f['tilt_deg']:.2f} deg, CoP ({f['cop_mm'][0]:+.2f}, {f['cop_mm'][1]:+.2f}) mm"
+        )
+        parts.append(f"load sum error {s['load_error_pct']:+.2f} %")
+    return head + ": " + ", ".join(parts)
+
+
+def add_run(sub: Any) -> None:
+    """The `run` subcommand."""
+    run = scenario_command(sub, "run", "run a scenario", cmd_run)
+    run.add_argument("--seconds", type=float, help="simulated time [s]")
+    run.add_argument(
+        "--slope", type=float, help="floor slope [deg], + rises in the walking direction"
+    )
+    run.add_argument(
+        "--force", help="constant external force FX,FY,FZ [N], world frame, at the body's CoM"
+    )
+    run.add_argument(
+        "--cross-slope",
+        type=float,
+        help="floor roll about the walking direction [deg], + rises to the left",
+    )
+    run.add_argument(
+        "--push",
+        help="impulse IX,IY,IZ [N s], world frame, at the body's CoM, over push.duration_s "
+        "(0.1 s) from push.start_s (1 s)",
+    )
+    run.add_argument("--payload", type=float, help="mass added to the body/torso [kg]")
+    run.add_argument("--friction", type=float, help="floor sliding friction coefficient")
+    run.add_argument("--noise", type=float, help="load-cell noise std [N]")
+    run.add_argument("--seed", type=int, help="noise (and spike fault) seed")
+    run.add_argument(
+        "--replica", type=int, help="replica K: 1e-6 N more load-cell noise, seeded K (0: none)"
+    )
+    run.add_argument("--json", metavar="FILE", help="write the run's summary as JSON")
+    run.add_argument("--rrd", metavar="FILE", help="write a rerun recording")
+    run.add_argument(
+        "--spawn", action="store_true", help="stream the run to a rerun viewer, live (30 Hz)"
+    )
+    run.add_argument("--plot", metavar="FILE", help="write a PNG of the run's traces")
+    run.add_argument(
+        "--plot-window",
+        metavar="START,END",
+        help="the plot's time window [s] (default: the last 5 s of long runs)",
+    )
+    run.add_argument(
+        "--video", metavar="FILE", help="render the run to a .gif or .mp4 (MuJoCo's renderer)"
+    )
+    run.add_argument("--fps", type=float, default=25.0, help="the video's frames per second")
+    run.add_argument("--size", default="320x240", metavar="WxH", help="the video's frame size [px]")
+    run.add_argument("--quiet", action="store_true", help="no progress bar")
+
+
+def add_view(sub: Any) -> None:
+    """The `view` subcommand."""
+    vw = scenario_command(
+        sub, "view", "MuJoCo's interactive viewer, the controller running in real time", cmd_view
+    )
+    vw.add_argument(
+        "--seconds",
+        type=float,
+        help="close after this simulated time [s] (default: run until closed)",
+    )
