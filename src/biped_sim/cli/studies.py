@@ -260,7 +260,8 @@ def add_frontier(sub: Any) -> None:
     """The `frontier` subcommand."""
     fr = sub.add_parser(
         "frontier",
-        help="the frontier's tables (issue 12) from the frontier_* and torsion_cross sweeps' results",
+        help="the frontier's and robustness tables and the targets held, from the frontier_*, "
+        "torsion_cross and robust_* sweeps' results",
     )
     fr.add_argument("--out", default="out", metavar="DIR", help="the sweeps' --out (default: out/)")
     fr.add_argument("--readme", metavar="FILE", help="replace each table between its markers")
