@@ -73,7 +73,7 @@ def digest(values: np.ndarray) -> str:
 
 def fingerprint(job: tuple[str, dict[str, Any], str | None]) -> dict[str, Any]:
     result = run_job(job)
-    summary = {k: v for k, v in result.summary.items() if k not in TIMINGS}
+    summary = {k: v for k, v in result.summary.as_dict().items() if k not in TIMINGS}
     series = {name: digest(values) for name, values in sorted(result.series.items())}
     return {"summary": summary, "series": series}
 

@@ -29,8 +29,8 @@ def test_the_readme_snippet_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     exec(snippet, names)  # noqa: S102 (the README's own code)
     scenario, paper, result = names["scenario"], names["paper"], names["result"]
     assert scenario.slope_deg == 5.0 and paper.double_support.balance.kf == -120.0
-    assert result.outcome == "ok" and result.success is result.summary["success"]
-    assert result.summary["steps"] > 15 and len(result.series["time"]) == 20000
+    assert result.outcome == "ok" and result.success is result.summary.success
+    assert result.summary.steps > 15 and len(result.series["time"]) == 20000
     assert (tmp_path / "walk.json").is_file() and (tmp_path / "walk.png").is_file()
 
 
@@ -78,7 +78,7 @@ def test_any_object_with_the_interface_runs_and_is_judged_as_the_papers() -> Non
     assert robot.torque_limits.tolist() == [4.0, 4.0, 4.0, 4.0, 8.0, 8.0]
     assert robot.cell_positions.shape == (8, 3)
     assert mujoco.mjtGeom.mjGEOM_PLANE not in robot.model.geom_type  # the robot alone, no floor
-    assert "load_sum" in result.series and result.summary["unmet"][0] in ("fell", "no steps")
+    assert "load_sum" in result.series and result.summary.unmet[0] in ("fell", "no steps")
     assert not result.success
 
 
@@ -182,7 +182,7 @@ def test_a_type_of_ones_own_registers_its_schema_and_factory(
         result = biped_sim.simulate(
             biped_sim.load_scenario("flat", seconds=0.5), biped_sim.load_controller(str(path))
         )
-        assert result.summary["outcome"] in ("ok", "fell")
+        assert result.summary.outcome in ("ok", "fell")
         path.write_text('type = "limp"\ngain = 1.0\n')
         with pytest.raises(biped_sim.ConfigError, match="limp.toml: gain: unknown key"):
             biped_sim.load_controller(str(path))

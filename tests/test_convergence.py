@@ -119,13 +119,13 @@ def test_the_default_physics_walks_as_the_reference_within_the_studys_tolerances
     default = simulate(load_scenario("flat", seconds=10.0)).summary
     overrides = {f"physics.{k}": v for k, v in REFERENCE.items()}
     reference = simulate(load_scenario("flat", overrides, seconds=10.0)).summary
-    assert default["physics"] == physics_of(load_scene("biped"))
-    assert default["outcome"] == reference["outcome"] == "ok"
-    assert abs(default["steps"] - reference["steps"]) <= TOLERANCES["steps"]
-    distance = 100 * abs(default["distance_m"] / reference["distance_m"] - 1)
+    assert default.physics == physics_of(load_scene("biped"))
+    assert default.outcome == reference.outcome == "ok"
+    assert abs(default.steps - reference.steps) <= TOLERANCES["steps"]
+    distance = 100 * abs(default.distance_m / reference.distance_m - 1)
     assert distance <= TOLERANCES["distance_pct"]
     for key, tol in (("min_swing_clearance_mm", "clearance_mm"), ("cop_ds_rms_mm", "cop_rms_mm")):
-        assert abs(default[key] - reference[key]) <= TOLERANCES[tol]
+        assert abs(default.get(key) - reference.get(key)) <= TOLERANCES[tol]
 
 
 def test_the_readmes_table_is_the_saved_studys_judged_today() -> None:

@@ -57,9 +57,9 @@ def test_standing_on_a_rolled_slope_loads_the_cells_with_the_normal_weight() -> 
     W cos(slope) cos(cross-slope), 3 s runs, within 0.5 % of W."""
     result = run_scenario("stand", seconds=3.0, slope_deg=3.0, cross_slope_deg=4.0)
     assert result.outcome == "ok"
-    weight = result.summary["model"]["weight_n"]
+    weight = result.summary.model["weight_n"]
     expected = weight * math.cos(math.radians(3.0)) * math.cos(math.radians(4.0))
-    assert result.summary["load_sum_n"] == pytest.approx(expected, abs=0.005 * weight)
+    assert result.summary.load_sum_n == pytest.approx(expected, abs=0.005 * weight)
 
 
 @pytest.mark.parametrize("start, duration", [(1.0, 0.1), (0.3337, 0.0123)])
@@ -168,8 +168,8 @@ def test_a_faulty_cell_ends_the_walk_with_a_clear_outcome(kind: str) -> None:
     fault = FAULTS[kind]
     result = run_scenario("flat", seconds=3.0, faults=[fault])
     s = result.summary
-    assert s["outcome"] in ("ok", "fell")
-    assert all(math.isfinite(s[k]) for k in ("distance_m", "lateral_m", "saturation", "sim_s"))
+    assert s.outcome in ("ok", "fell")
+    assert all(math.isfinite(s.get(k)) for k in ("distance_m", "lateral_m", "saturation", "sim_s"))
     cell = CELLS.index(fault["cell"]) if isinstance(fault["cell"], str) else fault["cell"]
     seen, truth = result.series["load"][:, cell], result.series["load_raw"][:, cell]
     if kind == "dead":  # from t = 0, so the filter starts at 0 and stays there
@@ -195,7 +195,7 @@ def test_a_diverging_run_ends_with_mujocos_warning_and_is_written_whole(tmp_path
 
 
 def test_a_run_that_does_not_diverge_has_no_warning() -> None:
-    assert run_scenario("pendulum", seconds=0.5).summary["warning"] is None
+    assert run_scenario("pendulum", seconds=0.5).summary.warning is None
 
 
 @pytest.mark.parametrize(

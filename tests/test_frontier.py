@@ -189,7 +189,7 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
     marker, line, column, quoted = CASES[name]
     readme = readme_table(marker)[1][line][column]
     s = results[name].summary
-    now = cell(s)
+    now = cell(s.as_dict())
     got = float(re.findall(NUMBER, now)[0])
     band = 0.5 if now.startswith("fell") else 0.05 * abs(got)
     if "/" in readme:
@@ -203,7 +203,7 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
         was = float(re.findall(NUMBER, readme)[0])
         assert abs(got - was) <= band, (name, readme, now)
     for key, (value, tolerance) in quoted.items():
-        assert s[key] is not None and abs(s[key] - value) <= tolerance, (name, key, s[key], value)
+        assert s.get(key) is not None and abs(s.get(key) - value) <= tolerance, (name, key, s.get(key), value)
 
 
 EDGES = [  # README, Frontier: (controller, slope, replicas that walk, the first and last fall [s])

@@ -204,11 +204,11 @@ def test_geared_with_a_2ms_latency_walks_as_the_readme_says() -> None:
     cells = next(c for c in table("walks-real") if c[:2] == ["+0", "no noise, 25 Hz filter"])
     sets = {"hardware.actuators": "geared", "hardware.latency_s": 0.002}
     s = run_job(("flat", sets, None)).summary
-    assert cells[2] == s["outcome"] == "ok", s
+    assert cells[2] == s.outcome == "ok", s
     checks = {
-        "steps": within(cells[3], s["steps"], 2),
-        "distance": within(cells[4], s["distance_m"], 0.05, rel=True),
-        "clearance": within(cells[7], s["min_swing_clearance_mm"], 1.0),
-        "CoP RMS": within(cells[9], s["cop_ds_rms_mm"], 1.5),
+        "steps": within(cells[3], s.steps, 2),
+        "distance": within(cells[4], s.distance_m, 0.05, rel=True),
+        "clearance": within(cells[7], s.min_swing_clearance_mm, 1.0),
+        "CoP RMS": within(cells[9], s.cop_ds_rms_mm, 1.5),
     }
     assert all(checks.values()), ([k for k, ok in checks.items() if not ok], s)

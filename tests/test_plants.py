@@ -70,8 +70,8 @@ def test_a_physics_table_sets_the_scenes_solver_options() -> None:
         "flat", {"physics.timestep_s": 0.00025, "physics.cone": "pyramidal"}, seconds=0.01
     )
     result = simulate(scenario)
-    assert result.summary["hardware"]["actuators"] == "ideal"
-    assert result.summary["physics"] == {
+    assert result.summary.hardware["actuators"] == "ideal"
+    assert result.summary.physics == {
         "timestep_s": 0.00025,
         "cone": "pyramidal",
         "impratio": 100.0,
@@ -99,4 +99,4 @@ def test_torsion_gives_every_floor_contact_a_patchs_torsional_friction(
     if torsion is not None:
         assert all(c.friction[2] == pytest.approx(torsion) for c in contacts)
     summary = simulate(load_scenario("flat", changes, seconds=0.01)).summary
-    assert summary["physics"]["torsion_m"] == torsion
+    assert summary.physics["torsion_m"] == torsion

@@ -156,9 +156,9 @@ def test_the_soles_slip_a_millimetre_or_two_and_far_on_ice(runs: dict[str, Any])
     100 mm in 20 s with floor friction 0.3."""
     plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
     walks = runs["walks-square"][plain :: len(SENSING_VARIANTS)]
-    slips = [r.summary["max_slip_mm"] for r in walks]
+    slips = [r.summary.max_slip_mm for r in walks]
     assert all(1.0 <= s <= 2.2 for s in slips), slips
-    icy = run_job(("flat", {"seconds": 20.0, "friction": 0.3}, None)).summary["max_slip_mm"]
+    icy = run_job(("flat", {"seconds": 20.0, "friction": 0.3}, None)).summary.max_slip_mm
     assert icy > 100.0
 
 
@@ -188,7 +188,7 @@ def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
     (filtered); a 20 s flat walk. Bands: the slope +-0.03, r^2 +-0.03, the correlation +-0.05."""
     result = run_job(("flat", {"seconds": 20.0}, None))
     s = result.series
-    weight = result.summary["model"]["weight_n"]
+    weight = result.summary.model["weight_n"]
     correlation = {
         (0, "true"): 0.47,
         (1, "true"): 0.40,
@@ -252,9 +252,9 @@ def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
     assert len(rows) == len(results)
     for cells, result in zip(rows, results, strict=True):
         s = result.summary
-        assert cells[1] == s["outcome"], (cells[0], s["outcome"])
-        assert abs(s["steps"] - int(cells[2])) <= 2, (cells[0], s["steps"])
-        assert within(cells[3], s["distance_m"], 0.05, rel=True), (cells[0], s["distance_m"])
+        assert cells[1] == s.outcome, (cells[0], s.outcome)
+        assert abs(s.steps - int(cells[2])) <= 2, (cells[0], s.steps)
+        assert within(cells[3], s.distance_m, 0.05, rel=True), (cells[0], s.distance_m)
 
 
 @pytest.mark.parametrize("cell, stop", [("left_sole_front_outer", 6), ("right_sole_rear_inner", 7)])
@@ -263,7 +263,7 @@ def test_a_stuck_cell_stops_the_walk_in_most_replicas(cell: str, stop: int) -> N
     (right rear inner) stop stepping (fewer than 10 steps), the others walk (+-1)."""
     stuck = {"seconds": 20.0, "faults": [{"cell": cell, "kind": "stuck", "start_s": 5.0}]}
     runs = spread(("flat", stuck, None)).results
-    stopped = sum(r.summary["steps"] < 10 for r in runs)
+    stopped = sum(r.summary.steps < 10 for r in runs)
     assert abs(stopped - stop) <= 1 and stopped + sum(r.success for r in runs) == 8
 
 
@@ -283,9 +283,9 @@ def test_the_steep_slopes_table_holds(runs: dict[str, Any]) -> None:
         text = cells[params["variant"], params["slope"]]
         s, value = result.summary, float(re.findall(NUMBER, text)[0])
         if text.startswith("fell"):
-            assert s["outcome"] == "fell" and abs(s["fell_at_s"] - value) <= 0.5, (text, s)
+            assert s.outcome == "fell" and abs(s.fell_at_s - value) <= 0.5, (text, s)
         else:
-            assert s["success"] and within(str(value), s["distance_m"], 0.05, rel=True), (text, s)
+            assert s.success and within(str(value), s.distance_m, 0.05, rel=True), (text, s)
 
 
 RAW, LOW_PASS, NONE = "cop (paper's M g P_CoP)", "cop, 0.5 Hz low-pass", "none (eq. 1)"
@@ -322,16 +322,16 @@ def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
     key = f"{phase}_support.balance.kf"
     for params, result in zip(runs[f"{name}-params"], runs[name], strict=True):
         s, kf, where = result.summary, params[key], (phase, params)
-        at = round(s["fell_at_s"], 1) if s["outcome"] == "fell" else None
+        at = round(s.fell_at_s, 1) if s.outcome == "fell" else None
         if (
             phase == "single"
             and kf == 0.0
             and params["slope"] == 10.0
             and params["variant"] in ("model", NONE)
         ):
-            assert s["success"] and within("1.33", s["distance_m"], 0.05, rel=True), where
+            assert s.success and within("1.33", s.distance_m, 0.05, rel=True), where
             continue
-        assert at is not None, (where, s["outcome"])
+        assert at is not None, (where, s.outcome)
         if params["variant"] == RAW:
             assert at <= 2.1, (where, at)
         if kf == -600.0:
@@ -351,7 +351,7 @@ def test_without_gravity_compensation_a_weak_integral_scuffs_in_some_replicas(
     sets = {"gravity": "none", "single_support.balance.kf": -37.5, "seconds": 30.0}
     runs = spread(("flat", sets | {"slope_deg": slope}, None)).results
     assert abs(sum(r.success for r in runs) - walk) <= 1
-    assert all(r.success or "swing clearance" in r.summary["unmet"][0] for r in runs)
+    assert all(r.success or "swing clearance" in r.summary.unmet[0] for r in runs)
 
 
 def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:

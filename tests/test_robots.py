@@ -4,6 +4,8 @@ checks."""
 
 from __future__ import annotations
 
+import typing
+
 import mujoco
 import pytest
 
@@ -13,6 +15,7 @@ from biped_sim.robots import ROBOTS, cell_names, load_robot, plant_class, robot_
 from biped_sim.scenario import Scenario
 from biped_sim.sim.model import load_scene
 from biped_sim.sim.plant import Plant
+from biped_sim.sim.summary import Summary
 
 
 def test_every_folder_is_a_registered_robot() -> None:
@@ -33,7 +36,7 @@ def test_a_robots_folder_holds_its_parts(name: str) -> None:
     plant = plant_class(name)
     assert issubclass(plant, Plant) and plant.kind == name and plant.cells == cell_names(robot)
     judge = robot_judge(name)
-    assert callable(judge.judge) and callable(judge.unmet)
+    assert issubclass(typing.get_type_hints(judge.judge)["return"], Summary)
     data = mujoco.MjData(scene)
     plant.home(scene, data, 0.0, 0.0)
     assert data.time == 0.0

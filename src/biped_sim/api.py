@@ -56,7 +56,7 @@ def write_json(result: RunResult, path: str | Path) -> None:
     """The run's summary as strict JSON (an undefined number is null); `-` for stdout."""
     from biped_sim.outputs import write_json as write
 
-    write(path, result.summary)
+    write(path, result.summary.as_dict())
 
 
 def write_rrd(result: RunResult, path: str | Path) -> None:

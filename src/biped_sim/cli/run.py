@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import math
 import time
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from biped_sim.cli.common import plot_window, say, scenario_command, sets, vector
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import write_json
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
 from biped_sim.settings import load_settings
+
+if TYPE_CHECKING:
+    from biped_sim.sim.summary import Summary
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -48,7 +50,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if viewer is not None:
         viewer.finish(result.summary)
     if args.json:
-        write_json(args.json, result.summary)
+        write_json(args.json, result.summary.as_dict())
     if args.rrd:
         from biped_sim.show.record import write_rrd
 
@@ -68,7 +70,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame",
         )
     say(args, one_line(result.summary))
-    return 0 if result.summary["success"] else 1
+    return 0 if result.summary.success else 1
 
 
 def cmd_view(args: argparse.Namespace) -> int:
@@ -85,38 +87,17 @@ def cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
-def one_line(summary: dict[str, Any]) -> str:
-    """A run's outcome in one line for the terminal."""
-    s, f = summary, summary.get("final", {})
-    head = f"{s['scenario']} / {s['controller']}: slope {s['slope_deg']:+.1f} deg, {s['outcome']}"
-    head += f" at {s['fell_at_s']:.2f} s" if s["fell_at_s"] is not None else ""
-    parts = [f"{s['sim_s']:.1f} s simulated in {s['wall_s']:.1f} s"]
-    if s.get("warning"):
-        parts.insert(0, f"MuJoCo {s['warning']['kind']}: {s['warning']['text']}")
-    if s["outcome"] == "ok" and not s["success"]:
-        parts.append("criterion not met: " + "; ".join(s["unmet"]))
-    if s.get("steps") or "no steps" in s["unmet"]:  # a walk, or a run that should have been
-        clearance = s["min_swing_clearance_mm"]
-        parts += [
-            f"{s['steps']} steps, {s['distance_m']:.2f} m, lateral {s['lateral_m']:+.3f} m",
-            f"clearance >= {clearance:.1f} mm" if clearance is not None else "no complete step",
-            f"saturation {100 * s['saturation']:.2f} %",
-        ]
-        if math.isfinite(s["cop_ds_rms_mm"]):
-            parts.append(
-                f"double-support CoP error {s['cop_ds_rms_mm']:.1f} mm RMS, "
-                f"lag {s['cop_ds_lag_ms']:+.0f} ms"
-            )
-    elif "theta_deg" in f:
-        parts.append(
-            f"theta {f['theta_deg']:+.3f} deg, ankle torque {f['ankle_torque_nm']:+.4f} N m, CoP {f['cop_mm']:+.2f} mm"
-        )
-    elif "tilt_deg" in f:
-        parts.append(
-            f"torso tilt {f['tilt_deg']:.2f} deg, CoP ({f['cop_mm'][0]:+.2f}, {f['cop_mm'][1]:+.2f}) mm"
-        )
-        parts.append(f"load sum error {s['load_error_pct']:+.2f} %")
-    return head + ": " + ", ".join(parts)
+def one_line(s: Summary) -> str:
+    """A run's outcome in one line for the terminal: what ran and how it ended, the time it
+    took, then its robot's figures (`Summary.report`)."""
+    head = f"{s.scenario} / {s.controller}: slope {s.slope_deg:+.1f} deg, {s.outcome}"
+    head += f" at {s.fell_at_s:.2f} s" if s.fell_at_s is not None else ""
+    parts = [f"{s.sim_s:.1f} s simulated in {s.wall_s:.1f} s"]
+    if s.warning:
+        parts.insert(0, f"MuJoCo {s.warning['kind']}: {s.warning['text']}")
+    if s.outcome == "ok" and not s.success:
+        parts.append("criterion not met: " + "; ".join(s.unmet))
+    return head + ": " + ", ".join(parts + s.report())
 
 
 def add_run(sub: Any) -> None:

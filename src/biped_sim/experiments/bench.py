@@ -77,7 +77,7 @@ def run_seconds(scenario: Any, controller: Any, rrd: Path | None) -> tuple[float
 
         write_rrd(result, rrd, scenario)
     wall = time.perf_counter() - start
-    return wall, result.summary["sim_s"], result.summary["physics_s"]
+    return wall, result.summary.sim_s, result.summary.physics_s
 
 
 def bench(scenario_name: str = "flat", seconds: float = 10.0, repeats: int = 5) -> dict[str, Any]:

@@ -31,6 +31,7 @@ from biped_sim.experiments.sweeps import (
     rh_row,
     run_many,
 )
+from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import PendulumParams, load_scene, physics_of
 from biped_sim.sim.run import RunResult
@@ -138,22 +139,24 @@ def metrics(kind: str, job: Job, result: RunResult) -> dict[str, Any]:
     s = result.summary
     out: dict[str, Any] = {
         "outcome": result.outcome,
-        "success": s["success"],
+        "success": s.success,
         "fell_at_s": result.fell_at_s,
-        "physics_s": s["physics_s"],
+        "physics_s": s.physics_s,
     }
     if kind == "walk":
+        assert isinstance(s, BipedSummary), "a walk is the biped's"
         out |= {
-            "steps": s["steps"],
-            "distance_m": s["distance_m"],
-            "lateral_m": s["lateral_m"],
-            "clearance_mm": s["min_swing_clearance_mm"],
-            "cop_rms_mm": s["cop_ds_rms_mm"],
-            "lag_ms": s["cop_ds_lag_ms"],
-            "slip_mm": s["max_slip_mm"],
+            "steps": s.steps,
+            "distance_m": s.distance_m,
+            "lateral_m": s.lateral_m,
+            "clearance_mm": s.min_swing_clearance_mm,
+            "cop_rms_mm": s.cop_ds_rms_mm,
+            "lag_ms": s.cop_ds_lag_ms,
+            "slip_mm": s.max_slip_mm,
         }
     elif kind == "stand":
-        out |= {"theta_deg": s["final"]["tilt_deg"], "drift_mm": s["torso_drift_mm"]}
+        assert isinstance(s, BipedSummary), "a stand is the biped's"
+        out |= {"theta_deg": s.final.tilt_deg, "drift_mm": s.torso_drift_mm}
     elif kind == "posture":
         fx, _, fz = job[1]["force_n"]
         out |= {"theta_deg": posture_row(_pendulum()[0], fx, fz, result)["theta_deg"]}
@@ -316,7 +319,7 @@ def timed(candidates: list[dict[str, Any]], seconds: float) -> list[float]:
                 )
                 for name, o in TIMED
             ]
-            times[i].append(sum(r.summary["physics_s"] for r in runs))
+            times[i].append(sum(r.summary.physics_s for r in runs))
     return [statistics.median(t) for t in times]
 
 

@@ -188,7 +188,7 @@ def outcome_row(result: RunResult) -> dict[str, Any]:
     """What the table shows of a run."""
     s = result.summary
     keys = ("outcome", "fell_at_s", "success", "unmet", "steps", "distance_m")
-    return {k: s[k] for k in keys} | {"clearance_mm": s["min_swing_clearance_mm"]}
+    return {k: s.get(k) for k in keys} | {"clearance_mm": s.get("min_swing_clearance_mm")}
 
 
 def measured(run: dict[str, Any]) -> str:

@@ -112,7 +112,7 @@ def write_report(
 
     out.mkdir(parents=True, exist_ok=True)
     flat = walked[0.0]
-    if math.isfinite(flat.summary["cop_ds_rms_mm"]):
+    if math.isfinite(flat.summary.get("cop_ds_rms_mm")):
         plots.plot_cop_tracking(flat, out / FIGURES["fig5"], plan.fig5_window_s)
     unfit = {
         slope: r

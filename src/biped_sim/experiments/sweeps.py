@@ -35,6 +35,7 @@ from biped_sim.errors import ConfigError, Interrupted
 from biped_sim.experiments.results import FIGURES, ResultsFile, read_rows
 from biped_sim.experiments.sweep_spec import Run, SweepSpec
 from biped_sim.robots.biped.metrics import LEFT
+from biped_sim.robots.pendulum.judge import PendulumSummary
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult, simulate
@@ -81,9 +82,9 @@ def run_figures(job: Job) -> dict[str, Any]:
     """Run a job and keep only its summary figures (what a sweep's results file holds)."""
     summary = run_job(job).summary
     figures = {k: summary.get(k) for k in FIGURES}
-    figures["unmet"] = "; ".join(summary["unmet"])
-    if summary["warning"]:
-        w = summary["warning"]
+    figures["unmet"] = "; ".join(summary.unmet)
+    if summary.warning:
+        w = summary.warning
         figures["warning"] = f"{w['kind']} at {w['at_s']:.4f} s: {w['text']}"
     return figures
 
@@ -246,11 +247,11 @@ def ablation_row(label: str, job: Job, result: RunResult) -> dict[str, Any]:
     return {
         "slope_deg": job[1]["slope_deg"],
         "gravity": label,
-        "outcome": s["outcome"],
-        "fell_at_s": s["fell_at_s"],
+        "outcome": s.outcome,
+        "fell_at_s": s.fell_at_s,
         "steps": s.get("steps"),
         "distance_m": s.get("distance_m"),
-        "unmet": s["unmet"],
+        "unmet": s.unmet,
     }
 
 
@@ -640,14 +641,16 @@ def posture_job(fx: float, fz: float, seconds: float = POSTURE_S) -> Job:
 
 def posture_row(p: PendulumParams, fx: float, fz: float, result: RunResult) -> dict[str, Any]:
     """Eq. (15)'s predicted angle beside the run's final angle, ankle torque and CoP."""
-    final = result.summary["final"]
+    summary = result.summary
+    assert isinstance(summary, PendulumSummary), "eq. (15) is the two-link model's"
+    final = summary.final
     return {
         "fx_n": fx,
         "fz_n": fz,
         "predicted_deg": math.degrees(equilibrium_angle(p, fx, fz)),
-        "theta_deg": final["theta_deg"],
-        "ankle_torque_nm": final["ankle_torque_nm"],
-        "cop_mm": final["cop_mm"],
+        "theta_deg": final.theta_deg,
+        "ankle_torque_nm": final.ankle_torque_nm,
+        "cop_mm": final.cop_mm,
         "outcome": result.outcome,
     }
 

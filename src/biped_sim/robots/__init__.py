@@ -26,7 +26,7 @@ if TYPE_CHECKING:
 @dataclass(frozen=True)
 class RobotKind:
     """A robot's parts: the segment an external force and a payload act on, its plant as
-    `"module:Class"`, its judge's module (`judge` and `unmet`) and the checks of a scenario of
+    `"module:Class"`, its judge's module (`judge`: the run's summary) and the checks of a scenario of
     it beyond the settings' types (`"module:function"`, or None)."""
 
     body: str
@@ -57,8 +57,8 @@ def plant_class(kind: str) -> type[Plant]:
 
 @functools.cache
 def robot_judge(kind: str) -> ModuleType:
-    """The judge of robot `kind`: its `judge` (its part of a run's summary) and `unmet` (the
-    parts of the scenario's success criterion a run missed)."""
+    """The judge of robot `kind`: its `judge(scenario, plant, result, common)` returns the
+    run's summary, its robot's `sim.summary.Summary`, which names what the criterion missed."""
     return importlib.import_module(ROBOTS[kind].judge)
 
 

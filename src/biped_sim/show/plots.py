@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
+from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.robots.biped.metrics import DOUBLE, at_reference
 from biped_sim.show.heatmap import MEASURES, SuccessGrid
 from biped_sim.sim.run import RunResult
@@ -83,7 +84,7 @@ def plot_run(
     keep = (t >= window_s[0]) & (t <= window_s[1])
     panels = [
         (label, [c for c in curves if c[0] in series])
-        for label, curves in PANELS[result.summary["model_kind"]]
+        for label, curves in PANELS[result.summary.model_kind]
     ]
     panels = [p for p in panels if p[1]]
     fig, axes = plt.subplots(
@@ -105,9 +106,7 @@ def plot_run(
             ax.legend(fontsize=7, loc="upper right", ncol=len(curves))
     axes[-1, 0].set_xlabel("simulated time [s]")
     s = result.summary
-    fig.suptitle(
-        f"{s['scenario']} / {s['controller']}, slope {s['slope_deg']:+.1f} deg: {s['outcome']}"
-    )
+    fig.suptitle(f"{s.scenario} / {s.controller}, slope {s.slope_deg:+.1f} deg: {s.outcome}")
     _save(fig, path)
 
 
@@ -272,10 +271,11 @@ def plot_cop_tracking(result: RunResult, path: str | Path, window_s: tuple[float
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper right", ncol=3)
     m = result.summary
+    assert isinstance(m, BipedSummary), "Fig. 5 is a walk of the biped"
     ax.set_title(
-        f"Fig. 5, {m['scenario']} at {m['slope_deg']:+.0f} deg: in double support (white) the CoP "
-        f"follows P_d with RMS error {m['cop_ds_rms_mm']:.1f} mm, lag {m['cop_ds_lag_ms']:+.0f} ms "
-        f"(over {m['sim_s']:.0f} s; negative: the CoP leads)",
+        f"Fig. 5, {m.scenario} at {m.slope_deg:+.0f} deg: in double support (white) the CoP "
+        f"follows P_d with RMS error {m.cop_ds_rms_mm:.1f} mm, lag {m.cop_ds_lag_ms:+.0f} ms "
+        f"(over {m.sim_s:.0f} s; negative: the CoP leads)",
         fontsize=9,
     )
     _save(fig, path)

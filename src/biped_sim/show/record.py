@@ -25,6 +25,7 @@ from biped_sim.scenario import Scenario
 from biped_sim.show.display import has_display
 from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult
+from biped_sim.sim.summary import Summary
 
 TIMELINE = "sim_time"
 LIVE_HZ = 30.0  # [Hz] what a live viewer is sent
@@ -272,12 +273,13 @@ class Recorder:
 
     # --- end -------------------------------------------------------------------------------
 
-    def finish(self, summary: dict[str, Any]) -> None:
+    def finish(self, summary: Summary) -> None:
         """The summary as a text document, the blueprint, and the stream flushed and closed."""
         self.rec.log(
             "summary",
             rr.TextDocument(
-                "\n".join(f"{k}: {v}" for k, v in summary.items()), media_type=rr.MediaType.TEXT
+                "\n".join(f"{k}: {v}" for k, v in summary.as_dict().items()),
+                media_type=rr.MediaType.TEXT,
             ),
             static=True,
         )

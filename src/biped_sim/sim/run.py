@@ -17,6 +17,7 @@ from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.model import physics_of
 from biped_sim.sim.plant import Plant
 from biped_sim.sim.stepper import Stepper, build
+from biped_sim.sim.summary import Summary
 
 OUTCOMES = {
     "ok": "ran its whole time without falling (and, where the scenario asks, settled)",
@@ -36,13 +37,13 @@ class RunResult:
     outcome: str  # see OUTCOMES
     fell_at_s: float | None
     series: dict[str, np.ndarray]
-    summary: dict[str, Any] = field(default_factory=dict)
+    summary: Summary = field(init=False)  # set by `summarise`
     settings: Scenario | None = None  # what was simulated
 
     @property
     def success(self) -> bool:
         """The run met its scenario's success criterion."""
-        return bool(self.summary["success"])
+        return self.summary.success
 
 
 Monitor = Callable[[dict[str, np.ndarray]], None]
@@ -101,7 +102,7 @@ def simulate(
         names[0], names[1], stepper.outcome, stepper.fell_at, series, settings=scenario
     )
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
-    result.summary["warning"] = stepper.warning
+    result.summary.warning = stepper.warning
     return result
 
 
@@ -148,10 +149,10 @@ def scenario_label(names: tuple[str, str]) -> str:
     return f"{names[0]} / {names[1]}" if any(names) else "run"
 
 
-def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float) -> dict[str, Any]:
-    """The run's summary: what was simulated, the outcome and timings, then its robot's judge's
-    part (`robots.robot_judge`) and the parts of the success criterion it missed."""
-    summary: dict[str, Any] = {
+def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float) -> Summary:
+    """The run's summary: what was simulated, the outcome and timings, extended by its robot's
+    judge (`robots.robot_judge`), and the parts of the success criterion it missed."""
+    common: dict[str, Any] = {
         "scenario": result.scenario,
         "controller": result.controller,
         "model_kind": scenario.model,
@@ -170,10 +171,8 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "physics": physics_of(plant.model),
         "hardware": scenario.hardware.model_dump(),
     }
-    judge = robot_judge(scenario.model)
-    summary |= judge.judge(scenario, plant, result, summary)
-    summary["unmet"] = (
-        judge.unmet(summary, scenario) if result.outcome == "ok" else [result.outcome]
-    )
-    summary["success"] = not summary["unmet"]
+    summary = robot_judge(scenario.model).judge(scenario, plant, result, common)
+    ok = summary.outcome == "ok"
+    summary.unmet = summary.missed(scenario.success) if ok else [summary.outcome]
+    summary.success = not summary.unmet
     return summary

@@ -4,40 +4,59 @@ whether it settled."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from biped_sim.scenario import Scenario
+from biped_sim.sim.summary import Summary
 
 SETTLE_WINDOW_S = 2.0  # [s] the final window in which a settled run must be still
 SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
 
 
-def judge(scenario: Scenario, plant: Any, result: Any, summary: dict[str, Any]) -> dict[str, Any]:
-    """The pendulum's part of a run's summary (`sim.run.summarise`): the final theta, ankle
+@dataclass
+class Final:
+    """The two-link model at the run's end."""
+
+    theta_deg: float  # the body's angle from upright
+    ankle_torque_nm: float
+    cop_mm: float
+
+
+@dataclass(kw_only=True)
+class PendulumSummary(Summary):
+    """A two-link run's summary: its final posture and its settling time. Settling is judged
+    by the outcome ("unsettled"), so nothing more of the criterion can be missed."""
+
+    final: Final
+    settling_s: float | None  # after the force's start, see `settling_time`
+
+    def report(self) -> list[str]:
+        f = self.final
+        return [
+            f"theta {f.theta_deg:+.3f} deg, ankle torque {f.ankle_torque_nm:+.4f} N m, CoP {f.cop_mm:+.2f} mm"
+        ]
+
+
+def judge(scenario: Scenario, plant: Any, result: Any, common: dict[str, Any]) -> PendulumSummary:
+    """A pendulum run's summary from `common` (`sim.run.summarise`): the final theta, ankle
     torque and CoP, the settling time; a run that ended "ok" but moved more than the scenario's
     tolerance over the last `SETTLE_WINDOW_S` is "unsettled"."""
     s = result.series
     t, theta = s["time"], s["theta"]
-    out = {
-        "final": {
-            "theta_deg": math.degrees(theta[-1]),
-            "ankle_torque_nm": float(s["ankle_torque"][-1]),
-            "cop_mm": 1000.0 * float(s["cop"][-1]),
-        },
-        "settling_s": settling_time(t, theta, scenario.force_start_s),
-    }
     if result.outcome == "ok" and scenario.success.settle:
         last = theta[t >= t[-1] - SETTLE_WINDOW_S]
         if math.degrees(float(np.ptp(last))) > scenario.success.settle_tol_deg:
-            result.outcome = summary["outcome"] = "unsettled"
-    return out
-
-
-def unmet(summary: dict[str, Any], scenario: Scenario) -> list[str]:
-    """Nothing more than the outcome: settling is judged by it ("unsettled")."""
-    return []
+            result.outcome = common["outcome"] = "unsettled"
+    return PendulumSummary(
+        **common,
+        final=Final(
+            math.degrees(theta[-1]), float(s["ankle_torque"][-1]), 1000.0 * float(s["cop"][-1])
+        ),
+        settling_s=settling_time(t, theta, scenario.force_start_s),
+    )
 
 
 def settling_time(t: np.ndarray, theta: np.ndarray, start_s: float) -> float | None:

@@ -1,0 +1,44 @@
+"""The typed run summary: each robot's judge extends `Summary`; what a results file, a table and
+the JSON hold are its fields, named once."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+
+from biped_sim.api import load_scenario, simulate
+from biped_sim.experiments.results import FIGURES
+from biped_sim.experiments.sweeps import WALK_KEYS
+from biped_sim.robots import ROBOTS, robot_judge
+from biped_sim.robots.biped.judge import BipedSummary
+from biped_sim.robots.pendulum.judge import PendulumSummary
+from biped_sim.sim.summary import Summary
+
+KINDS = (BipedSummary, PendulumSummary)
+
+
+def names(kind: type) -> set[str]:
+    return {f.name for f in dataclasses.fields(kind)}
+
+
+def test_every_robots_judge_extends_the_summary() -> None:
+    for name in ROBOTS:
+        summary = simulate(load_scenario(name if name == "pendulum" else "flat", seconds=0.05))
+        assert isinstance(summary.summary, Summary), name
+        assert type(summary.summary).__module__ == robot_judge(name).__name__
+
+
+def test_a_results_file_and_the_walks_table_hold_summary_fields() -> None:
+    fields = set().union(*(names(k) for k in KINDS))
+    assert set(FIGURES) - fields == {"error"}  # a run that raised has no summary
+    assert set(WALK_KEYS) <= names(BipedSummary)
+
+
+def test_the_summary_is_json_and_get_is_none_for_another_robots_field() -> None:
+    s = simulate(load_scenario("pendulum", seconds=0.05)).summary
+    data = s.as_dict()
+    assert list(data) == [f.name for f in dataclasses.fields(s)]
+    assert set(data["final"]) == {"theta_deg", "ankle_torque_nm", "cop_mm"}
+    json.dumps(data)
+    assert s.get("steps") is None and s.get("settling_s") == s.settling_s
+    assert s.get("report") is None  # a method is not a field
