@@ -28,7 +28,7 @@ import time
 
 def measure(runs: int, seconds: float, workers: int) -> dict[str, float]:
     """One measurement in this process, with whichever biped_sim is importable."""
-    from biped_sim.experiments.sweeps import Failed, run_each, run_figures
+    from biped_sim.experiments.pool import Failed, run_each, run_figures
 
     jobs = [("flat", {"seconds": seconds, "seed": k, "noise_n": 1.0}, None) for k in range(runs)]
     start = time.perf_counter()

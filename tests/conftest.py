@@ -6,7 +6,7 @@ from typing import Any
 
 import pytest
 
-from biped_sim.experiments.sweeps import run_job
+from biped_sim.experiments.pool import run_job
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult
 

@@ -7,7 +7,8 @@ import math
 import pytest
 from conftest import run_scenario
 
-from biped_sim.experiments.sweeps import posture_job, posture_row, run_job
+from biped_sim.experiments.pool import run_job
+from biped_sim.experiments.two_link import posture_job, posture_row
 from biped_sim.sim.model import G, PendulumParams
 
 # (F_x, F_z) [N]: horizontal and vertical parts both varied.
@@ -34,9 +35,7 @@ def test_eq2_settles_faster_than_eq1_after_a_force_step() -> None:
     eq2 = run_scenario("pendulum")
     eq1 = run_scenario("pendulum_no_gravity")
     assert eq2.outcome == eq1.outcome == "ok"
-    assert eq2.summary.final.theta_deg == pytest.approx(
-        eq1.summary.final.theta_deg, abs=0.05
-    )
+    assert eq2.summary.final.theta_deg == pytest.approx(eq1.summary.final.theta_deg, abs=0.05)
     # README: 3.0 s and 23.3 s (7.8 x slower)
     assert eq2.summary.settling_s == pytest.approx(3.0, abs=0.05)
     assert eq1.summary.settling_s == pytest.approx(23.3, abs=0.1)

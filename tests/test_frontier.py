@@ -20,9 +20,9 @@ import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
 from biped_sim.experiments.frontier import cell, label
+from biped_sim.experiments.pool import run_many
 from biped_sim.experiments.replicas import Spread, replicas
 from biped_sim.experiments.sweep_spec import VARIANT, load_spec
-from biped_sim.experiments.sweeps import run_many
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
 
@@ -203,7 +203,12 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
         was = float(re.findall(NUMBER, readme)[0])
         assert abs(got - was) <= band, (name, readme, now)
     for key, (value, tolerance) in quoted.items():
-        assert s.get(key) is not None and abs(s.get(key) - value) <= tolerance, (name, key, s.get(key), value)
+        assert s.get(key) is not None and abs(s.get(key) - value) <= tolerance, (
+            name,
+            key,
+            s.get(key),
+            value,
+        )
 
 
 EDGES = [  # README, Frontier: (controller, slope, replicas that walk, the first and last fall [s])

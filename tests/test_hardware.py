@@ -13,7 +13,7 @@ import pytest
 from test_readme import table, within
 
 from biped_sim.api import load_scenario
-from biped_sim.experiments.sweeps import run_job
+from biped_sim.experiments.pool import run_job
 from biped_sim.paths import ROBOT_DIR
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.scenario import Hardware

@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from biped_sim.cli import main
-from biped_sim.experiments.sweeps import PARENT_POLL_S
+from biped_sim.experiments.pool import PARENT_POLL_S
 from biped_sim.outputs import plot_suffixes
 
 PLOT_TYPES = ", ".join(plot_suffixes()[:-1]) + f" or {plot_suffixes()[-1]}"
@@ -34,12 +34,13 @@ def no_run(monkeypatch: pytest.MonkeyPatch) -> None:
     def started(*args: object, **kwargs: object) -> None:
         raise Started
 
-    from biped_sim.experiments import bench, report, sweeps
+    from biped_sim.experiments import ablation, bench, invariance, report, sweeps, walks
     from biped_sim.sim import run
 
     monkeypatch.setattr(run, "simulate", started)
     monkeypatch.setattr(sweeps, "run_each", started)
-    monkeypatch.setattr(sweeps, "run_many", started)
+    for study in (ablation, walks, invariance):
+        monkeypatch.setattr(study, "run_many", started)
     monkeypatch.setattr(bench, "bench", started)
     monkeypatch.setattr(report, "write_report", started)
 

@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_sim.experiments.sweeps import ablation_table, write_between_markers
+from biped_sim.experiments.ablation import ablation_table
+from biped_sim.experiments.markers import write_between_markers
 from biped_sim.robots.biped.metrics import (
     DOUBLE,
     LEFT,

@@ -21,22 +21,18 @@ import numpy as np
 import pytest
 
 from biped_sim.control.kinematics import HINGES
-from biped_sim.experiments.departures import DEPARTURES, departure_jobs, measured, outcome_row
-from biped_sim.experiments.replicas import spread
-from biped_sim.experiments.sweep_spec import load_spec
-from biped_sim.experiments.sweeps import (
+from biped_sim.experiments.ablation import (
     GRAVITY_VARIANTS,
-    GROUNDS,
-    SENSING_VARIANTS,
     ablation_jobs,
     ablation_row,
     ablation_table,
-    invariance,
-    run_job,
-    run_many,
-    walk_jobs,
-    walk_row,
 )
+from biped_sim.experiments.departures import DEPARTURES, departure_jobs, measured, outcome_row
+from biped_sim.experiments.invariance import GROUNDS, invariance
+from biped_sim.experiments.pool import run_job, run_many
+from biped_sim.experiments.replicas import spread
+from biped_sim.experiments.sweep_spec import load_spec
+from biped_sim.experiments.walks import SENSING_VARIANTS, walk_jobs, walk_row
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS

@@ -114,7 +114,7 @@ def test_a_bad_report_or_ablation_controller_is_one_line_and_exit_2_before_any_r
         raise AssertionError("a run started")
 
     monkeypatch.setattr(report, "run_many", started)
-    monkeypatch.setattr("biped_sim.experiments.sweeps.run_many", started)
+    monkeypatch.setattr("biped_sim.experiments.ablation.run_many", started)
     assert main([*argv, "--out" if argv[0] == "report" else "--json", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("biped-sim: error: ") and expected in err, err

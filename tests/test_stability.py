@@ -18,7 +18,8 @@ from biped_sim.control.stability import (
     linearisation,
     routh_hurwitz,
 )
-from biped_sim.experiments.sweeps import RH_FRACTIONS, rh_job, rh_point, rh_row, run_job
+from biped_sim.experiments.pool import run_job
+from biped_sim.experiments.two_link import RH_FRACTIONS, rh_job, rh_point, rh_row
 from biped_sim.sim.model import G, PendulumParams, load_scene
 
 FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]

@@ -8,7 +8,7 @@ import json
 
 from biped_sim.api import load_scenario, simulate
 from biped_sim.experiments.results import FIGURES
-from biped_sim.experiments.sweeps import WALK_KEYS
+from biped_sim.experiments.walks import WALK_KEYS
 from biped_sim.robots import ROBOTS, robot_judge
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.robots.pendulum.judge import PendulumSummary

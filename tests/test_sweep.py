@@ -16,9 +16,10 @@ import pytest
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.frontier import replicated
+from biped_sim.experiments.pool import Failed, run_each
 from biped_sim.experiments.results import ResultsFile, as_drawn, read_rows
 from biped_sim.experiments.sweep_spec import load_spec
-from biped_sim.experiments.sweeps import Failed, run_each, run_sweep, stability_boundary
+from biped_sim.experiments.sweeps import run_sweep, stability_boundary
 from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
 from biped_sim.settings import load_settings
 from biped_sim.show.heatmap import axis, facet_grids, success_grid

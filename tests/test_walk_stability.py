@@ -25,8 +25,8 @@ from biped_sim.control.walk.stability import (
 )
 from biped_sim.control.walk.sway import sway_direction
 from biped_sim.experiments.held_phases import grid
+from biped_sim.experiments.pool import run_job, run_many
 from biped_sim.experiments.replicas import Spread, replicas, spread
-from biped_sim.experiments.sweeps import run_job, run_many
 from biped_sim.robots import load_robot
 from biped_sim.settings import load_controller
 from biped_sim.sim.model import G

@@ -90,7 +90,7 @@ def check_outputs(args: argparse.Namespace) -> None:
     if getattr(args, "out", None) is not None:
         check_output("--out", args.out, directory=True)
     if getattr(args, "readme", None) is not None:
-        from biped_sim.experiments.sweeps import check_markers
+        from biped_sim.experiments.markers import check_markers
 
         check_output("--readme", args.readme)
         names = [args.marker or args.command]
@@ -111,7 +111,7 @@ def tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], tabl
 
 def readme(args: argparse.Namespace, name: str, table: str) -> None:
     """Print `table`; with `--readme`, write it between the `name` (or `--marker`) markers."""
-    from biped_sim.experiments.sweeps import write_between_markers
+    from biped_sim.experiments.markers import write_between_markers
 
     if args.readme:
         try:

@@ -32,14 +32,14 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_ablation(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.sweeps import ablation, ablation_table
+    from biped_sim.experiments.ablation import ablation, ablation_table
 
     rows = ablation(args.scenario, args.controller, args.seconds, args.workers, sets(args.set))
     return tables(args, "ablation", rows, ablation_table(rows, args.seconds))
 
 
 def cmd_walks(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.sweeps import walks, walks_table
+    from biped_sim.experiments.walks import walks, walks_table
 
     rows = walks(args.controller, args.seconds, args.workers, sets(args.set))
     return tables(args, "walks", rows, walks_table(rows, args.seconds))
@@ -75,7 +75,7 @@ def cmd_convergence(args: argparse.Namespace) -> int:
 
 
 def cmd_invariance(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.sweeps import ground_invariance, invariance_table
+    from biped_sim.experiments.invariance import ground_invariance, invariance_table
 
     out = ground_invariance(args.controller, args.seconds, args.workers, sets(args.set))
     table = invariance_table(out)

@@ -21,15 +21,14 @@ from dataclasses import asdict, dataclass
 from functools import cache
 from typing import Any
 
-from biped_sim.experiments.sweeps import (
+from biped_sim.experiments.pool import Job, run_many
+from biped_sim.experiments.two_link import (
     RH_FRACTIONS,
-    Job,
     posture_job,
     posture_row,
     rh_job,
     rh_point,
     rh_row,
-    run_many,
 )
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.settings import load_settings

@@ -6,7 +6,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from biped_sim.experiments.sweeps import GROUNDS, Job, run_many
+from biped_sim.experiments.invariance import GROUNDS
+from biped_sim.experiments.pool import Job, run_many
 from biped_sim.sim.run import RunResult
 
 

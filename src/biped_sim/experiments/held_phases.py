@@ -29,7 +29,7 @@ from biped_sim.control.walk.params import plain
 from biped_sim.control.walk.phases import switching
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import WalkPhase, WalkStabilityReport, analyse
-from biped_sim.experiments.sweeps import RH_FRACTIONS
+from biped_sim.experiments.two_link import RH_FRACTIONS
 from biped_sim.robots import load_robot
 from biped_sim.robots.biped.metrics import CONTACT_N
 from biped_sim.settings import load_settings

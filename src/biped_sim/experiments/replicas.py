@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from biped_sim.experiments.sweeps import Job, run_many
+from biped_sim.experiments.pool import Job, run_many
 from biped_sim.sim.run import RunResult
 
 REPLICAS = 8

@@ -18,31 +18,28 @@ from typing import Any
 import numpy as np
 
 from biped_sim.control.stability import kf_window
-from biped_sim.experiments.sweeps import (
+from biped_sim.experiments.ablation import (
     GRAVITY_KEYS,
     GRAVITY_VARIANTS,
-    POSTURE_S,
-    RH_FRACTIONS,
-    RH_LEAN_DEG,
     SLOPES,
     ablation_jobs,
     ablation_row,
     ablation_table,
-    cycle_starts,
-    invariance,
-    invariance_table,
     missing_gravity_keys,
-    pool_size,
+)
+from biped_sim.experiments.invariance import cycle_starts, invariance, invariance_table
+from biped_sim.experiments.pool import pool_size, run_many
+from biped_sim.experiments.two_link import (
+    POSTURE_S,
+    RH_FRACTIONS,
+    RH_LEAN_DEG,
     posture_job,
     posture_row,
     rh_job,
     rh_point,
     rh_row,
-    run_many,
-    sensing_label,
-    walk_row,
-    walks_table,
 )
+from biped_sim.experiments.walks import sensing_label, walk_row, walks_table
 from biped_sim.paths import ROOT
 from biped_sim.settings import load_settings
 from biped_sim.show import plots

@@ -1,0 +1,38 @@
+"""Generated text in a Markdown file: what stands between `<!-- name:start -->` and
+`<!-- name:end -->`, checked before the runs and replaced after them."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from biped_sim.errors import ConfigError
+
+
+def _markers(name: str) -> tuple[str, str, re.Pattern[str]]:
+    """`<!-- name:start -->`, `<!-- name:end -->` and the pattern of both and what is between."""
+    start, end = f"<!-- {name}:start -->", f"<!-- {name}:end -->"
+    return start, end, re.compile(re.escape(start) + ".*?" + re.escape(end), re.DOTALL)
+
+
+def write_between_markers(path: Path, name: str, text: str) -> None:
+    """Replace what stands between `<!-- name:start -->` and `<!-- name:end -->` in `path`."""
+    start, end, pattern = _markers(name)
+    body = path.read_text()
+    if not pattern.search(body):
+        raise ValueError(f"no {start} ... {end} markers")
+    path.write_text(pattern.sub(lambda _: f"{start}\n{text}\n{end}", body))
+
+
+def check_markers(flag: str, path: Path, name: str) -> None:
+    """Before the runs: `path` is a UTF-8 text file holding the `name` markers (a one-line
+    ConfigError naming `flag` otherwise)."""
+    start, end, pattern = _markers(name)
+    try:
+        body = path.read_text()
+    except OSError as e:
+        raise ConfigError(flag, None, f"cannot read {str(path)!r} ({e.strerror})") from None
+    except UnicodeDecodeError:
+        raise ConfigError(flag, None, f"expected a UTF-8 text file (got {str(path)!r})") from None
+    if not pattern.search(body):
+        raise ConfigError(flag, None, f"expected {start} ... {end} markers in {str(path)!r}")
