@@ -18,8 +18,8 @@ from biped_sim.experiments.convergence import (
     judged,
     noise_floor,
     study,
-    study_table,
 )
+from biped_sim.experiments.convergence_table import study_table
 from biped_sim.sim.model import load_scene, physics_of
 
 

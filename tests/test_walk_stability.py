@@ -12,16 +12,15 @@ import pytest
 from biped_sim.control.kinematics import LEFT, Kinematics, ankle, com, point_in, sole_frame
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_interval
+from biped_sim.control.walk.keeping import kept_kf, window_table
 from biped_sim.control.walk.stability import (
     PHASES,
     analyse,
     characteristic,
     equilibrium,
-    kept_kf,
     motion,
     nominal_target,
     operating_point,
-    window_table,
 )
 from biped_sim.control.walk.sway import sway_direction
 from biped_sim.experiments.held_phases import grid

@@ -62,7 +62,8 @@ def cmd_frontier(args: argparse.Namespace) -> int:
 
 
 def cmd_convergence(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.convergence import Plan, rejudge, study, study_table
+    from biped_sim.experiments.convergence import Plan, rejudge, study
+    from biped_sim.experiments.convergence_table import study_table
 
     if args.from_json:
         out = rejudge(saved_study(args.from_json))

@@ -35,7 +35,7 @@ class GainTuning(_Settings):
     theta_f and the external force from the encoder and the load sum (eq. 15 read backwards), and
     keep kp, kf inside the Routh-Hurwitz conditions there (stability.tuned_gains). The walk: the
     extra mass from the load sum, each phase's kf kept inside its window at that mass and the
-    encoders' posture (control.walk.stability.kept_kf)."""
+    encoders' posture (control.walk.keeping.kept_kf)."""
 
     enabled: bool = False
     cutoff_hz: float = Field(0.5, gt=0.0, le=50.0)  # [Hz] first-order low-pass on the estimates

@@ -15,7 +15,6 @@ import mujoco
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
-import trimesh
 
 from biped_sim import arith
 from biped_sim.control.walk.gait import Phase
@@ -23,6 +22,7 @@ from biped_sim.errors import DisplayError
 from biped_sim.robots import plant_class
 from biped_sim.scenario import Scenario
 from biped_sim.show.display import has_display
+from biped_sim.show.scene import BLUE, GREY, ORANGE, log_geometry
 from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult
 from biped_sim.sim.summary import Summary
@@ -32,14 +32,11 @@ LIVE_HZ = 30.0  # [Hz] what a live viewer is sent
 ARROW_M_PER_N = 0.004  # [m/N] load-cell arrow length
 LOADED_N = 0.5  # [N] a cell loaded this much is a corner of the support polygon
 SUPPORT_HZ = 100.0  # [Hz] the support polygon's rate (its hull is the recorder's costliest part)
-FLOOR_HALF_M = (4.0, 0.6)  # [m] the drawn part of the floor plane at most, along and across
-FLOOR_RGBA = (0.35, 0.35, 0.38, 1.0)
 EYE_M = (-0.9, -1.2, 0.55)  # [m] the 3-D view's camera, following the tracked body
 TRACKED = "/world/robot/torso"
 SKIP = {"time", "qpos", "ctrl", "load"}
 """Series not sent as they are: the timeline, the raw coordinates, and the ones sent named."""
 
-BLUE, ORANGE, GREY = (31, 119, 180), (255, 127, 14), (128, 128, 128)
 NAMES = {
     "cop": ["x", "y"],
     "true_cop": ["x", "y"],
@@ -106,7 +103,7 @@ class Recorder:
             for b in dict.fromkeys(feet)
             for idx in [np.flatnonzero(feet == b)]
         }
-        self.bodies = _log_geometry(rec, m)
+        self.bodies = log_geometry(rec, m)
         floor = m.geom("floor").id
         self.floor_pos = m.geom_pos[floor].copy()
         rot = np.empty(9)
@@ -385,76 +382,3 @@ def _cell_colors(n: int) -> list[tuple[int, int, int]]:
     blues = [(31, 119, 180), (70, 150, 210), (110, 180, 230), (150, 205, 245)]
     reds = [(214, 39, 40), (230, 90, 80), (240, 130, 120), (250, 170, 160)]
     return (blues[: n // 2] + reds[: n - n // 2]) if n > 2 else [BLUE, ORANGE][:n]
-
-
-def geom_mesh(model: mujoco.MjModel, geom: int) -> trimesh.Trimesh | None:
-    """A triangle mesh of one geom in its own frame, or None for a type not drawn."""
-    size = model.geom_size[geom]
-    kind = model.geom_type[geom]
-    g = mujoco.mjtGeom
-    if kind == g.mjGEOM_BOX:
-        return trimesh.creation.box(extents=2.0 * size)
-    if kind == g.mjGEOM_SPHERE:
-        return trimesh.creation.icosphere(subdivisions=2, radius=size[0])
-    if kind == g.mjGEOM_ELLIPSOID:
-        mesh = trimesh.creation.icosphere(subdivisions=2, radius=1.0)
-        mesh.apply_scale(size)
-        return mesh
-    if kind == g.mjGEOM_CAPSULE:
-        return trimesh.creation.capsule(height=2.0 * size[1], radius=size[0])
-    if kind == g.mjGEOM_CYLINDER:
-        return trimesh.creation.cylinder(radius=size[0], height=2.0 * size[1])
-    if kind == g.mjGEOM_PLANE:
-        half = [
-            min(size[0] or np.inf, FLOOR_HALF_M[0]),
-            min(size[1] or np.inf, FLOOR_HALF_M[1]),
-            0.001,
-        ]
-        return trimesh.creation.box(extents=2.0 * np.array(half))
-    if kind == g.mjGEOM_MESH:
-        mesh_id = model.geom_dataid[geom]
-        v0, nv = model.mesh_vertadr[mesh_id], model.mesh_vertnum[mesh_id]
-        f0, nf = model.mesh_faceadr[mesh_id], model.mesh_facenum[mesh_id]
-        return trimesh.Trimesh(model.mesh_vert[v0 : v0 + nv], model.mesh_face[f0 : f0 + nf])
-    return None
-
-
-def _log_geometry(rec: rr.RecordingStream, model: mujoco.MjModel) -> dict[int, str]:
-    """Log the geoms MuJoCo's viewer shows by default (groups 0-2) as static meshes under
-    their bodies; returns the moving bodies' entity paths by body id."""
-    bodies: dict[int, str] = {}
-    for geom in range(model.ngeom):
-        mesh = geom_mesh(model, geom)
-        if model.geom_group[geom] > 2 or mesh is None:
-            continue
-        body = int(model.geom_bodyid[geom])
-        parent = f"world/robot/{model.body(body).name}" if body else "world"
-        if body:
-            bodies[body] = parent
-        mat = model.geom_matid[geom]
-        rgba = model.mat_rgba[mat] if mat >= 0 else model.geom_rgba[geom]
-        if not body:
-            rgba = FLOOR_RGBA
-        path = f"{parent}/{model.geom(geom).name or f'geom_{geom}'}"
-        q = model.geom_quat[geom]
-        rec.log(
-            path,
-            rr.Transform3D(
-                translation=model.geom_pos[geom], quaternion=rr.Quaternion(xyzw=q[[1, 2, 3, 0]])
-            ),
-            rr.Mesh3D(
-                vertex_positions=mesh.vertices,
-                triangle_indices=mesh.faces,
-                vertex_normals=mesh.vertex_normals,
-                albedo_factor=(np.asarray(rgba) * 255).astype(np.uint8),
-            ),
-            static=True,
-        )
-    rec.log("world/cop", rr.Points3D.from_fields(radii=0.008, colors=[ORANGE]), static=True)
-    rec.log("world/load_cells", rr.Arrows3D.from_fields(colors=[BLUE], radii=0.002), static=True)
-    rec.log(
-        "world/support_polygon",
-        rr.LineStrips3D.from_fields(colors=[BLUE], radii=0.0015),
-        static=True,
-    )
-    return bodies

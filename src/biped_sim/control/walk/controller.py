@@ -37,6 +37,7 @@ from biped_sim.control.kinematics import (
     Kinematics,
 )
 from biped_sim.control.walk.gait import Phase, PhaseMachine
+from biped_sim.control.walk.keeping import kept_kf, window_table
 from biped_sim.control.walk.params import (
     Record,
     laws_of,
@@ -44,7 +45,7 @@ from biped_sim.control.walk.params import (
 )
 from biped_sim.control.walk.phases import U_ROLL, U_SWING, double_support, single_support, switching
 from biped_sim.control.walk.settings import WalkController
-from biped_sim.control.walk.stability import PHASES, WalkPhase, kept_kf, window_table
+from biped_sim.control.walk.stability import PHASES, WalkPhase
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS, G
 from biped_sim.sim.sensing import Observation, first_order
