@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_window
 from biped_sim.experiments.ablation import (
     GRAVITY_KEYS,
@@ -107,24 +108,7 @@ def write_report(
     posture = [posture_row(params, fx, fz, next(results)) for fx, fz in forces]
     rh = [rh_row(point, next(results)) for point in points]
 
-    out.mkdir(parents=True, exist_ok=True)
-    flat = walked[0.0]
-    if math.isfinite(flat.summary.get("cop_ds_rms_mm")):
-        plots.plot_cop_tracking(flat, out / FIGURES["fig5"], plan.fig5_window_s)
-    unfit = {
-        slope: r
-        for slope, r in walked.items()
-        if r.outcome != "ok" or len(cycle_starts(r, plan.cycle_skip_s)) < 2
-    }
-    profiles = None if unfit else invariance(walked, plan.cycle_skip_s)
-    if profiles is not None:
-        plots.plot_invariance(profiles, out / FIGURES["fig1"])
-    plots.plot_posture(posture, out / FIGURES["posture"])
-    kp = np.geomspace(min(plan.rh_kp) / 2, max(plan.rh_kp) * 2, 200)
-    window = np.array([kf_window(params, k, gains.kd, 0.0, 0.0) for k in kp])
-    plots.plot_rh_window(
-        kp, window[:, 0], window[:, 1], rh, out / FIGURES["rh"], gains.kd, (gains.kp, gains.kf)
-    )
+    profiles, unfit = _figures(out, plan, walked, posture, rh, params, gains)
     sensing = sensing_label("no noise", settings.filter.cutoff_hz)
     numbers: dict[str, Any] = {
         "controller": _shown(path),
@@ -149,6 +133,39 @@ def write_report(
     return numbers
 
 
+def _figures(
+    out: Path,
+    plan: Plan,
+    walked: dict[float, RunResult],
+    posture: list[dict[str, Any]],
+    rh: list[dict[str, Any]],
+    params: PendulumParams,
+    gains: Gains,
+) -> tuple[dict[str, Any] | None, dict[float, RunResult]]:
+    """Draw the report's figures into `out`: Fig. 5 from the flat walk, Fig. 1 from the three
+    (unless one cannot show two gait cycles), eq. (15) and the Routh-Hurwitz window. Returns
+    Fig. 1's profiles (None without it) and the walks unfit for it."""
+    out.mkdir(parents=True, exist_ok=True)
+    flat = walked[0.0]
+    if math.isfinite(flat.summary.get("cop_ds_rms_mm")):
+        plots.plot_cop_tracking(flat, out / FIGURES["fig5"], plan.fig5_window_s)
+    unfit = {
+        slope: r
+        for slope, r in walked.items()
+        if r.outcome != "ok" or len(cycle_starts(r, plan.cycle_skip_s)) < 2
+    }
+    profiles = None if unfit else invariance(walked, plan.cycle_skip_s)
+    if profiles is not None:
+        plots.plot_invariance(profiles, out / FIGURES["fig1"])
+    plots.plot_posture(posture, out / FIGURES["posture"])
+    kp = np.geomspace(min(plan.rh_kp) / 2, max(plan.rh_kp) * 2, 200)
+    window = np.array([kf_window(params, k, gains.kd, 0.0, 0.0) for k in kp])
+    plots.plot_rh_window(
+        kp, window[:, 0], window[:, 1], rh, out / FIGURES["rh"], gains.kd, (gains.kp, gains.kf)
+    )
+    return profiles, unfit
+
+
 def _shown(path: Path) -> str:
     """A controller file as the report names it: `controllers/walk.toml`, or the path given."""
     return path.relative_to(ROOT).as_posix() if path.is_relative_to(ROOT) else str(path)
@@ -158,12 +175,7 @@ def markdown(
     plan: Plan, n: dict[str, Any], gains: dict[str, float], unfit: dict[float, RunResult]
 ) -> str:
     """The summary: what ran, then each figure with its numbers."""
-    rh, posture = n["rh"], n["posture"]
-    agree = sum(r["settled"] is r["predicted"] for r in rh)
-    err = max(abs(r["theta_deg"] - r["predicted_deg"]) for r in posture)
     walks = {r["slope_deg"]: r for r in n["walks"]}
-    terms = len({r["gravity"] for r in n["ablation"]})
-    lo, hi = n["rh_window_at_gains"]
     lines = [
         "# biped_sim report",
         "",
@@ -173,6 +185,38 @@ def markdown(
             "else the machine runs)."
         ),
         "",
+        *_what_ran(plan, n, gains, walks),
+        "",
+        f"## Walking: flat, +5 and -5 degrees ({plan.walk_s:g} s)",
+        "",
+        walks_table(n["walks"], plan.walk_s),
+        "",
+        "## Fig. 5: the CoP follows P_d in double support",
+        "",
+        *_fig5(walks),
+        "",
+        "## Fig. 1: the lateral CoP over a gait cycle on three grounds",
+        "",
+        *_invariance(n["invariance"], unfit, plan.cycle_skip_s),
+        "",
+        f"## The ablation: which gravity term walks ({plan.walk_s:g} s)",
+        "",
+        n["unablated"] or ablation_table(n["ablation"], plan.walk_s),
+        "",
+        *_posture(n["posture"]),
+        "",
+        *_routh_hurwitz(n["rh"], gains, n["rh_window_at_gains"]),
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _what_ran(
+    plan: Plan, n: dict[str, Any], gains: dict[str, float], walks: dict[float, Any]
+) -> list[str]:
+    """The report's table of what ran for each figure."""
+    terms = len({r["gravity"] for r in n["ablation"]})
+    return [
         "## What ran",
         "",
         "| figure / table | runs |",
@@ -202,23 +246,13 @@ def markdown(
             f"K_f at {_list(plan.rh_fractions, 'g')} of the stable window's width; settled: at rest "
             "within 0.02 deg over the last 2 s |"
         ),
-        "",
-        f"## Walking: flat, +5 and -5 degrees ({plan.walk_s:g} s)",
-        "",
-        walks_table(n["walks"], plan.walk_s),
-        "",
-        "## Fig. 5: the CoP follows P_d in double support",
-        "",
-        *_fig5(walks),
-        "",
-        "## Fig. 1: the lateral CoP over a gait cycle on three grounds",
-        "",
-        *_invariance(n["invariance"], unfit, plan.cycle_skip_s),
-        "",
-        f"## The ablation: which gravity term walks ({plan.walk_s:g} s)",
-        "",
-        n["unablated"] or ablation_table(n["ablation"], plan.walk_s),
-        "",
+    ]
+
+
+def _posture(posture: list[dict[str, Any]]) -> list[str]:
+    """Eq. (15)'s section: the figure, the largest error and the runs' table."""
+    err = max(abs(r["theta_deg"] - r["predicted_deg"]) for r in posture)
+    return [
         "## Eq. (15): the stationary posture",
         "",
         f"![Eq. (15)]({FIGURES['posture']})",
@@ -236,7 +270,16 @@ def markdown(
             f"| {r['outcome']} |"
             for r in posture
         ),
-        "",
+    ]
+
+
+def _routh_hurwitz(
+    rh: list[dict[str, Any]], gains: dict[str, float], window: tuple[float, float]
+) -> list[str]:
+    """The Routh-Hurwitz section: the figure, the agreement, the gains' window and the table."""
+    agree = sum(r["settled"] is r["predicted"] for r in rh)
+    lo, hi = window
+    return [
         "## The Routh-Hurwitz window",
         "",
         f"![Routh-Hurwitz window]({FIGURES['rh']})",
@@ -249,9 +292,7 @@ def markdown(
         ),
         "",
         *_rh_table(rh),
-        "",
     ]
-    return "\n".join(lines)
 
 
 def _list(values: Any, fmt: str) -> str:
