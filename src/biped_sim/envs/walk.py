@@ -47,7 +47,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         settings = load_controller(self.scenario.controller)
         self.rate_hz, self.cutoff_hz = settings.rate_hz, settings.filter.cutoff_hz
         self.render_mode, self.size = render_mode, size
-        self.robot: Robot = describe("biped", self.rate_hz)
+        self.robot: Robot = describe(self.scenario.model, self.rate_hz)
         n = len(self.robot.motors)
         limits = self.robot.torque_limits.astype(np.float32)
         self.action_space = gymnasium.spaces.Box(-limits, limits, dtype=np.float32)
@@ -98,7 +98,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if self._renderer is None:
             model = self.plant.model
             self._renderer = renderer(model, VideoSettings(25.0, *self.size))
-            self._camera = tracking_camera(model, model.body(ROBOTS["biped"].body).id)
+            self._camera = tracking_camera(model, model.body(ROBOTS[self.scenario.model].body).id)
         self._renderer.update_scene(self.plant.data, self._camera)
         return self._renderer.render()
 

@@ -15,6 +15,7 @@ import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
 
+from biped_sim.robots import plant_class
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.robots.biped.metrics import DOUBLE, at_reference
 from biped_sim.show.heatmap import MEASURES, SuccessGrid
@@ -22,43 +23,6 @@ from biped_sim.sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
 DEFAULT_WINDOW_S = 5.0  # [s] runs longer than twice this are plotted over their last 5 s
-
-# Per model: panels of (label, [(series, column or None, scale, legend)]).
-Curve = tuple[str, int | None, float, str]
-PANELS: dict[str, list[tuple[str, list[Curve]]]] = {
-    "pendulum": [
-        ("body angle [deg]", [("theta", None, DEG, "theta")]),
-        ("ankle torque [N m]", [("ankle_torque", None, 1.0, "tau")]),
-        ("CoP [mm]", [("cop", None, MM, "P_CoP (eq. 23)")]),
-        ("load cells [N]", [("load", 0, 1.0, "F_H"), ("load", 1, 1.0, "F_T")]),
-    ],
-    "biped": [
-        (
-            "lateral CoP [mm]",
-            [
-                ("cop", 1, MM, "P_CoP (controller)"),
-                ("judged_cop", None, MM, "P_CoP (true cells)"),
-                ("p_d", None, MM, "P_d"),
-            ],
-        ),
-        (
-            "phase",
-            [
-                ("phase", None, 1.0, "controller: 0 double, 1 left, 2 right"),
-                ("support", None, 1.0, "true support"),
-            ],
-        ),
-        ("foot loads [N]", [("load_left", None, 1.0, "left"), ("load_right", None, 1.0, "right")]),
-        (
-            "motor torques [N m]",
-            [
-                ("ctrl", k, 1.0, n)
-                for k, n in enumerate(("l roll", "l pitch", "r roll", "r pitch", "swing", "sway"))
-            ],
-        ),
-        ("torso tilt [deg]", [("tilt", None, DEG, "tilt")]),
-    ],
-}
 
 
 def _series(result: RunResult) -> dict[str, np.ndarray]:
@@ -84,7 +48,7 @@ def plot_run(
     keep = (t >= window_s[0]) & (t <= window_s[1])
     panels = [
         (label, [c for c in curves if c[0] in series])
-        for label, curves in PANELS[result.summary.model_kind]
+        for label, curves in plant_class(result.summary.model_kind).panels
     ]
     panels = [p for p in panels if p[1]]
     fig, axes = plt.subplots(

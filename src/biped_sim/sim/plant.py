@@ -52,6 +52,12 @@ def scene_model(scenario: Scenario) -> mujoco.MjModel:
     return model
 
 
+Curve = tuple[str, int | None, float, str]
+"""A plotted curve: its series, column (None: a scalar series), scale and legend."""
+Panel = tuple[str, tuple[Curve, ...]]
+"""A plot's panel: its axis label and curves."""
+
+
 class Plant:
     """What every plant holds: the compiled scene, its data, the sensors and the pushed body."""
 
@@ -60,6 +66,8 @@ class Plant:
     cells: tuple[str, ...]
     raw: tuple[str, ...] = ("qpos", "sensordata", "actuator_force")
     """The `MjData` arrays `record` copies each step, for `truth`."""
+    panels: tuple[Panel, ...] = ()
+    """What `biped-sim run --plot` draws of a run's series, panel by panel."""
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         self.scenario = scenario

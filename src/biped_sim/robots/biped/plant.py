@@ -23,6 +23,32 @@ class BipedPlant(Plant):
     joints = MOTORS
     cells = CELLS
     raw = ("qpos", "sensordata", "xpos", "xmat")
+    panels = (
+        (
+            "lateral CoP [mm]",
+            (
+                ("cop", 1, 1000.0, "P_CoP (controller)"),
+                ("judged_cop", None, 1000.0, "P_CoP (true cells)"),
+                ("p_d", None, 1000.0, "P_d"),
+            ),
+        ),
+        (
+            "phase",
+            (
+                ("phase", None, 1.0, "controller: 0 double, 1 left, 2 right"),
+                ("support", None, 1.0, "true support"),
+            ),
+        ),
+        ("foot loads [N]", (("load_left", None, 1.0, "left"), ("load_right", None, 1.0, "right"))),
+        (
+            "motor torques [N m]",
+            tuple(
+                ("ctrl", k, 1.0, n)
+                for k, n in enumerate(("l roll", "l pitch", "r roll", "r pitch", "swing", "sway"))
+            ),
+        ),
+        ("torso tilt [deg]", (("tilt", None, math.degrees(1.0), "tilt"),)),
+    )
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         super().__init__(scenario, cutoff_hz, rate_hz)

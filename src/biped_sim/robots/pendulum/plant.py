@@ -22,6 +22,12 @@ class PendulumPlant(Plant):
     kind = "pendulum"
     joints = ("ankle",)
     cells = ("F_H", "F_T")
+    panels = (
+        ("body angle [deg]", (("theta", None, math.degrees(1.0), "theta"),)),
+        ("ankle torque [N m]", (("ankle_torque", None, 1.0, "tau"),)),
+        ("CoP [mm]", (("cop", None, 1000.0, "P_CoP (eq. 23)"),)),
+        ("load cells [N]", (("load", 0, 1.0, "F_H"), ("load", 1, 1.0, "F_T"))),
+    )
 
     def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
         super().__init__(scenario, cutoff_hz, rate_hz)
