@@ -86,6 +86,24 @@ def test_variants_multiply_the_grid_with_keys_that_change_together(tmp_path: Pat
     assert {r.params["balance.kf"] for r in runs if r.params["variant"] == "none"} == {-0.2, 0.14}
 
 
+def test_a_spec_on_a_base_merges_its_tables_key_by_key(tmp_path: Path) -> None:
+    write(tmp_path, PENDULUM, "family.toml")
+    spec = load_spec(
+        write(tmp_path, 'base = "family.toml"\nseconds = 1.0\n[grid]\n"balance.kd" = [0.5]\n')
+    )
+    assert spec.axes == ["balance.kp", "balance.kf", "balance.kd"]
+    assert len(spec.runs()) == 4 and spec.fixed["seconds"] == 1.0
+    shipped = load_spec(SWEEP_DIR / "frontier_noise.toml")  # on sweeps/base/frontier.toml
+    assert shipped.axes[0] == "controller" and "variant" in shipped.axes
+    assert (
+        shipped.edge_replicas == 0
+        and load_spec(SWEEP_DIR / "frontier_cross.toml").edge_replicas == 8
+    )
+    write(tmp_path, 'base = "loop.toml"\n', "loop.toml")
+    with pytest.raises(ConfigError, match="base: expected no cycle of base files"):
+        load_spec(tmp_path / "loop.toml")
+
+
 def test_replicas_run_every_run_as_its_replicas(tmp_path: Path) -> None:
     spec = load_spec(write(tmp_path, PENDULUM.replace("[set]", "replicas = 3\n[set]")))
     runs = spec.runs()

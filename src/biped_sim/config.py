@@ -50,24 +50,31 @@ def read_toml(path: Path) -> dict[str, Any]:
         raise ConfigError(str(path), None, f"cannot read ({e.strerror})") from None
 
 
-def read_controller(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
-    """A controller file's table, on top of its `base` file's when it names one (a shipped
-    controller's name, or a `.toml` path from the file's folder): tables merged key by key, the
+def read_layered(
+    path: Path, directory: Path, what: str, seen: tuple[Path, ...] = ()
+) -> dict[str, Any]:
+    """A settings file's table, on top of its `base` file's when it names one (a name in
+    `directory`, or a `.toml` path from the file's folder): tables merged key by key, the
     file's values winning."""
     data = read_toml(path)
     base = data.pop("base", None)
     if base is None:
         return data
     if not isinstance(base, str) or not base:
-        raise ConfigError(str(path), "base", f"expected a controller's name or path (got {base!r})")
+        raise ConfigError(str(path), "base", f"expected a {what}'s name or path (got {base!r})")
     name = str(path.parent / base) if Path(base).suffix == ".toml" else base
     try:
-        base_path = resolve(name, CONTROLLER_DIR, "controller")
+        base_path = resolve(name, directory, what)
     except ConfigError as e:
         raise ConfigError(str(path), "base", str(e)) from None
     if base_path.resolve() in (path.resolve(), *seen):
         raise ConfigError(str(path), "base", f"expected no cycle of base files (at {base})")
-    return _merged(read_controller(base_path, (*seen, path.resolve())), data)
+    return _merged(read_layered(base_path, directory, what, (*seen, path.resolve())), data)
+
+
+def read_controller(path: Path) -> dict[str, Any]:
+    """A controller file's table on its `base` (`read_layered`, a name in controllers/)."""
+    return read_layered(path, CONTROLLER_DIR, "controller")
 
 
 def _merged(base: dict[str, Any], data: dict[str, Any]) -> dict[str, Any]:

@@ -25,6 +25,10 @@ replicas 1 to 8 of each run at an edge of success: one that met the scenario's c
 neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse; and
 again, with a replicated run's verdict its replicas' (all met it, none did, or mixed), until the
 replicas move the edge no further.
+
+`base = "base/frontier"` lays the spec on another (a name in sweeps/ or a `.toml` path from the
+spec's folder), tables merged key by key as a controller file's are: a family of specs shares its
+scenario, controllers and variants (`sweeps/base/`).
 """
 
 from __future__ import annotations
@@ -39,9 +43,9 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from biped_sim.config import _Settings, is_number, read_toml, validate
+from biped_sim.config import _Settings, is_number, read_layered, validate
 from biped_sim.errors import ConfigError
-from biped_sim.paths import CONTROLLER_DIR
+from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
 from biped_sim.settings import load_settings
 
@@ -260,7 +264,7 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
     scenario's settings (each error one line naming the spec, its key and what was expected).
     `samples` overrides the `[random]` table's count."""
     source = str(path)
-    data: SpecFile = validate(SpecFile, read_toml(path), source)
+    data: SpecFile = validate(SpecFile, read_layered(path, SWEEP_DIR, "sweep spec"), source)
     random = dict(data.random)
     count, seed = random.pop("samples", 0), random.pop("draw_seed", 0)
     count, ranges = _draws(source, data, random, count, seed, samples)
