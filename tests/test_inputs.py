@@ -34,13 +34,11 @@ def no_run(monkeypatch: pytest.MonkeyPatch) -> None:
     def started(*args: object, **kwargs: object) -> None:
         raise Started
 
-    from biped_sim.experiments import ablation, bench, invariance, report, sweeps, walks
+    from biped_sim.experiments import bench, report, sweeps
     from biped_sim.sim import run
 
     monkeypatch.setattr(run, "simulate", started)
     monkeypatch.setattr(sweeps, "run_each", started)
-    for study in (ablation, walks, invariance):
-        monkeypatch.setattr(study, "run_many", started)
     monkeypatch.setattr(bench, "bench", started)
     monkeypatch.setattr(report, "write_report", started)
 
@@ -128,38 +126,38 @@ def test_run_checks_its_outputs_before_the_run(
             "--out: expected a writable path (got '/proc/out': No such file or directory)",
         ),
         (
-            ["walks", "--json", "adir", "--readme", "R.md"],
+            ["sweep", "walks", "--json", "adir", "--readme", "R.md"],
             "--json: expected a file, not a directory (got 'adir')",
         ),
         (
-            ["walks", "--readme", "afile"],
+            ["sweep", "walks", "--readme", "afile"],
             "--readme: expected <!-- walks:start --> ... <!-- walks:end --> markers in 'afile'",
         ),
         (
-            ["walks", "--readme", "R.md", "--marker", "ablation"],
+            ["sweep", "walks", "--readme", "R.md", "--marker", "ablation"],
             (
                 "--readme: expected <!-- ablation:start --> ... <!-- ablation:end --> markers in "
                 "'R.md'"
             ),
         ),
         (
-            ["ablation", "--readme", "adir"],
+            ["sweep", "ablation", "--readme", "adir"],
             "--readme: expected a file, not a directory (got 'adir')",
         ),
         (
-            ["departures", "--readme", "latin1.md"],
+            ["sweep", "departures", "--readme", "latin1.md"],
             "--readme: expected a UTF-8 text file (got 'latin1.md')",
         ),
         (
-            ["departures", "--readme", "none.md"],
+            ["sweep", "departures", "--readme", "none.md"],
             "--readme: cannot read 'none.md' (No such file or directory)",
         ),
         (
-            ["invariance", "--plot", "afile/p.png"],
+            ["sweep", "invariance", "--plot", "afile/p.png"],
             "--plot: expected a path in a directory (got 'afile/p.png': 'afile' is a file)",
         ),
         (
-            ["invariance", "--plot", "p.jpeg2"],
+            ["sweep", "invariance", "--plot", "p.jpeg2"],
             f"--plot: expected a {PLOT_TYPES} file (got 'p.jpeg2')",
         ),
     ],
@@ -273,7 +271,7 @@ def test_a_toml_file_not_in_utf8_is_one_line(
     [
         (["report", "--workers", "0"], "--workers: expected at least 1 (got 0)"),
         (["report", "--workers", "-1"], "--workers: expected at least 1 (got -1)"),
-        (["walks", "--workers", "0"], "--workers: expected at least 1 (got 0)"),
+        (["sweep", "walks", "--workers", "0"], "--workers: expected at least 1 (got 0)"),
         (["sweep", "gains_pendulum", "--samples", "-1"], "--samples: expected at least 0 (got -1)"),
         (
             ["view", "pendulum", "--seconds", "-1"],
@@ -288,7 +286,18 @@ def test_a_toml_file_not_in_utf8_is_one_line(
             ["run", "pendulum", "--seconds", "inf"],
             "--seconds: expected a positive duration (got inf)",
         ),
-        (["departures", "--seconds", "0"], "--seconds: expected a positive duration (got 0)"),
+        (
+            ["sweep", "departures", "--set", "seconds=0"],
+            "--set: seconds: expected greater than 0 (got 0)",
+        ),
+        (
+            ["sweep", "gains_pendulum", "--readme", "R.md", "--marker", "walks"],
+            "--readme: R.md: expected with a spec that names an analysis",
+        ),
+        (
+            ["sweep", "walks", "--set", "slope=3"],
+            "walks.toml does not sweep",
+        ),
         (
             ["bench", "--seconds", "1e-9"],
             "--seconds: expected at least one control step, 0.001 s at 1000 Hz (got 1e-09)",

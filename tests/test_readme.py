@@ -1,8 +1,8 @@
-"""The README's walking numbers, each held within a stated band (issue 9).
+"""The README's walking numbers, each held within a stated band.
 
 The tables are read from the README between their markers and the same runs are made once per
 module, in one process pool: a number that moves out of its band fails here. The ablation table
-must be exactly what `biped-sim ablation` writes.
+must be exactly what `biped-sim sweep ablation` writes.
 
 Bands, for runs that walked: steps +-2, distance and speed within 5 %, lateral drift within 1
 percentage point of the distance, swing clearance +-1 mm, saturation +-0.05 points, the
@@ -21,18 +21,13 @@ import numpy as np
 import pytest
 
 from biped_sim.control.kinematics import HINGES
-from biped_sim.experiments.ablation import (
-    GRAVITY_VARIANTS,
-    ablation_jobs,
-    ablation_row,
-    ablation_table,
-)
-from biped_sim.experiments.departures import DEPARTURES, departure_jobs, measured, outcome_row
-from biped_sim.experiments.invariance import GROUNDS, invariance
-from biped_sim.experiments.pool import run_job, run_many
+from biped_sim.experiments.analyses import ANALYSES
+from biped_sim.experiments.departures import DEPARTURES, measured
+from biped_sim.experiments.invariance import invariance
+from biped_sim.experiments.pool import figures, run_job, run_many
 from biped_sim.experiments.replicas import spread
-from biped_sim.experiments.sweep_spec import load_spec
-from biped_sim.experiments.walks import SENSING_VARIANTS, walk_jobs, walk_row
+from biped_sim.experiments.sweep_spec import SweepSpec, load_spec
+from biped_sim.experiments.sweeps import analysed, asked, spec_row
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS
@@ -56,16 +51,49 @@ def table(marker: str) -> list[list[str]]:
     return [[c.strip() for c in line.strip("|").split("|")] for line in lines]
 
 
+STUDIES = {
+    "walks-square": ("walks", {}),
+    "walks-cop": ("walks", {"sagittal.mode": "cop"}),
+    "ablation-square": ("ablation", {}),
+    "ablation-cop": ("ablation", {"sagittal.mode": "cop"}),
+    "departures": ("departures", {}),
+}
+"""The README's tables that specs with an analysis write: (spec, `--set` values)."""
+
+
+def study(name: str) -> SweepSpec:
+    spec, sets = STUDIES[name]
+    return load_spec(SWEEP_DIR / f"{spec}.toml", None, sets)
+
+
+def analysed_rows(name: str, results: list[Any]) -> Any:
+    """The study's analysis of its runs' `results` as `biped-sim sweep` makes it."""
+    spec = study(name)
+    keep = asked(ANALYSES[spec.analysis])  # type: ignore[index]
+    rows = [
+        spec_row(spec, run, figures(r, **keep)) for run, r in zip(spec.runs(), results, strict=True)
+    ]
+    return analysed(spec, rows)
+
+
+def plain_walks(runs: dict[str, Any], mode: str) -> dict[float, Any]:
+    """The walks table's runs without noise, by slope."""
+    spec = study(f"walks-{mode}")
+    return {
+        run.params["slope"]: result
+        for run, result in zip(spec.runs(), runs[f"walks-{mode}"], strict=True)
+        if run.params["variant"] == "no noise"
+    }
+
+
 @pytest.fixture(scope="module")
 def runs() -> dict[str, Any]:
     """Every run of the walks, ablation and invariance tables (the default and `sagittal.mode =
     cop`) and of the departures table, once."""
     jobs: dict[str, list[Any]] = {}
-    for mode in ("square", "cop"):
-        sets = {"sagittal.mode": mode}
-        jobs[f"walks-{mode}"] = [job for _, job in walk_jobs(None, SECONDS, sets)]
-        jobs[f"ablation-{mode}"] = [job for _, job in ablation_jobs("flat", None, SECONDS, sets)]
-    jobs["departures"] = departure_jobs(None, SECONDS)
+    for name in STUDIES:
+        spec = study(name)
+        jobs[name] = [spec.job(r.overrides) for r in spec.runs()]
     faults = load_spec(SWEEP_DIR / "faults.toml")
     jobs["faults"] = [(faults.scenario, r.overrides, faults.controller) for r in faults.runs()]
     for name in ("gravity_steep", "gravity_kf_single", "gravity_kf_double"):
@@ -89,13 +117,10 @@ def within(readme: str, value: float | None, band: float, rel: bool = False) -> 
 @pytest.mark.parametrize("mode, marker", [("square", "walks"), ("cop", "walks-sagittal")])
 def test_the_walks_table_holds(runs: dict[str, Any], mode: str, marker: str) -> None:
     rows = table(marker)
-    labelled = walk_jobs(None, SECONDS, {"sagittal.mode": mode})
-    assert len(rows) == len(labelled)
-    for cells, result, ((slope, label), _) in zip(
-        rows, runs[f"walks-{mode}"], labelled, strict=True
-    ):
-        assert (float(cells[0]), cells[1]) == (slope, label), cells
-        r = walk_row(slope, label, result)
+    made = analysed_rows(f"walks-{mode}", runs[f"walks-{mode}"]).data["rows"]
+    assert len(rows) == len(made)
+    for cells, r in zip(rows, made, strict=True):
+        assert (float(cells[0]), cells[1]) == (r["slope_deg"], r["sensing"]), cells
         where = f"{marker}: {cells[:2]}"
         assert cells[2].split()[0] == r["outcome"], (where, r)
         if r["outcome"] != "ok":
@@ -118,15 +143,10 @@ def test_the_walks_table_holds(runs: dict[str, Any], mode: str, marker: str) -> 
 def test_the_ablation_table_is_what_the_command_writes(
     runs: dict[str, Any], mode: str, marker: str
 ) -> None:
-    labelled = ablation_jobs("flat", None, SECONDS, {"sagittal.mode": mode})
-    rows = [
-        ablation_row(label, job, result)
-        for (label, job), result in zip(labelled, runs[f"ablation-{mode}"], strict=True)
-    ]
-    assert len(rows) == len(GROUNDS) * len(GRAVITY_VARIANTS)
-    expected = ablation_table(rows, SECONDS)
-    assert readme_block(marker) == expected, (
-        f"README's {marker} table differs from the runs: regenerate it with `biped-sim ablation"
+    made = analysed_rows(f"ablation-{mode}", runs[f"ablation-{mode}"])
+    assert len(made.data["rows"]) == 3 * 4  # three grounds, four gravity terms
+    assert readme_block(marker) == made.table, (
+        f"README's {marker} table differs from the runs: regenerate it with `biped-sim sweep ablation"
         f"{' --set sagittal.mode=cop' if mode == 'cop' else ''} --readme README.md"
         f"{' --marker ' + marker if marker != 'ablation' else ''}`"
     )
@@ -135,9 +155,7 @@ def test_the_ablation_table_is_what_the_command_writes(
 @pytest.mark.parametrize("mode, marker", [("square", "invariance"), ("cop", "invariance-sagittal")])
 def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str) -> None:
     """Fig. 1's figures from the walks table's three runs without noise."""
-    plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
-    walks = runs[f"walks-{mode}"][plain :: len(SENSING_VARIANTS)]
-    out = invariance(dict(zip((slope for _, slope in GROUNDS), walks, strict=True)))
+    out = invariance(plain_walks(runs, mode))
     rows = table(marker)
     names = list(out["range_flat"])
     for cells, key in zip(rows, ("rms_vs_flat_-5", "rms_vs_flat_+5"), strict=True):
@@ -150,9 +168,7 @@ def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str
 def test_the_soles_slip_a_millimetre_or_two_and_far_on_ice(runs: dict[str, Any]) -> None:
     """How a run is judged: max_slip_mm 1.1-2.1 mm on the paper's three grounds (60 s), more than
     100 mm in 20 s with floor friction 0.3."""
-    plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
-    walks = runs["walks-square"][plain :: len(SENSING_VARIANTS)]
-    slips = [r.summary.max_slip_mm for r in walks]
+    slips = [r.summary.max_slip_mm for r in plain_walks(runs, "square").values()]
     assert all(1.0 <= s <= 2.2 for s in slips), slips
     icy = run_job(("flat", {"seconds": 20.0, "friction": 0.3}, None)).summary.max_slip_mm
     assert icy > 100.0
@@ -163,15 +179,16 @@ def test_the_departures_table_holds(runs: dict[str, Any]) -> None:
     within 5 % and its clearance +-1 mm, for a fall its moment within 0.5 s."""
     rows = table("departures")
     assert [cells[0] for cells in rows] == [d.topic for d in DEPARTURES]
-    results = iter(runs["departures"])
-    for d, cells in zip(DEPARTURES, rows, strict=True):
-        if not d.switch:
-            assert cells[-1] == "", d.topic
+    made = analysed_rows("departures", runs["departures"]).data["rows"]
+    for row, cells in zip(made, rows, strict=True):
+        if not row["switch"]:
+            assert cells[-1] == "", row["topic"]
             continue
-        for text, result in zip(cells[-1].split(" / "), [next(results) for _ in GROUNDS]):
-            now = measured(outcome_row(result))
+        assert len(row["runs"]) == 3, row["topic"]
+        for text, run in zip(cells[-1].split(" / "), row["runs"], strict=True):
+            now = measured(run)
             words = [re.sub(NUMBER, "#", x) for x in (text, now)]
-            assert words[0] == words[1], (d.topic, text, now)
+            assert words[0] == words[1], (row["topic"], text, now)
             was, got = ([float(n) for n in re.findall(NUMBER, x)] for x in (text, now))
             bands = [0.5] if text.startswith("fell") else [0.05 * abs(was[0]), 1.0]
             assert all(abs(a - b) <= band for a, b, band in zip(was, got, bands)), (text, now)
@@ -355,11 +372,10 @@ def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:
     downhill on +-5 degrees; with `cop` it is within 0.9-1.1 degree of the vertical on all three
     grounds and the mean left ankle pitch is +3.95, -1.11 and -6.35 degrees on -5, 0 and +5
     (bands: +-0.5 degree)."""
-    plain = next(i for i, (_, overrides) in enumerate(SENSING_VARIANTS) if not overrides)
     ankle = 7 + HINGES.index("left_ankle_pitch")  # the scene's qpos: free joint, then HINGES
     for mode in ("square", "cop"):
-        walks = runs[f"walks-{mode}"][plain :: len(SENSING_VARIANTS)]
-        for (_, slope), result, pitch_deg in zip(GROUNDS, walks, (3.95, -1.11, -6.35), strict=True):
+        walks = plain_walks(runs, mode)
+        for (slope, result), pitch_deg in zip(walks.items(), (3.95, -1.11, -6.35), strict=True):
             s = result.series
             late = s["time"] >= 10.0
             downhill = -np.sign(slope) * np.degrees(s["pitch"][late].mean())

@@ -94,12 +94,8 @@ def test_a_controller_without_the_gravity_keys_walks_and_the_report_says_why_no_
             "controllers/pendulum.toml: type: expected 'stand' or 'walk' or 'python' for a biped",
         ),
         (
-            ["ablation", "--controller", str(EXAMPLE), "--seconds", "1"],
-            (
-                f"{EXAMPLE}: gravity: expected the paper's gravity keys (gravity, "
-                "gravity_cop_cutoff_hz), which the ablation varies (a 'python' controller has no "
-                "gravity)"
-            ),
+            ["sweep", "ablation", "--set", f"controller={EXAMPLE}", "--set", "seconds=1"],
+            f"ablation.toml: variants.model: {EXAMPLE}: gravity: unknown key",
         ),
     ],
 )
@@ -114,7 +110,7 @@ def test_a_bad_report_or_ablation_controller_is_one_line_and_exit_2_before_any_r
         raise AssertionError("a run started")
 
     monkeypatch.setattr(report, "run_many", started)
-    monkeypatch.setattr("biped_sim.experiments.ablation.run_many", started)
+    monkeypatch.setattr("biped_sim.experiments.sweeps.run_each", started)
     assert main([*argv, "--out" if argv[0] == "report" else "--json", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("biped-sim: error: ") and expected in err, err

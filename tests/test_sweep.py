@@ -15,6 +15,7 @@ import pytest
 
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
+from biped_sim.experiments.edges import at_edges, own, verdicts
 from biped_sim.experiments.frontier import replicated
 from biped_sim.experiments.pool import Failed, run_each
 from biped_sim.experiments.results import ResultsFile, as_drawn, read_rows
@@ -124,7 +125,7 @@ def test_edge_replicas_are_the_runs_whose_success_differs_from_a_grid_neighbours
     runs = spec.runs()  # kp 5 and 10 x kf -0.2, 0.1, 0.14: the grid alone first
     assert len(runs) == 6 and all("replica" not in r.overrides for r in runs)
     rows = [{"overrides": r.overrides, "success": r.params["balance.kf"] > 0} for r in runs[:5]]
-    edges = spec.at_edges(rows)  # kp 10, kf 0.14: not run
+    edges = at_edges(spec, rows)  # kp 10, kf 0.14: not run
     assert [
         (r.params["balance.kp"], r.params["balance.kf"], r.params["replica"]) for r in edges
     ] == [
@@ -142,10 +143,10 @@ def test_edge_replicas_are_the_runs_whose_success_differs_from_a_grid_neighbours
     # of -0.2 all fail, as its own run did.
     rows += [{"overrides": r.overrides, "success": r.params["balance.kf"] > 0} for r in edges]
     rows[-1]["success"] = rows[-5]["success"] = False  # kp 10 and 5, kf 0.1, replica 2
-    verdict, replicated = spec.verdicts(rows)
+    verdict, replicated = verdicts(spec, rows)
     assert verdict[runs[1].key] is None and verdict[runs[0].key] is False
     assert len(replicated) == 4
-    again = {(r.params["balance.kp"], r.params["balance.kf"]) for r in spec.at_edges(rows)}
+    again = {(r.params["balance.kp"], r.params["balance.kf"]) for r in at_edges(spec, rows)}
     assert again == {(5.0, -0.2), (5.0, 0.1), (5.0, 0.14), (10.0, -0.2), (10.0, 0.1)}
 
 
@@ -153,7 +154,7 @@ def test_a_sweep_runs_its_edges_replicas_and_states_each_cell_by_them(tmp_path: 
     spec = load_spec(write(tmp_path, PENDULUM.replace("[set]", "edge_replicas = 2\n[set]")))
     path, made = run_sweep(spec, tmp_path / "out", workers=2, progress=False)
     rows = read_rows(path)
-    assert made == 4 + 4 * 2 and len(spec.own(rows)) == 12  # kf -0.2 falls, 0.14 stands: all edges
+    assert made == 4 + 4 * 2 and len(own(spec, rows)) == 12  # kf -0.2 falls, 0.14 stands: all edges
     assert run_sweep(spec, tmp_path / "out", workers=2, progress=False)[1] == 0
     drawn = as_drawn(rows)
     assert len(drawn) == 8 and {r["replica"] for r in drawn} == {1, 2}
@@ -416,9 +417,10 @@ def test_the_sweep_command_writes_the_results_and_the_heat_map(tmp_path: Path) -
 
 
 @pytest.mark.parametrize("path", sorted(SWEEP_DIR.glob("*.toml")), ids=lambda p: p.stem)
-def test_the_example_specs_are_valid(path: Path) -> None:
+def test_the_shipped_specs_are_valid(path: Path) -> None:
+    """Each shipped spec loads and sweeps; a study's spec (one with an analysis) may be small."""
     spec = load_spec(path)
-    assert len(spec.runs()) >= 10 and spec.axes
+    assert len(spec.runs()) >= (3 if spec.analysis else 10) and spec.axes
 
 
 def test_a_specs_controller_paths_are_from_its_folder_and_names_are_shipped_controllers(

@@ -24,3 +24,8 @@ class DisplayError(BipedSimError):
 
 class Interrupted(BipedSimError):
     """The user stopped the work (Ctrl-C): the message says what was kept; exit 130."""
+
+
+class AnalysisError(BipedSimError):
+    """The runs cannot give what a spec's analysis asks of them (a walk that fell has no gait
+    cycle to average): the message says which, on one line; exit 1, the runs kept."""

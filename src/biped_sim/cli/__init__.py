@@ -20,12 +20,10 @@ from biped_sim.cli.studies import (
     add_bench,
     add_convergence,
     add_frontier,
-    add_invariance,
     add_report,
     add_sweep,
-    add_tables,
 )
-from biped_sim.errors import BipedSimError, Interrupted
+from biped_sim.errors import AnalysisError, BipedSimError, Interrupted
 from biped_sim.show.display import check_gl
 
 
@@ -46,10 +44,8 @@ def parser() -> argparse.ArgumentParser:
         add_stability,
         add_sweep,
         add_bench,
-        add_tables,
         add_convergence,
         add_frontier,
-        add_invariance,
         add_report,
     ):
         add(sub)
@@ -81,6 +77,6 @@ def main(argv: list[str] | None = None) -> int:
         return 130  # Ctrl-C left ignored: Python exits next
     except BipedSimError as e:
         print(f"biped-sim: error: {one_line_text(str(e))}", file=sys.stderr)
-        code = 2
+        code = 1 if isinstance(e, AnalysisError) else 2
     signal.signal(signal.SIGINT, previous)
     return code

@@ -11,7 +11,7 @@ from typing import Any
 
 from biped_sim.config import parse_set_value
 from biped_sim.errors import ConfigError
-from biped_sim.outputs import STDOUT, check_output, plot_suffixes, write_json
+from biped_sim.outputs import STDOUT, check_output, plot_suffixes
 
 VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
 
@@ -93,20 +93,14 @@ def check_outputs(args: argparse.Namespace) -> None:
         from biped_sim.experiments.markers import check_markers
 
         check_output("--readme", args.readme)
-        names = [args.marker or args.command]
+        own = Path(args.spec).stem if args.command == "sweep" else args.command
+        names = [args.marker or own]
         if args.command == "frontier":
             from biped_sim.experiments.frontier import SUMMARIES, TABLES
 
             names = [*TABLES, *SUMMARIES]
         for name in names:
             check_markers("--readme", Path(args.readme), name)
-
-
-def tables(args: argparse.Namespace, name: str, rows: list[dict[str, Any]], table: str) -> int:
-    if args.json:
-        write_json(args.json, {"rows": rows})
-    readme(args, name, table)
-    return 0
 
 
 def readme(args: argparse.Namespace, name: str, table: str) -> None:
@@ -146,25 +140,5 @@ def scenario_command(sub: Any, name: str, help_: str, func: Any) -> argparse.Arg
     sp.add_argument(
         "--set", action="append", default=[], metavar="KEY=VALUE", help="override a setting"
     )
-    sp.set_defaults(func=func)
-    return sp
-
-
-def sweep_command(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
-    """A sweep subcommand with the options every sweep takes."""
-    sp = sub.add_parser(name, help=help_)
-    sp.add_argument(
-        "--controller", help="a name in controllers/ or a path (default: the scenarios')"
-    )
-    sp.add_argument("--seconds", type=float, default=60.0, help="simulated time per run [s]")
-    sp.add_argument("--workers", type=int, help="processes (default: the cores)")
-    sp.add_argument(
-        "--set",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override a setting in every run",
-    )
-    sp.add_argument("--json", metavar="FILE", help="write the results as JSON")
     sp.set_defaults(func=func)
     return sp

@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import readme, saved_study, say, sets, sweep_command, tables
+from biped_sim.cli.common import readme, saved_study, say, sets
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import check_output, write_json
 from biped_sim.settings import load_settings
@@ -29,27 +29,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
         write_json(args.json, result)
     say(args, report(result))
     return 0
-
-
-def cmd_ablation(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.ablation import ablation, ablation_table
-
-    rows = ablation(args.scenario, args.controller, args.seconds, args.workers, sets(args.set))
-    return tables(args, "ablation", rows, ablation_table(rows, args.seconds))
-
-
-def cmd_walks(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.walks import walks, walks_table
-
-    rows = walks(args.controller, args.seconds, args.workers, sets(args.set))
-    return tables(args, "walks", rows, walks_table(rows, args.seconds))
-
-
-def cmd_departures(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.departures import departures, departures_table
-
-    rows = departures(args.controller, args.seconds, args.workers, sets(args.set))
-    return tables(args, "departures", rows, departures_table(rows, args.seconds))
 
 
 def cmd_frontier(args: argparse.Namespace) -> int:
@@ -75,21 +54,6 @@ def cmd_convergence(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_invariance(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.invariance import ground_invariance, invariance_table
-
-    out = ground_invariance(args.controller, args.seconds, args.workers, sets(args.set))
-    table = invariance_table(out)
-    if args.json:
-        write_json(args.json, out)
-    if args.plot:
-        from biped_sim.show.plots import plot_invariance
-
-        plot_invariance(out, args.plot)
-    readme(args, "invariance", table)
-    return 0
-
-
 def cmd_report(args: argparse.Namespace) -> int:
     from biped_sim.experiments.report import write_report
 
@@ -100,14 +64,51 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.config import resolve
-    from biped_sim.experiments.results import as_drawn, read_rows
+    from biped_sim.experiments.analyses import analysis_of
+    from biped_sim.experiments.edges import own
+    from biped_sim.experiments.results import read_rows
     from biped_sim.experiments.sweep_spec import load_spec
     from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.paths import SWEEP_DIR
+    from biped_sim.sim.run import OUTCOMES
+
+    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples, sets(args.set))
+    check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
+    analysis = analysis_of(spec)
+    for flag in ("readme", "json"):
+        if getattr(args, flag) is not None and analysis is None:
+            raise ConfigError(
+                f"--{flag}", getattr(args, flag), "expected with a spec that names an analysis"
+            )
+    drawn = analysis is not None and analysis.figure is not None  # --plot: the analysis's figure
+    axes, measure = _heat_map_flags(args, spec, drawn)
+    path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
+    rows = own(spec, read_rows(path))
+    outcomes = [r["outcome"] for r in rows]
+    counts = ", ".join(f"{o} {outcomes.count(o)}" for o in (*OUTCOMES, "failed"))
+    print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
+    done = None if analysis is None else _write_analysis(args, spec, rows, path)
+    if args.plot and analysis is not None and analysis.figure is not None and done is not None:
+        analysis.figure(done.data, args.plot)
+    elif args.plot:
+        _heat_map(args, spec, rows, axes, measure)
+    return 0
+
+
+def _heat_map_flags(args: argparse.Namespace, spec: Any, drawn: bool) -> tuple[list[str], str]:
+    """The heat map's axes and measure from --axes, --measure and --facet, checked (none of
+    them where --plot is the spec's analysis's figure)."""
     from biped_sim.show.heatmap import MEASURES
 
-    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples)
-    check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
+    if drawn:
+        for flag in ("axes", "measure", "facet"):
+            if getattr(args, flag) is not None:
+                raise ConfigError(
+                    f"--{flag}",
+                    getattr(args, flag),
+                    f"expected no heat-map flag ({spec.path.stem}'s --plot is its analysis's figure)",
+                )
+        return [], ""
     axes = args.axes.split(",") if args.axes else spec.axes[:2]
     if args.plot and (len(set(axes)) != 2 or len(axes) != 2 or not set(axes) <= set(spec.axes)):
         raise ConfigError(
@@ -127,37 +128,43 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             "expected a swept parameter other than the heat map's axes"
             f" ({', '.join(others) or 'the spec sweeps no other'})",
         )
-    path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
-    rows = spec.own(read_rows(path))
-    from biped_sim.sim.run import OUTCOMES
-
-    outcomes = [r["outcome"] for r in rows]
-    counts = ", ".join(f"{o} {outcomes.count(o)}" for o in (*OUTCOMES, "failed"))
-    print(f"{path}: {made} runs made; the spec's {len(rows)}: {counts}")
-    if args.plot:
-        from biped_sim.experiments.sweeps import stability_boundary
-        from biped_sim.show.heatmap import facet_grids, success_grid
-        from biped_sim.show.plots import plot_success, plot_success_facets
-
-        title = f"{spec.path.stem}: {spec.scenario}"
-        rows = as_drawn(rows)
-        if args.facet is not None:
-            panels = facet_grids(rows, axes[0], axes[1], args.facet, measure)
-            plot_success_facets(panels, args.plot, title)
-            return 0
-        grid = success_grid(rows, axes[0], axes[1], measure)
-        kp = grid.x_values if axes[0] == "balance.kp" else grid.y_values
-        curves = stability_boundary(spec, axes[0], axes[1], kp)
-        plot_success(grid, args.plot, title, curves)
-    return 0
+    return axes, measure
 
 
-def readme_flags(sp: argparse.ArgumentParser, name: str) -> None:
-    """--readme and --marker for a table's subcommand."""
-    sp.add_argument(
-        "--readme", metavar="FILE", help=f"replace the table between the {name} markers"
-    )
-    sp.add_argument("--marker", help=f"the markers' name (default: {name})")
+def _heat_map(
+    args: argparse.Namespace, spec: Any, rows: list[dict[str, Any]], axes: list[str], measure: str
+) -> None:
+    """The runs' heat map at --plot (one panel per --facet value)."""
+    from biped_sim.experiments.results import as_drawn
+    from biped_sim.experiments.sweeps import stability_boundary
+    from biped_sim.show.heatmap import facet_grids, success_grid
+    from biped_sim.show.plots import plot_success, plot_success_facets
+
+    title = f"{spec.path.stem}: {spec.scenario}"
+    rows = as_drawn(rows)
+    if args.facet is not None:
+        panels = facet_grids(rows, axes[0], axes[1], args.facet, measure)
+        plot_success_facets(panels, args.plot, title)
+        return
+    grid = success_grid(rows, axes[0], axes[1], measure)
+    kp = grid.x_values if axes[0] == "balance.kp" else grid.y_values
+    curves = stability_boundary(spec, axes[0], axes[1], kp)
+    plot_success(grid, args.plot, title, curves)
+
+
+def _write_analysis(
+    args: argparse.Namespace, spec: Any, rows: list[dict[str, Any]], path: Path
+) -> Any:
+    """The spec's analysis of its rows: its table beside the results file (`<spec>.md`), printed,
+    and with --readme between its markers; its data with --json."""
+    from biped_sim.experiments.sweeps import analysed
+
+    done = analysed(spec, rows)
+    path.with_suffix(".md").write_text(done.table + "\n")
+    if args.json:
+        write_json(args.json, done.data)
+    readme(args, spec.path.stem, done.table)
+    return done
 
 
 def add_sweep(sub: Any) -> None:
@@ -179,7 +186,10 @@ def add_sweep(sub: Any) -> None:
         "--samples", type=int, help="random draws (default: the spec's [random] samples)"
     )
     sw.add_argument(
-        "--plot", metavar="FILE", help="write a PNG heat map of the runs ended ok (--measure)"
+        "--plot",
+        metavar="FILE",
+        help="write a PNG heat map of the runs ended ok (--measure), or the spec's analysis's "
+        "figure where it draws one",
     )
     sw.add_argument(
         "--axes", metavar="X,Y", help="the heat map's parameters (default: the first two)"
@@ -193,6 +203,20 @@ def add_sweep(sub: Any) -> None:
     sw.add_argument(
         "--facet", metavar="KEY", help="one heat-map panel per value of this swept parameter"
     )
+    sw.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a setting in every run (joins the spec's [set] table)",
+    )
+    sw.add_argument("--json", metavar="FILE", help="write the spec's analysis's data as JSON")
+    sw.add_argument(
+        "--readme",
+        metavar="FILE",
+        help="write the spec's analysis's table between its markers (default: the spec's name)",
+    )
+    sw.add_argument("--marker", help="the markers' name (default: the spec's name)")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep)
 
@@ -207,33 +231,6 @@ def add_bench(sub: Any) -> None:
     bn.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (median)")
     bn.add_argument("--json", metavar="FILE", help="write the benchmark as JSON")
     bn.set_defaults(func=cmd_bench)
-
-
-def add_tables(sub: Any) -> None:
-    """The `ablation`, `walks` and `departures` subcommands."""
-    ab = sweep_command(
-        sub,
-        "ablation",
-        "slope (-5, 0, +5) x gravity term -> outcome, steps, distance",
-        cmd_ablation,
-    )
-    ab.add_argument(
-        "scenario", nargs="?", default="flat", help="the walking scenario (default: flat)"
-    )
-    wk = sweep_command(
-        sub,
-        "walks",
-        "flat, +5 and -5 degrees without and with load-cell noise and filter",
-        cmd_walks,
-    )
-    dp = sweep_command(
-        sub,
-        "departures",
-        "where the simulation departs from the paper, each switched off on -5, 0 and +5 degrees",
-        cmd_departures,
-    )
-    for sp, name in ((ab, "ablation"), (wk, "walks"), (dp, "departures")):
-        readme_flags(sp, name)
 
 
 def add_convergence(sub: Any) -> None:
@@ -267,15 +264,6 @@ def add_frontier(sub: Any) -> None:
     fr.add_argument("--out", default="out", metavar="DIR", help="the sweeps' --out (default: out/)")
     fr.add_argument("--readme", metavar="FILE", help="replace each table between its markers")
     fr.set_defaults(func=cmd_frontier, marker=None)
-
-
-def add_invariance(sub: Any) -> None:
-    """The `invariance` subcommand."""
-    iv = sweep_command(
-        sub, "invariance", "Fig. 1: lateral CoP and joint angles over a gait cycle", cmd_invariance
-    )
-    iv.add_argument("--plot", metavar="FILE", help="write a PNG of the profiles")
-    readme_flags(iv, "invariance")
 
 
 def add_report(sub: Any) -> None:

@@ -1,48 +1,48 @@
 """The paper's ablation: slope x gravity term, the walk's outcomes ("walks on the slope had not
-succeeded before the gravitational compensation was introduced")."""
+succeeded before the gravitational compensation was introduced"). Its runs are the spec
+`sweeps/ablation.toml` (`analysis = "ablation"`); the report runs them with its own walks."""
 
 from __future__ import annotations
 
-from typing import Any
+import functools
+from typing import TYPE_CHECKING, Any
 
-from biped_sim.errors import ConfigError
-from biped_sim.experiments.pool import Job, run_many
+from biped_sim.experiments.pool import Job
+from biped_sim.paths import SWEEP_DIR
 from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult
 
-SLOPES = (-5.0, 0.0, 5.0)
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
+
+SPEC = SWEEP_DIR / "ablation.toml"
 
 
-GRAVITY_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
-    ("model", {"gravity": "model"}),
-    ("cop (paper's M g P_CoP)", {"gravity": "cop", "gravity_cop_cutoff_hz": 0.0}),
-    ("cop, 0.5 Hz low-pass", {"gravity": "cop", "gravity_cop_cutoff_hz": 0.5}),
-    ("none (eq. 1)", {"gravity": "none"}),
-)
+@functools.cache
+def gravity_variants() -> tuple[tuple[str, dict[str, Any]], ...]:
+    """The ablation's gravity terms, (label, settings), as its spec's `[variants]` give them."""
+    from biped_sim.experiments.sweep_spec import load_spec
+
+    return tuple(load_spec(SPEC).variants.items())
 
 
-GRAVITY_KEYS = tuple(dict.fromkeys(key for _, overrides in GRAVITY_VARIANTS for key in overrides))
-"""The controller settings the ablation varies: the paper's walk has them, a `python` one none."""
+def gravity_keys() -> tuple[str, ...]:
+    """The controller settings the ablation varies: the paper's walk has them, a `python` one none."""
+    return tuple(dict.fromkeys(key for _, sets in gravity_variants() for key in sets))
 
 
 def ablation_jobs(
     scenario: str,
     controller: str | None,
     seconds: float,
-    sets: dict[str, Any] | None = None,
-    variants: tuple[tuple[str, dict[str, Any]], ...] = GRAVITY_VARIANTS,
+    slopes: tuple[float, ...],
+    variants: tuple[tuple[str, dict[str, Any]], ...],
 ) -> list[tuple[str, Job]]:
     """The ablation's runs, each with its gravity variant's label: every slope x variant."""
     return [
-        (
-            label,
-            (
-                scenario,
-                (sets or {}) | {"slope_deg": slope, "seconds": seconds} | overrides,
-                controller,
-            ),
-        )
-        for slope in SLOPES
+        (label, (scenario, {"slope_deg": slope, "seconds": seconds} | overrides, controller))
+        for slope in slopes
         for label, overrides in variants
     ]
 
@@ -61,35 +61,31 @@ def ablation_row(label: str, job: Job, result: RunResult) -> dict[str, Any]:
     }
 
 
-def ablation(
-    scenario: str,
-    controller: str | None,
-    seconds: float,
-    workers: int | None = None,
-    sets: dict[str, Any] | None = None,
-) -> list[dict[str, Any]]:
-    """Slope x gravity term -> outcome, steps, distance (the paper: "walks on the slope had not
-    succeeded before the gravitational compensation was introduced")."""
-    _, settings, _, path = load_settings(scenario, sets or {}, controller)
-    missing = missing_gravity_keys(settings)
-    if missing:
-        raise ConfigError(
-            str(path),
-            missing[0],
-            f"expected the paper's gravity keys ({', '.join(GRAVITY_KEYS)}), which the ablation "
-            f"varies (a {settings.type!r} controller has no {missing[0]})",
-        )
-    labelled = ablation_jobs(scenario, controller, seconds, sets)
-    results = run_many([job for _, job in labelled], workers)
-    return [
-        ablation_row(label, job, result)
-        for (label, job), result in zip(labelled, results, strict=True)
-    ]
-
-
 def missing_gravity_keys(settings: Any) -> list[str]:
-    """The GRAVITY_KEYS a controller's settings do not have (all of them for a `python` one)."""
-    return [key for key in GRAVITY_KEYS if key not in type(settings).model_fields]
+    """The `gravity_keys` a controller's settings do not have (all of them for a `python` one)."""
+    return [key for key in gravity_keys() if key not in type(settings).model_fields]
+
+
+def unmet(cell: str | None) -> list[str]:
+    """A results file's `unmet` cell as the criterion's parts."""
+    return cell.split("; ") if cell else []
+
+
+def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """The ablation's table from the spec's runs: each run's slope, its variant as the gravity
+    term, its outcome, steps, distance and the criterion's verdict."""
+    from biped_sim.experiments.analyses import Analysed
+
+    table = []
+    for r in rows:
+        scenario = load_settings(*spec.job(r["overrides"]))[0]
+        keys = ("outcome", "fell_at_s", "steps", "distance_m")
+        table.append(
+            {"slope_deg": scenario.slope_deg, "gravity": r["variant"]}
+            | {k: r[k] for k in keys}
+            | {"unmet": unmet(r["unmet"])}
+        )
+    return Analysed(ablation_table(table, spec.fixed["seconds"]), {"rows": table})
 
 
 def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:

@@ -1,14 +1,19 @@
 """Where the simulation departs from the paper, why, and what switching each departure off
-measures: `biped-sim departures` runs every switch on the three grounds and writes the table."""
+measures: the spec `sweeps/departures.toml` (`analysis = "departures"`) runs every switch, a
+variant named by its topic, on the three grounds, and its analysis writes the table."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.invariance import GROUNDS
-from biped_sim.experiments.pool import Job, run_many
-from biped_sim.sim.run import RunResult
+from biped_sim.errors import AnalysisError
+from biped_sim.experiments.ablation import unmet
+from biped_sim.settings import load_settings
+
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
 
 
 @dataclass(frozen=True)
@@ -19,8 +24,6 @@ class Departure:
     paper: str
     here: str
     why: str
-    switch: dict[str, Any] = field(default_factory=dict)
-    """`--set` overrides that switch it off (or to the paper's form); empty: built in."""
 
 
 DEPARTURES = (
@@ -31,7 +34,6 @@ DEPARTURES = (
         "the encoders and the model's masses, in the sole's frame",
         "the raw `M g P_CoP` feeds the ankle torque back through the CoP and falls (README, the "
         "ablation); the model's term needs no slope, which the controller never learns",
-        {"gravity": "cop"},
     ),
     Departure(
         "single-support law",
@@ -40,14 +42,12 @@ DEPARTURES = (
         "more after 0.3 s (the paper's slant that promotes landing)",
         "eq. (24) is eq. (2) with the CoP as the feedback variable (the paper offers both); the "
         "inward `P_d` keeps the CoM over the support foot while the other swings",
-        {"single_support.p_d_m": 0.0},
     ),
     Departure(
         "the slant late in single support",
         "the support ankle slants the body toward the swing side late in the phase",
         "the same, as a 20 mm step of `P_d` after 0.3 s (`single_support.slant_m`)",
         "the paper gives no size or timing",
-        {"single_support.slant_m": 0.0},
     ),
     Departure(
         "kp, kd reference in double support",
@@ -62,14 +62,12 @@ DEPARTURES = (
         '`sagittal.mode = "square"`: each support sole held square to the torso by a PD',
         "the gait controls the lateral plane only, as the paper's does; `cop` runs eq. (24) on "
         "the sagittal CoP instead (README, the option)",
-        {"sagittal.mode": "cop"},
     ),
     Departure(
         "swing ankle",
         "not stated",
         "a PD holds the swing sole parallel to the support sole, softened to 0.3 after 0.3 s",
         "without it the swing foot hangs at whatever angle its ankle's inertia leaves",
-        {"swing_ankle.kp": 0.0, "swing_ankle.kd": 0.0},
     ),
     Departure(
         "hip sway in single support",
@@ -78,14 +76,12 @@ DEPARTURES = (
         "support sole, with a 0.15 rad sin^2 lift bump over 0.4 s",
         "the lift bump is the trajectory that lifts the swing foot; with the swing leg's weight "
         "held by a feed-forward (`true`, the default before issue 9) the gait needed less bump",
-        {"hips.sway_feedforward": True},
     ),
     Departure(
         "the lift bump",
         "a trajectory (its shape not given)",
         "0.15 rad of torso roll, sin^2 over 0.4 s",
         "without it the swing foot drags (below: no clearance)",
-        {"hips.lift_rad": 0.0},
     ),
     Departure(
         "load-cell filter",
@@ -93,7 +89,6 @@ DEPARTURES = (
         "a 25 Hz second-order Butterworth on each cell (`filter.cutoff_hz`)",
         "the paper does not give its filter; without noise the filter changes little (below); "
         "with 1 N of noise it is what walks (README, the walks table)",
-        {"filter.cutoff_hz": 0.0},
     ),
     Departure(
         "switching CoP",
@@ -101,14 +96,12 @@ DEPARTURES = (
         "the CoP low-passed at 10 Hz (`double_support.switch_cutoff_hz`), within 20 mm of the new "
         "foot's centre",
         "right after landing the CoP chatters across the threshold",
-        {"double_support.switch_cutoff_hz": 200.0},
     ),
     Departure(
         "dwell times",
         "none stated",
         "0.15 s in each phase before it may switch (`min_dwell_s`)",
         "landing transients would switch straight back",
-        {"double_support.min_dwell_s": 0.0, "single_support.min_dwell_s": 0.0},
     ),
     Departure(
         "touchdown",
@@ -121,7 +114,6 @@ DEPARTURES = (
         "the CoP at the start of double support",
         "the support sole's CoP low-passed at 10 Hz (`double_support.start_cutoff_hz`)",
         "the landing's impact throws the CoP across at touchdown",
-        {"double_support.start_cutoff_hz": 200.0},
     ),
     Departure(
         "FALLEN",
@@ -144,52 +136,42 @@ DEPARTURES = (
         "encoders, no latency",
         "the paper gives no motor data; `[hardware]` puts an assumed geared DC motor on each "
         "joint, a command latency and coarser sensors (README: How real it is)",
-        {"hardware.actuators": "geared", "hardware.latency_s": 0.002},
     ),
 )
 
 
-def departure_jobs(
-    controller: str | None, seconds: float, sets: dict[str, Any] | None = None
-) -> list[Job]:
-    """Every switchable departure switched off, on each ground."""
-    return [
-        (name, (sets or {}) | d.switch | {"seconds": seconds}, controller)
-        for d in DEPARTURES
-        if d.switch
-        for name, _ in GROUNDS
-    ]
+def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """The departures table from the spec's runs: each DEPARTURES row with, where the spec has a
+    variant of its topic (the switch), that variant's runs on the spec's grounds."""
+    from biped_sim.experiments.analyses import Analysed
 
-
-def departures(
-    controller: str | None,
-    seconds: float,
-    workers: int | None = None,
-    sets: dict[str, Any] | None = None,
-) -> list[dict[str, Any]]:
-    """Each departure with, where it can be switched off, the summaries on the three grounds."""
-    results = iter(run_many(departure_jobs(controller, seconds, sets), workers))
-    rows = []
+    topics = {d.topic for d in DEPARTURES}
+    unknown = sorted(set(spec.variants) - topics)
+    if unknown:
+        raise AnalysisError(f"{spec.path}: variants.{unknown[0]}: expected a departure's topic")
+    out = []
     for d in DEPARTURES:
-        runs = [next(results) for _ in GROUNDS] if d.switch else []
-        rows.append(
+        runs = [r for r in rows if r["variant"] == d.topic]
+        slopes = [load_settings(*spec.job(r["overrides"]))[0].slope_deg for r in runs]
+        out.append(
             {
                 "topic": d.topic,
-                "switch": d.switch,
+                "switch": spec.variants.get(d.topic, {}),
                 "runs": [
-                    {"slope_deg": s} | outcome_row(r)
-                    for (_, s), r in zip(GROUNDS, runs, strict=False)
+                    {"slope_deg": s} | outcome_row(r) for s, r in zip(slopes, runs, strict=True)
                 ],
             }
         )
-    return rows
+    return Analysed(departures_table(out, spec.fixed["seconds"]), {"rows": out})
 
 
-def outcome_row(result: RunResult) -> dict[str, Any]:
-    """What the table shows of a run."""
-    s = result.summary
-    keys = ("outcome", "fell_at_s", "success", "unmet", "steps", "distance_m")
-    return {k: s.get(k) for k in keys} | {"clearance_mm": s.get("min_swing_clearance_mm")}
+def outcome_row(row: dict[str, Any]) -> dict[str, Any]:
+    """What the table shows of a results file's row."""
+    keys = ("outcome", "fell_at_s", "success", "steps", "distance_m")
+    return {k: row[k] for k in keys} | {
+        "unmet": unmet(row["unmet"]),
+        "clearance_mm": row["min_swing_clearance_mm"],
+    }
 
 
 def measured(run: dict[str, Any]) -> str:
@@ -218,7 +200,7 @@ def departures_table(rows: list[dict[str, Any]], seconds: float) -> str:
         "|---|---|---|---|---|---|",
     ]
     for d, row in zip(DEPARTURES, rows, strict=True):
-        switch = " ".join(f"`{k}={_toml(v)}`" for k, v in d.switch.items()) or "built in"
+        switch = " ".join(f"`{k}={_toml(v)}`" for k, v in row["switch"].items()) or "built in"
         effect = " / ".join(measured(r) for r in row["runs"])
         lines.append(f"| {d.topic} | {d.paper} | {d.here} | {d.why} | {switch} | {effect} |")
     return "\n".join(lines)

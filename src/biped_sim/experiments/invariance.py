@@ -1,19 +1,26 @@
 """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
-while the joint angles differ."""
+while the joint angles differ. Its runs are the spec `sweeps/invariance.toml`
+(`analysis = "invariance"`); the report compares its own walks."""
 
 from __future__ import annotations
 
 import itertools
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from biped_sim.control.kinematics import HINGES
-from biped_sim.experiments.pool import run_many
+from biped_sim.errors import AnalysisError
+from biped_sim.experiments.results import KEPT
 from biped_sim.robots.biped.metrics import LEFT
+from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult
 
-GROUNDS = (("downhill_5deg", -5.0), ("flat", 0.0), ("uphill_5deg", 5.0))
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
+
+SKIP_S = 10.0  # [s] the gait cycles averaged start after this
 
 
 CYCLE_SAMPLES = 100  # points per normalised gait cycle
@@ -61,45 +68,76 @@ def cycle_profiles(
     return out
 
 
-def ground_invariance(
-    controller: str | None,
-    seconds: float,
-    workers: int | None = None,
-    sets: dict[str, Any] | None = None,
-) -> dict[str, Any]:
-    """Fig. 1's claim on the three grounds' walks: see `invariance`."""
-    jobs = [(name, (sets or {}) | {"seconds": seconds}, controller) for name, _ in GROUNDS]
-    results = run_many(jobs, workers)
-    return invariance(dict(zip((slope for _, slope in GROUNDS), results, strict=True)))
-
-
-def invariance(walks_by_slope: dict[float, RunResult], skip_s: float = 10.0) -> dict[str, Any]:
-    """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
-    while the joint angles differ. RMS differences of the cycle-averaged profiles (cycles after
-    `skip_s`) from flat ground's, for the CoP [mm] and each compared joint [deg], with each
-    profile's range. `walks_by_slope` holds a walk at -5, 0 and +5 degrees."""
-    profiles = {}
-    for slope, result in walks_by_slope.items():
-        if result.outcome != "ok":
-            raise RuntimeError(
-                f"{result.scenario} at {slope:+g} deg: the walk ended '{result.outcome}', "
-                "no gait cycle to compare"
-            )
-        p = cycle_profiles(result, ("true_cop", "qpos"), skip_s)
-        adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
-        profiles[slope] = {"lateral_CoP_mm": 1000.0 * p["true_cop"][:, 1]} | {
-            j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
-        }
-    flat = profiles[0.0]
-    out: dict[str, Any] = {
-        "profiles": {k: {n: v.tolist() for n, v in d.items()} for k, d in profiles.items()}
+def profile(result: RunResult, skip_s: float = SKIP_S) -> dict[str, list[float]] | None:
+    """One walk's cycle-averaged profiles (cycles after `skip_s`): the lateral CoP [mm] and each
+    compared joint [deg]; None for a walk that did not end "ok" or has no whole gait cycle."""
+    if result.outcome != "ok" or len(cycle_starts(result, skip_s)) < 2:
+        return None
+    p = cycle_profiles(result, ("true_cop", "qpos"), skip_s)
+    adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
+    out = {"lateral_CoP_mm": 1000.0 * p["true_cop"][:, 1]} | {
+        j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
     }
+    return {name: values.tolist() for name, values in out.items()}
+
+
+keep = profile
+"""What the invariance analysis keeps of each walk of its spec."""
+
+
+def compare(profiles: dict[float, dict[str, list[float]]]) -> dict[str, Any]:
+    """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
+    while the joint angles differ. RMS differences of the walks' `profile`s at -5 and +5 degrees
+    from flat ground's, for the CoP [mm] and each compared joint [deg], with each profile's range
+    on flat ground."""
+    arrays = {slope: {n: np.array(v) for n, v in p.items()} for slope, p in profiles.items()}
+    flat = arrays[0.0]
+    out: dict[str, Any] = {"profiles": profiles}
     for slope in (-5.0, 5.0):
         out[f"rms_vs_flat_{slope:+.0f}"] = {
-            n: float(np.sqrt(np.mean((profiles[slope][n] - flat[n]) ** 2))) for n in flat
+            n: float(np.sqrt(np.mean((arrays[slope][n] - flat[n]) ** 2))) for n in flat
         }
     out["range_flat"] = {n: float(np.ptp(v)) for n, v in flat.items()}
     return out
+
+
+def invariance(walks_by_slope: dict[float, RunResult], skip_s: float = SKIP_S) -> dict[str, Any]:
+    """`compare` of the walks at -5, 0 and +5 degrees (`walks_by_slope`), each `profile`d."""
+    profiles = {slope: profile(result, skip_s) for slope, result in walks_by_slope.items()}
+    return compare(_whole(profiles, {s: r.scenario for s, r in walks_by_slope.items()}))
+
+
+def _whole(
+    profiles: dict[float, dict[str, list[float]] | None], names: dict[float, str]
+) -> dict[float, dict[str, list[float]]]:
+    """The profiles, every walk's there (an `AnalysisError` naming a walk that did not end ok)."""
+    for slope, p in profiles.items():
+        if p is None:
+            raise AnalysisError(
+                f"{names[slope]} at {slope:+g} deg: no whole gait cycle to compare (the walk "
+                "did not end ok, or ended too soon)"
+            )
+    return {slope: p for slope, p in profiles.items() if p is not None}
+
+
+def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """The invariance table (and its data, the figure's) from the spec's walks at -5, 0 and +5
+    degrees, their profiles kept by each run."""
+    from biped_sim.experiments.analyses import Analysed
+
+    slopes = [load_settings(*spec.job(r["overrides"]))[0].slope_deg for r in rows]
+    if sorted(slopes) != [-5.0, 0.0, 5.0]:
+        raise AnalysisError(f"{spec.path}: expected walks at -5, 0 and +5 deg (got {slopes})")
+    profiles = {slope: r[KEPT] for slope, r in zip(slopes, rows, strict=True)}
+    out = compare(_whole(profiles, {s: f"{spec.path.stem} run" for s in slopes}))
+    return Analysed(invariance_table(out), out)
+
+
+def figure(data: dict[str, Any], path: str) -> None:
+    """Fig. 1's profiles (`show.plots.plot_invariance`)."""
+    from biped_sim.show.plots import plot_invariance
+
+    plot_invariance(data, path)
 
 
 def invariance_table(inv: dict[str, Any]) -> str:

@@ -18,7 +18,7 @@ from typing import Any
 
 from tqdm import tqdm
 
-from biped_sim.experiments.results import FIGURES
+from biped_sim.experiments.results import FIGURES, KEPT
 from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult, simulate
 
@@ -38,15 +38,27 @@ def pool_size(jobs: list[Job], workers: int | None) -> int:
     return max(1, min(len(jobs), workers or os.cpu_count() or 1))
 
 
-def run_figures(job: Job) -> dict[str, Any]:
-    """Run a job and keep only its summary figures (what a sweep's results file holds)."""
-    summary = run_job(job).summary
-    figures = {k: summary.get(k) for k in FIGURES}
-    figures["unmet"] = "; ".join(summary.unmet)
+def figures(
+    result: RunResult, more: tuple[str, ...] = (), keep: Callable[[RunResult], Any] | None = None
+) -> dict[str, Any]:
+    """What a sweep's results file holds of a run: its summary's FIGURES and the `more` an
+    analysis asks for, and with `keep` what that keeps of the whole run (`kept`)."""
+    summary = result.summary
+    out = {k: summary.get(k) for k in (*FIGURES, *more)}
+    out["unmet"] = "; ".join(summary.unmet)
     if summary.warning:
         w = summary.warning
-        figures["warning"] = f"{w['kind']} at {w['at_s']:.4f} s: {w['text']}"
-    return figures
+        out["warning"] = f"{w['kind']} at {w['at_s']:.4f} s: {w['text']}"
+    if keep is not None:
+        out[KEPT] = keep(result)
+    return out
+
+
+def run_figures(
+    job: Job, more: tuple[str, ...] = (), keep: Callable[[RunResult], Any] | None = None
+) -> dict[str, Any]:
+    """Run a job and keep only its `figures`."""
+    return figures(run_job(job), more, keep)
 
 
 @dataclass(frozen=True)
@@ -80,7 +92,7 @@ def _worker_start() -> None:
 
 
 @contextlib.contextmanager
-def _sigint_held(replay: bool = True) -> Iterator[None]:
+def sigint_held(replay: bool = True) -> Iterator[None]:
     """Ctrl-C held back until the block ends (in the main thread, where Python handles it), then
     raised, or with `replay` off dropped: a results row is written whole and counted, and the
     workers stopped for a Ctrl-C are not left half-stopped by the next."""
@@ -102,7 +114,7 @@ def _abandon(pool: Executor) -> None:
     worker processes running the others (a process pool's workers, which its shutdown would
     wait for; a Dask cluster's own workers drop the jobs cancelled, a running one at its end)."""
     processes = list((getattr(pool, "_processes", None) or {}).values())  # ProcessPoolExecutor's
-    with _sigint_held(replay=False):
+    with sigint_held(replay=False):
         if isinstance(pool, ProcessPoolExecutor):
             pool.shutdown(wait=False, cancel_futures=True)
         else:

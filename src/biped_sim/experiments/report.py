@@ -20,12 +20,11 @@ import numpy as np
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_window
 from biped_sim.experiments.ablation import (
-    GRAVITY_KEYS,
-    GRAVITY_VARIANTS,
-    SLOPES,
     ablation_jobs,
     ablation_row,
     ablation_table,
+    gravity_keys,
+    gravity_variants,
     missing_gravity_keys,
 )
 from biped_sim.experiments.invariance import cycle_starts, invariance, invariance_table
@@ -62,7 +61,8 @@ class Plan:
     """What the report runs."""
 
     walk_s: float = 60.0  # [s] each walk: every slope x gravity variant of the ablation
-    gravity: tuple[str, ...] = tuple(label for label, _ in GRAVITY_VARIANTS)  # ablation labels
+    slopes: tuple[float, ...] = (-5.0, 0.0, 5.0)  # [deg] the walks, and the ablation's grounds
+    gravity: tuple[str, ...] | None = None  # the ablation's gravity terms by label (None: all)
     fig5_window_s: tuple[float, float] = (8.0, 12.0)  # [s] of the flat walk drawn in Fig. 5
     cycle_skip_s: float = 5.0  # [s] Fig. 1 averages the gait cycles after this
     posture_fx: tuple[float, ...] = (-6.0, -3.0, 0.0, 3.0, 6.0)  # [N]
@@ -82,13 +82,15 @@ def write_report(
     start = time.perf_counter()
     _, settings, _, path = load_settings(WALKING, {}, controller)
     missing = missing_gravity_keys(settings)
-    variants = () if missing else tuple(v for v in GRAVITY_VARIANTS if v[0] in plan.gravity)
+    variants = () if missing else _gravity(plan.gravity)
     # an ablation run whose gravity term the controller file already has is that slope's walk
     own = {
         label for label, sets in variants if all(getattr(settings, k) == v for k, v in sets.items())
     }
-    walk_jobs = [(WALKING, {"slope_deg": s, "seconds": plan.walk_s}, controller) for s in SLOPES]
-    ablated = ablation_jobs(WALKING, controller, plan.walk_s, {}, variants)
+    walk_jobs = [
+        (WALKING, {"slope_deg": s, "seconds": plan.walk_s}, controller) for s in plan.slopes
+    ]
+    ablated = ablation_jobs(WALKING, controller, plan.walk_s, plan.slopes, variants)
     params = PendulumParams.from_model(load_scene("pendulum"))
     gains = load_settings(PENDULUM, {})[1].balance
     forces = [(fx, fz) for fz in plan.posture_fz for fx in plan.posture_fx]
@@ -116,7 +118,7 @@ def write_report(
         "ablation": [ablation_row(label, job, r) for label, job, r in ablation],
         "unablated": (
             f"The gravity ablation was not run: it sets the paper's gravity keys "
-            f"({', '.join(GRAVITY_KEYS)}), and `{_shown(path)}`, a `{settings.type}` controller, "
+            f"({', '.join(gravity_keys())}), and `{_shown(path)}`, a `{settings.type}` controller, "
             f"has no {' and no '.join(missing)}."
         )
         if missing
@@ -131,6 +133,11 @@ def write_report(
     numbers["wall_s"] = time.perf_counter() - start
     (out / "report.md").write_text(markdown(plan, numbers, gains.model_dump(), unfit))
     return numbers
+
+
+def _gravity(labels: tuple[str, ...] | None) -> tuple[tuple[str, dict[str, Any]], ...]:
+    """The ablation's gravity variants of these labels (None: all of them)."""
+    return tuple(v for v in gravity_variants() if labels is None or v[0] in labels)
 
 
 def _figures(

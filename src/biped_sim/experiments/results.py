@@ -43,11 +43,16 @@ FIGURES = (
 """The summary figures each row holds after the run's parameters."""
 
 
-def columns(axes: list[str]) -> list[str]:
+KEPT = "kept"
+"""The column of what a spec's analysis keeps of each whole run (`analyses.Analysis.keep`)."""
+
+
+def columns(axes: list[str], more: tuple[str, ...] = (), kept: bool = False) -> list[str]:
     """A results file's header: the run's identity, its swept parameters, the figures (a swept
-    controller is the identity's column)."""
+    controller is the identity's column), then those its analysis asks for (`more`, `kept`)."""
     identity = ["scenario", "controller"]
-    return [*identity, *(a for a in axes if a not in identity), *FIGURES, "overrides"]
+    extra = [*more, *([KEPT] if kept else [])]
+    return [*identity, *(a for a in axes if a not in identity), *FIGURES, *extra, "overrides"]
 
 
 def _encode(value: Any) -> str:
@@ -94,8 +99,10 @@ def as_drawn(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
 class ResultsFile:
     """Appends rows to `path` under a fixed header; knows the runs it already holds."""
 
-    def __init__(self, path: Path, axes: list[str]) -> None:
-        self.path, self.header = path, columns(axes)
+    def __init__(
+        self, path: Path, axes: list[str], more: tuple[str, ...] = (), kept: bool = False
+    ) -> None:
+        self.path, self.header = path, columns(axes, more, kept)
         path.parent.mkdir(parents=True, exist_ok=True)
         if path.exists() and path.stat().st_size:
             with path.open(newline="") as f:

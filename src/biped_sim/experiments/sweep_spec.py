@@ -26,6 +26,9 @@ neighbour along a numeric axis of `[grid]` (the other values equal) did not, or 
 again, with a replicated run's verdict its replicas' (all met it, none did, or mixed), until the
 replicas move the edge no further.
 
+`analysis = "ablation"` names what `biped-sim sweep` makes of the runs (`analyses.ANALYSES`):
+a table, written beside the results file and with `--readme` into a Markdown file.
+
 `base = "base/frontier"` lays the spec on another (a name in sweeps/ or a `.toml` path from the
 spec's folder), tables merged key by key as a controller file's are: a family of specs shares its
 scenario, controllers and variants (`sweeps/base/`).
@@ -62,6 +65,7 @@ class SpecFile(_Settings):
     variants: dict[str, dict[str, Any]] = Field(default_factory=dict)
     replicas: int = Field(0, ge=0, le=100)  # 0: each run as it is; n: its replicas 1 to n
     edge_replicas: int = Field(0, ge=0, le=100)  # n: the runs at an edge also as replicas 1 to n
+    analysis: str | None = None  # a name in `analyses.ANALYSES`: the table made of the runs
 
 
 VARIANT = "variant"
@@ -126,6 +130,7 @@ class SweepSpec:
     variants: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
     replicas: int = 0  # each run's replicas 1 to this; 0: the runs as they are
     edge_replicas: int = 0  # the replicas 1 to this of each run at an edge of success
+    analysis: str | None = None  # the table made of the runs (`analyses.ANALYSES`)
 
     def job(self, overrides: dict[str, Any]) -> tuple[str, dict[str, Any], str | None]:
         """The run of `overrides` as `load_settings` takes it: (scenario, overrides,
@@ -166,73 +171,6 @@ class SweepSpec:
                         runs.append(Run(params, self.fixed | sets | swept | copy))
         return runs
 
-    def verdicts(self, rows: list[dict[str, Any]]) -> tuple[dict[str, bool | None], set[str]]:
-        """Each run's verdict as a results file's `rows` show it, by run key: its success, or
-        where it has edge replicas, True if all of them succeeded, False if none did, None if
-        they differ; and the runs that have replicas."""
-        single: dict[str, bool] = {}
-        copies: dict[str, list[bool]] = {}
-        for row in rows:
-            overrides = dict(row["overrides"])
-            k = overrides.pop(REPLICA, 0)
-            success = row["success"] is True
-            if not k:
-                single[run_key(overrides)] = success
-            elif k <= self.edge_replicas:
-                copies.setdefault(run_key(overrides), []).append(success)
-        out: dict[str, bool | None] = dict(single)
-        for key, said in copies.items():
-            out[key] = said[0] if len(set(said)) == 1 else None
-        return out, set(copies)
-
-    def at_edges(self, rows: list[dict[str, Any]]) -> list[Run]:
-        """The replicas 1 to `edge_replicas` of each run at an edge: one whose verdict
-        (`verdicts`) differs from a neighbour's along a numeric axis of the grid (the other
-        values equal), and each run replicated before. As replicas move an edge (a cell that
-        walked alone falls in most of its replicas), its new neighbours join in turn."""
-        verdict, replicated = self.verdicts(rows)
-        runs = self.runs()
-        by_params = {run_key(r.params): r for r in runs}
-        numeric = {k: sorted(v) for k, v in self.grid.items() if all(map(is_number, v))}
-
-        def neighbours(run: Run) -> list[Run]:
-            out = []
-            for name, values in numeric.items():
-                i = values.index(run.params[name])
-                for j in (i - 1, i + 1):
-                    if 0 <= j < len(values):
-                        other = by_params.get(run_key(run.params | {name: values[j]}))
-                        out += [other] if other is not None else []
-            return out
-
-        def at_edge(run: Run) -> bool:
-            if run.key in replicated:
-                return True
-            if run.key not in verdict:
-                return False
-            return any(
-                n.key in verdict and verdict[n.key] != verdict[run.key] for n in neighbours(run)
-            )
-
-        return [
-            Run(r.params | {REPLICA: k}, r.overrides | {REPLICA: k})
-            for r in runs
-            if at_edge(r)
-            for k in range(1, self.edge_replicas + 1)
-        ]
-
-    def own(self, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-        """The rows of a results file that are this spec's runs or their edge replicas."""
-        keys = {r.key for r in self.runs()}
-
-        def base(row: dict[str, Any]) -> str:
-            overrides = dict(row["overrides"])
-            if 0 < overrides.get(REPLICA, 0) <= self.edge_replicas:
-                del overrides[REPLICA]
-            return run_key(overrides)
-
-        return [r for r in rows if base(r) in keys]
-
 
 def _draw(rng: np.random.Generator, lo: Any, hi: Any) -> Any:
     if isinstance(lo, list):
@@ -259,12 +197,17 @@ def _range(source: str, key: str, value: Any) -> tuple[Any, Any]:
     return value[0], value[1]
 
 
-def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
+def load_spec(
+    path: Path, samples: int | None = None, sets: dict[str, Any] | None = None
+) -> SweepSpec:
     """Read and check a spec: its structure, then each swept key and value against the
     scenario's settings (each error one line naming the spec, its key and what was expected).
-    `samples` overrides the `[random]` table's count."""
+    `samples` overrides the `[random]` table's count; `sets` (`--set`) join its `[set]` table."""
+    from biped_sim.experiments.analyses import check_name  # which imports the studies
+
     source = str(path)
     data: SpecFile = validate(SpecFile, read_layered(path, SWEEP_DIR, "sweep spec"), source)
+    check_name(source, data.analysis)
     random = dict(data.random)
     count, seed = random.pop("samples", 0), random.pop("draw_seed", 0)
     count, ranges = _draws(source, data, random, count, seed, samples)
@@ -284,12 +227,15 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
     if data.seconds is not None:
         fixed["seconds"] = data.seconds
     check("seconds", fixed)
+    fixed |= _sets(source, path.parent, data, sets or {}, fixed)
     for name, values in data.grid.items():
         for value in values:
             check(f"grid.{name}", fixed | {override_key(name): value})
     for name, (lo, hi) in ranges.items():
         for value in (lo, hi):
             check(f"random.{name}", fixed | {override_key(name): value})
+    if sets and "controller" in sets:
+        data = data.model_copy(update={"controller": None})  # `--set controller=` stands for it
     variants = _variants(source, data, ranges, check, fixed)
     _check_replicas(source, data, random)
     return SweepSpec(
@@ -304,7 +250,29 @@ def load_spec(path: Path, samples: int | None = None) -> SweepSpec:
         variants,
         data.replicas,
         data.edge_replicas,
+        data.analysis,
     )
+
+
+def _sets(
+    source: str, folder: Path, data: SpecFile, sets: dict[str, Any], fixed: dict[str, Any]
+) -> dict[str, Any]:
+    """`--set` values as settings keys, over the spec's own: each a key the spec does not
+    sweep, valid with the fixed values (a controller there stands for the spec's)."""
+    variants = (k for v in data.variants.values() for k in v)
+    swept = {override_key(k) for k in (*data.grid, *data.random, *variants)}
+    out: dict[str, Any] = {}
+    for name, value in sets.items():
+        key = override_key(name)
+        if key in swept:
+            raise ConfigError("--set", name, f"expected a key that {source} does not sweep")
+        controller = None if "controller" in sets else data.controller
+        try:
+            load_settings(*_job(folder, data.scenario, fixed | out | {key: value}, controller))
+        except ConfigError as e:
+            raise ConfigError("--set", name, e.expected) from None
+        out[key] = value
+    return out
 
 
 def _draws(

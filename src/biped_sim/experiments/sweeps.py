@@ -6,7 +6,9 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from concurrent.futures import Executor
+from functools import partial
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from tqdm import tqdm
@@ -14,7 +16,9 @@ from tqdm import tqdm
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError, Interrupted
-from biped_sim.experiments.pool import Failed, _sigint_held, pool_size, run_each, run_figures
+from biped_sim.experiments.analyses import Analysed, Analysis, analysis_of, in_order
+from biped_sim.experiments.edges import at_edges
+from biped_sim.experiments.pool import Failed, pool_size, run_each, run_figures, sigint_held
 from biped_sim.experiments.results import ResultsFile, read_rows
 from biped_sim.experiments.sweep_spec import Run, SweepSpec
 from biped_sim.settings import load_settings
@@ -34,7 +38,9 @@ def run_sweep(
     finishes, then the replicas of its runs at an edge (`edge_replicas`); on a process pool of
     `workers` (default: the cores) or, given a `scheduler` address, on that Dask cluster
     (`workers` default: its threads). Returns (file, runs made)."""
-    results = ResultsFile(out / f"{spec.path.stem}.csv", spec.axes)
+    analysis = analysis_of(spec)
+    asks, kept = (analysis.figures, analysis.keep is not None) if analysis else ((), False)
+    results = ResultsFile(out / f"{spec.path.stem}.csv", spec.axes, asks, kept)
     client, executor = None, None
     if scheduler is not None:
         from dask.distributed import Client
@@ -53,7 +59,7 @@ def run_sweep(
             spec, results, spec.runs(), spec.path.stem, workers, executor, progress
         )
         while spec.edge_replicas and not stopped:  # until the replicas move no edge
-            edges = spec.at_edges(read_rows(results.path))
+            edges = at_edges(spec, read_rows(results.path))
             more, extra, stopped = _run_rows(
                 spec, results, edges, "edges", workers, executor, progress
             )
@@ -85,25 +91,45 @@ def _run_rows(
     todo = [r for r in runs if r.key not in done]
     jobs = [spec.job(r.overrides) for r in todo]
     made = 0
-    each = run_each(run_figures, jobs, pool_size(jobs, workers), executor)
+    analysis = analysis_of(spec)
+    run = run_figures if analysis is None else partial(run_figures, **asked(analysis))
+    each = run_each(run, jobs, pool_size(jobs, workers), executor)
     bar = tqdm(total=len(jobs), desc=desc, unit="run", disable=not progress)
     interrupted = False
     try:
         for i, figures in each:
             if isinstance(figures, Failed):
                 figures = {"outcome": "failed", "success": False, "error": figures.error}
-            row = {"scenario": spec.scenario, "controller": spec.controller} | todo[i].params
-            with _sigint_held():
-                results.append(row | figures | {"overrides": todo[i].overrides})
+            with sigint_held():
+                results.append(spec_row(spec, todo[i], figures))
                 made += 1
             bar.update()
     except KeyboardInterrupt:
         interrupted = True
     finally:
-        with _sigint_held(replay=not interrupted):  # one Ctrl-C stops it all, the next is moot
+        with sigint_held(replay=not interrupted):  # one Ctrl-C stops it all, the next is moot
             each.close()  # stops the pool and its workers, unless it ran to its end
             bar.close()
     return made, len(jobs), interrupted
+
+
+def asked(analysis: Analysis) -> dict[str, Any]:
+    """What `pool.figures` keeps of each run for `analysis`."""
+    return {"more": analysis.figures, "keep": analysis.keep}
+
+
+def spec_row(spec: SweepSpec, run: Run, figures: dict[str, Any]) -> dict[str, Any]:
+    """A results file's row: the spec's scenario and controller, the run's swept values, its
+    figures (`pool.figures`) and its overrides."""
+    identity = {"scenario": spec.scenario, "controller": spec.controller}
+    return identity | run.params | figures | {"overrides": run.overrides}
+
+
+def analysed(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """The spec's analysis of a results file's `rows` (those of its own runs, in its order)."""
+    analysis = analysis_of(spec)
+    assert analysis is not None, f"{spec.path}: no analysis"
+    return analysis.analyse(spec, in_order(spec, rows))
 
 
 GAINS = ("balance.kp", "balance.kf")

@@ -1,51 +1,18 @@
-"""The walking outcomes on the three grounds under each load-cell variant, as a table."""
+"""The walking outcomes on the three grounds under each load-cell variant, as a table. Its runs
+are the spec `sweeps/walks.toml` (`analysis = "walks"`); the report tabulates its own walks."""
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.invariance import GROUNDS
-from biped_sim.experiments.pool import Job, run_many
+from biped_sim.experiments.results import FIGURES
 from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult
 
-SENSING_VARIANTS: tuple[tuple[str, dict[str, Any]], ...] = (
-    ("no noise", {}),
-    ("1 N noise", {"noise_n": 1.0}),
-    ("1 N noise", {"noise_n": 1.0, "filter.cutoff_hz": 0.0}),
-)
-"""The walks' load-cell variants: the label's noise, and the overrides (the controller file's
-filter unless they set one)."""
-
-
-def walks(
-    controller: str | None,
-    seconds: float,
-    workers: int | None = None,
-    sets: dict[str, Any] | None = None,
-) -> list[dict[str, Any]]:
-    """The three grounds under each sensing variant: the walking outcomes of issue 3."""
-    labelled = walk_jobs(controller, seconds, sets)
-    results = run_many([job for _, job in labelled], workers)
-    return [
-        walk_row(slope, label, r) for ((slope, label), _), r in zip(labelled, results, strict=True)
-    ]
-
-
-def walk_jobs(
-    controller: str | None, seconds: float, sets: dict[str, Any] | None = None
-) -> list[tuple[tuple[float, str], Job]]:
-    """The walks' runs, each with its (slope, sensing variant's label): grounds x variants."""
-    cutoff = load_settings(GROUNDS[0][0], sets or {}, controller)[1].filter.cutoff_hz
-    return [
-        (
-            (slope, sensing_label(label, overrides.get("filter.cutoff_hz", cutoff))),
-            (name, (sets or {}) | {"seconds": seconds} | overrides, controller),
-        )
-        for name, slope in GROUNDS
-        for label, overrides in SENSING_VARIANTS
-    ]
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
 
 
 def sensing_label(noise: str, cutoff_hz: float) -> str:
@@ -60,6 +27,22 @@ def walk_row(slope_deg: float, sensing: str, result: RunResult) -> dict[str, Any
     }
 
 
+def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """The walks table from the spec's runs: each run's slope and load cells (its noise and
+    its controller's filter, from its settings) and its WALK_KEYS."""
+    from biped_sim.experiments.analyses import Analysed
+
+    table = []
+    for r in rows:
+        scenario, controller, _, _ = load_settings(*spec.job(r["overrides"]))
+        noise = f"{scenario.noise_n:g} N noise" if scenario.noise_n else "no noise"
+        sensing = sensing_label(noise, controller.filter.cutoff_hz)
+        table.append(
+            {"slope_deg": scenario.slope_deg, "sensing": sensing} | {k: r[k] for k in WALK_KEYS}
+        )
+    return Analysed(walks_table(table, spec.fixed["seconds"]), {"rows": table})
+
+
 WALK_KEYS = (
     "outcome",
     "fell_at_s",
@@ -72,6 +55,9 @@ WALK_KEYS = (
     "cop_ds_rms_mm",
     "cop_ds_lag_ms",
 )
+"""The summary fields a walks table shows."""
+MORE_FIGURES = tuple(k for k in WALK_KEYS if k not in FIGURES)
+"""Those a results file does not hold already (`results.FIGURES`)."""
 
 
 def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:

@@ -1,0 +1,37 @@
+"""Named analyses: every one serves a shipped spec, a spec names only those, and an analysis
+that the runs cannot give is one line and exit 1, the runs kept."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from biped_sim.cli import main
+from biped_sim.errors import ConfigError
+from biped_sim.experiments.analyses import ANALYSES
+from biped_sim.experiments.sweep_spec import load_spec
+from biped_sim.paths import SWEEP_DIR
+
+
+def test_every_analysis_serves_a_shipped_spec() -> None:
+    named = {load_spec(p).analysis for p in SWEEP_DIR.glob("*.toml")}
+    assert set(ANALYSES) <= named
+
+
+def test_a_spec_names_a_known_analysis(tmp_path: Path) -> None:
+    spec = tmp_path / "s.toml"
+    spec.write_text('scenario = "pendulum"\nanalysis = "nope"\n[grid]\n"balance.kp" = [5.0]\n')
+    with pytest.raises(ConfigError, match="analysis: expected one of ablation, walks"):
+        load_spec(spec)
+
+
+def test_an_analysis_the_runs_cannot_give_is_one_line_and_keeps_the_runs(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """0.5 s walks have no whole gait cycle for Fig. 1's profiles."""
+    argv = ["sweep", "invariance", "--set", "seconds=0.5", "--out", str(tmp_path), "--quiet"]
+    assert main(argv) == 1
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "no whole gait cycle to compare" in err, err
+    assert len((tmp_path / "invariance.csv").read_text().splitlines()) == 1 + 3
