@@ -19,11 +19,10 @@ import numpy as np
 import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
-from biped_sim.experiments.frontier import cell, label
+from biped_sim.experiments.frontier import cell, label, layouts
 from biped_sim.experiments.pool import run_many
 from biped_sim.experiments.replicas import Spread, replicas
-from biped_sim.experiments.sweep_spec import VARIANT, load_spec
-from biped_sim.paths import SWEEP_DIR
+from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
 
 README = Path(__file__).resolve().parents[1] / "README.md"
@@ -122,6 +121,7 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "default, 1 kg down": ("robust-payload", ("walk", "-5"), "1", {}),
 }
 """The cells held, with the figures the README's text quotes for them."""
+LAYOUTS = layouts()
 
 
 def readme_lines(marker: str) -> list[list[str]]:
@@ -144,11 +144,8 @@ def readme_table(marker: str) -> tuple[list[str], dict[tuple[str, ...], dict[str
 
 def job(marker: str, line: tuple[str, ...], column: str) -> tuple[str, dict[str, Any], Any]:
     """The spec's run of a table cell, its line's and column's labels matched against every run
-    of the spec (`sweeps/<marker>.toml`, dashes as underscores): the ideal robot's, or with a
-    `-geared` suffix the geared variant's."""
-    name = marker.removesuffix("-geared")
-    spec = load_spec(SWEEP_DIR / f"{name.replace('-', '_')}.toml")
-    variant = "ideal" if name == marker else GEARED
+    of the spec whose `[table]` names the marker, of the variant the marker is."""
+    spec, variant = LAYOUTS[marker]
     keys, _ = readme_table(marker)
     for run in spec.runs():
         params = {"controller": spec.controller} | run.params  # a spec may name it at its top
@@ -250,10 +247,10 @@ def test_the_tables_command_checks_its_results_before_writing(
     readme.write_text(README.read_text())
     assert main(["frontier", "--out", str(tmp_path), "--readme", str(readme)]) == 2
     err = capsys.readouterr().err.strip()
-    assert "expected frontier_slopes.csv" in err and len(err.splitlines()) == 1
-    (tmp_path / "frontier_slopes.csv").write_text("a,b\n1,2\n")
+    assert "expected frontier_cross.csv" in err and len(err.splitlines()) == 1
+    (tmp_path / "frontier_cross.csv").write_text("a,b\n1,2\n")
     assert main(["frontier", "--out", str(tmp_path)]) == 2
-    assert "expected the results of sweeps/frontier_slopes.toml" in capsys.readouterr().err
+    assert "expected the results of sweeps/frontier_cross.toml" in capsys.readouterr().err
     assert readme.read_text() == README.read_text()
 
 

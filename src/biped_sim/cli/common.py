@@ -93,14 +93,34 @@ def check_outputs(args: argparse.Namespace) -> None:
         from biped_sim.experiments.markers import check_markers
 
         check_output("--readme", args.readme)
-        own = Path(args.spec).stem if args.command == "sweep" else args.command
-        names = [args.marker or own]
+        names = [args.marker or args.command]
+        if args.command == "sweep":
+            names = _spec_markers(args)
         if args.command == "frontier":
-            from biped_sim.experiments.frontier import SUMMARIES, TABLES
+            from biped_sim.experiments.frontier import SUMMARIES, layouts
 
-            names = [*TABLES, *SUMMARIES]
+            names = [*layouts(), *SUMMARIES]
         for name in names:
             check_markers("--readme", Path(args.readme), name)
+
+
+def _spec_markers(args: argparse.Namespace) -> list[str]:
+    """The markers `sweep --readme` writes: --marker, or its spec's own (one per table its
+    `[table]` lays out), or the spec's name."""
+    from biped_sim.config import resolve
+    from biped_sim.experiments.sweep_spec import load_spec
+    from biped_sim.paths import SWEEP_DIR
+
+    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"))
+    if spec.table is not None:
+        if args.marker is not None:
+            raise ConfigError(
+                "--marker",
+                args.marker,
+                f"expected none: {spec.path.stem}'s [table] names its markers",
+            )
+        return list(spec.table.markers.values())
+    return [args.marker or spec.path.stem]
 
 
 def readme(args: argparse.Namespace, name: str, table: str) -> None:

@@ -163,7 +163,12 @@ def _write_analysis(
     path.with_suffix(".md").write_text(done.table + "\n")
     if args.json:
         write_json(args.json, done.data)
-    readme(args, spec.path.stem, done.table)
+    if done.parts is None:
+        readme(args, spec.path.stem, done.table)
+        return done
+    for marker, table in done.parts.items():  # each between its own markers (the spec's [table])
+        say(args, f"{marker}:")
+        readme(args, marker, table)
     return done
 
 

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments import ablation, departures, invariance, walks
+from biped_sim.experiments import ablation, departures, frontier, invariance, walks
 
 if TYPE_CHECKING:
     from biped_sim.experiments.sweep_spec import SweepSpec
@@ -26,6 +26,7 @@ class Analysed:
 
     table: str
     data: Any
+    parts: dict[str, str] | None = None  # several tables, by their markers (`--readme`)
 
 
 @dataclass(frozen=True)
@@ -36,6 +37,7 @@ class Analysis:
     figures: tuple[str, ...] = ()  # summary fields each row holds beyond the results file's
     keep: Callable[[RunResult], Any] | None = None  # what a run keeps in the `kept` column
     figure: Callable[[Any, str], None] | None = None  # draws `Analysed.data` to a PNG path
+    laid_out: bool = False  # the spec's `[table]` lays out its runs
 
 
 ANALYSES = {
@@ -43,6 +45,7 @@ ANALYSES = {
     "walks": Analysis(walks.analyse, figures=walks.MORE_FIGURES),
     "invariance": Analysis(invariance.analyse, keep=invariance.keep, figure=invariance.figure),
     "departures": Analysis(departures.analyse),
+    "frontier": Analysis(frontier.analyse, laid_out=True),
 }
 """Every analysis by the name a spec gives."""
 
@@ -52,17 +55,32 @@ def analysis_of(spec: SweepSpec) -> Analysis | None:
     return None if spec.analysis is None else ANALYSES[spec.analysis]
 
 
-def check_name(source: str, name: str | None) -> None:
-    """A spec's `analysis` is one of ANALYSES (a one-line `ConfigError` otherwise)."""
+def check_name(source: str, name: str | None, table: Any, swept: list[str]) -> None:
+    """A spec's `analysis` is one of ANALYSES, and its `[table]` is there exactly when the
+    analysis lays one out, over swept keys (a one-line `ConfigError` otherwise)."""
     if name is not None and name not in ANALYSES:
         raise ConfigError(
             source, "analysis", f"expected one of {', '.join(ANALYSES)} (got {name!r})"
         )
+    wants = name is not None and ANALYSES[name].laid_out
+    if (table is not None) != wants:
+        expected = f"expected {'a' if wants else 'no'} [table] with analysis {name!r}"
+        raise ConfigError(source, "table", expected)
+    for key in [*table.across, table.down] if table is not None else []:
+        if key not in swept:
+            raise ConfigError(source, "table", f"expected keys the spec sweeps (got {key!r})")
 
 
 def in_order(spec: SweepSpec, rows: Rows) -> Rows:
-    """The rows of the spec's own runs (no replicas), in the order the spec lists its runs."""
-    from biped_sim.experiments.sweep_spec import run_key
+    """The rows of the spec's own runs in the order the spec lists them, each followed by its
+    edge replicas (`edge_replicas`) in their order."""
+    from biped_sim.experiments.sweep_spec import REPLICA, run_key
 
-    by_key = {run_key(r["overrides"]): r for r in rows}
-    return [by_key[run.key] for run in spec.runs() if run.key in by_key]
+    by_run: dict[str, list[tuple[int, dict[str, Any]]]] = {}
+    for r in rows:
+        overrides = dict(r["overrides"])
+        k = overrides.pop(REPLICA, 0) if spec.edge_replicas else 0
+        by_run.setdefault(run_key(overrides), []).append((k, r))
+    return [
+        r for run in spec.runs() for _, r in sorted(by_run.get(run.key, []), key=lambda x: x[0])
+    ]

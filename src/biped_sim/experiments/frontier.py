@@ -11,11 +11,17 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import ConfigError
+from biped_sim.experiments.edges import own
 from biped_sim.experiments.results import as_drawn, read_rows
 from biped_sim.experiments.sweep_spec import VARIANT
+from biped_sim.paths import SWEEP_DIR
+
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
 
 UNMET = (
     ("speed", "speed"),
@@ -51,14 +57,15 @@ def cell(figures: dict[str, Any]) -> str:
 
 def replicated(rows: list[dict[str, Any]]) -> str:
     """Replicas of one cell (`replica` swept): each verdict with its count of the replicas and
-    the range of its distances [m] or fall moments, the commonest first, as "walks 8/8
+    the range of its distances [m] or fall moments, the commonest first (ties by name, so that
+    the rows' order does not matter), as "walks 8/8
     3.31-3.37" or "fell 5/8 40.2-55.1 s; walks 3/8 2.10-2.21"."""
     groups: dict[str, list[float]] = {}
     for r in rows:
         fell = r["outcome"] == "fell"
         groups.setdefault(verdict(r), []).append(r["fell_at_s"] if fell else r["distance_m"])
     parts = []
-    for name, values in sorted(groups.items(), key=lambda g: -len(g[1])):
+    for name, values in sorted(groups.items(), key=lambda g: (-len(g[1]), g[0])):
         fmt, unit = ("{:.1f}", " s") if name == "fell" else ("{:.2f}", "")
         ends = dict.fromkeys(fmt.format(v) for v in (min(values), max(values)))
         parts.append(f"{name} {len(values)}/{len(rows)} {'-'.join(ends)}{unit}")
@@ -122,29 +129,37 @@ def _value(key: Any) -> Any:
     return list(key) if isinstance(key, tuple) else key
 
 
-TABLES: dict[str, tuple[str, list[str], str, str]] = {
-    # marker: (the spec, the lines' keys, the columns' key, the variant)
-    "frontier-slopes": ("frontier_slopes", ["controller"], "slope", "ideal"),
-    "frontier-cross": ("frontier_cross", ["controller", "slope"], "cross_slope", "ideal"),
-    "frontier-payload": ("frontier_payload", ["controller", "slope"], "payload", "ideal"),
-    "frontier-push": ("frontier_push", ["controller", "push"], "push.start_s", "ideal"),
-    "frontier-friction": ("frontier_friction", ["controller"], "friction", "ideal"),
-    "frontier-noise": ("frontier_noise", ["controller", "noise"], "seed", "ideal"),
-}
-TABLES |= {
-    f"{marker}-geared": (spec, across, down, "geared, 2 ms")
-    for marker, (spec, across, down, _) in TABLES.items()
-}
-TABLES["torsion-cross"] = ("torsion_cross", ["controller", "slope"], "cross_slope", "ideal")
-TABLES |= {
-    "robust-cross": ("robust_cross", ["controller", "slope"], "cross_slope", "ideal"),
-    "robust-push": ("robust_push", ["controller", "push"], "push.start_s", "ideal"),
-    "robust-sensing": ("robust_sensing", ["controller"], "noise", "ideal"),
-    "robust-payload": ("robust_payload", ["controller", "slope"], "payload", "ideal"),
-}
-"""The README's frontier tables: the ideal robot's, and with `-geared` the geared drives' (2 ms);
-the cross-slopes with torsional friction on the floor contacts (`physics.torsion_m`); and the
-default controller's reach (`robust_*`, Robustness)."""
+def layouts() -> dict[str, tuple[SweepSpec, str]]:
+    """Every shipped spec laid out by the frontier analysis: each table's marker, with its spec
+    and its variant (the ideal robot's where the spec has no variants)."""
+    from biped_sim.experiments.sweep_spec import load_spec
+
+    out: dict[str, tuple[SweepSpec, str]] = {}
+    for path in sorted(SWEEP_DIR.glob("*.toml")):
+        spec = load_spec(path)
+        if spec.table is not None:
+            out |= {marker: (spec, variant) for variant, marker in spec.table.markers.items()}
+    return out
+
+
+def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """A spec's runs as a frontier `table` per variant, laid out by its `[table]` (lines by
+    `across`, columns by `down`), each cell its run or its replicas."""
+    from biped_sim.experiments.analyses import Analysed
+
+    layout = spec.table
+    assert layout is not None, f"{spec.path}: no [table]"
+    parts = {
+        marker: table(_variant(rows, variant), layout.across, layout.down)
+        for variant, marker in layout.markers.items()
+    }
+    text = "\n\n".join(f"{marker}:\n\n{t}" for marker, t in parts.items())
+    return Analysed(text, {"tables": parts}, parts)
+
+
+def _variant(rows: list[dict[str, Any]], variant: str) -> list[dict[str, Any]]:
+    """The rows of one variant as drawn (a spec without variants is the ideal robot's)."""
+    return as_drawn([r for r in rows if r.get(VARIANT, "ideal") == variant])
 
 
 TARGETS: dict[str, tuple[str, Callable[[dict[str, Any]], bool]]] = {
@@ -178,14 +193,14 @@ def held(rows: list[dict[str, Any]], keys: list[str]) -> str:
     return f"no, {count}; missed {'; '.join(shown)}" + (f"; {more} more" if more else "")
 
 
-def summary(results: Path, variant: str) -> str:
+def summary(results: Path, variant: str, specs: dict[str, SweepSpec]) -> str:
     """The targets x controller files: which targets each holds (`held`) on `variant`."""
     by_target = {}
-    for target, (spec, inside) in TARGETS.items():
-        marker = next(m for m, v in TABLES.items() if v[0] == spec and v[3] == variant)
-        _, across, down, _ = TABLES[marker]
-        keys = [k for k in (*across, down) if k != "controller"]
-        rows = [r for r in _rows(results, spec, across, down, variant) if inside(r)]
+    for target, (name, inside) in TARGETS.items():
+        spec = specs[name]
+        assert spec.table is not None, f"{spec.path}: no [table]"
+        keys = [k for k in (*spec.table.across, spec.table.down) if k != "controller"]
+        rows = [r for r in _variant(_rows(results, spec), variant) if inside(r)]
         by_target[target] = (rows, keys)
     controllers = sorted({r["controller"] for rows, _ in by_target.values() for r in rows})
     out = [
@@ -198,30 +213,33 @@ def summary(results: Path, variant: str) -> str:
     return "\n".join(out)
 
 
-def _rows(
-    results: Path, spec: str, across: list[str], down: str, variant: str
-) -> list[dict[str, Any]]:
-    """A spec's results in the folder `results` on `variant`, as drawn; a missing file or one
-    of another spec is a one-line `ConfigError`."""
-    path = results / f"{spec}.csv"
+def _rows(results: Path, spec: SweepSpec) -> list[dict[str, Any]]:
+    """A spec's own rows in the folder `results`, in its order; a missing file or one of
+    another spec is a one-line `ConfigError`."""
+    from biped_sim.experiments.analyses import in_order
+
+    name = spec.path.stem
+    path = results / f"{name}.csv"
     if not path.is_file():
         raise ConfigError(
-            "--out", str(results), f"expected {path.name} (biped-sim sweep {spec} --out {results})"
+            "--out", str(results), f"expected {path.name} (biped-sim sweep {name} --out {results})"
         )
     rows = read_rows(path)
-    need = {*across, down, "outcome", "success", "fell_at_s", "distance_m", "unmet", "overrides"}
-    if not rows or not need <= rows[0].keys():
-        raise ConfigError(str(path), None, f"expected the results of sweeps/{spec}.toml")
-    # a spec without variants is the ideal robot's
-    return as_drawn([r for r in rows if r.get(VARIANT, "ideal") == variant])
+    assert spec.table is not None, f"{spec.path}: no [table]"
+    need = {*spec.table.across, spec.table.down, "outcome", "success", "fell_at_s", "distance_m"}
+    if not rows or not need | {"unmet", "overrides"} <= rows[0].keys():
+        raise ConfigError(str(path), None, f"expected the results of sweeps/{name}.toml")
+    return in_order(spec, own(spec, rows))
 
 
 def tables(results: Path) -> dict[str, str]:
-    """Each README frontier table and summary, by its marker, made from the results files in
-    the folder `results` (`biped-sim sweep frontier_... --out results`); a missing file or one
-    of another spec is a one-line `ConfigError`."""
-    out = {
-        marker: table(_rows(results, spec, across, down, variant), across, down)
-        for marker, (spec, across, down, variant) in TABLES.items()
-    }
-    return out | {marker: summary(results, variant) for marker, variant in SUMMARIES.items()}
+    """Each frontier table (every spec laid out by the frontier analysis, `layouts`) and each
+    summary of the targets held, by its marker, made from the results files in the folder
+    `results` (`biped-sim sweep <spec> --out results`); a missing file or one of another spec is
+    a one-line `ConfigError`."""
+    specs = {spec.path.stem: spec for spec, _ in layouts().values()}
+    out: dict[str, str] = {}
+    for spec in specs.values():
+        parts = analyse(spec, _rows(results, spec)).parts
+        out |= parts or {}
+    return out | {marker: summary(results, variant, specs) for marker, variant in SUMMARIES.items()}

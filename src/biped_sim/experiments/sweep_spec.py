@@ -53,6 +53,15 @@ from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
 from biped_sim.settings import load_settings
 
 
+class TableLayout(_Settings):
+    """How the frontier analysis lays out a spec's runs: a line per combination of the `across`
+    keys, a column per value of `down`, and the Markdown markers of each variant's table."""
+
+    across: list[str] = Field(min_length=1)
+    down: str
+    markers: dict[str, str] = Field(min_length=1)  # variant (`ideal` without variants) -> marker
+
+
 class SpecFile(_Settings):
     """The spec's top level, before its keys are checked against the scenario's settings."""
 
@@ -66,6 +75,7 @@ class SpecFile(_Settings):
     replicas: int = Field(0, ge=0, le=100)  # 0: each run as it is; n: its replicas 1 to n
     edge_replicas: int = Field(0, ge=0, le=100)  # n: the runs at an edge also as replicas 1 to n
     analysis: str | None = None  # a name in `analyses.ANALYSES`: the table made of the runs
+    table: TableLayout | None = None  # the frontier analysis's layout
 
 
 VARIANT = "variant"
@@ -131,6 +141,7 @@ class SweepSpec:
     replicas: int = 0  # each run's replicas 1 to this; 0: the runs as they are
     edge_replicas: int = 0  # the replicas 1 to this of each run at an edge of success
     analysis: str | None = None  # the table made of the runs (`analyses.ANALYSES`)
+    table: TableLayout | None = None  # the frontier analysis's layout of the runs
 
     def job(self, overrides: dict[str, Any]) -> tuple[str, dict[str, Any], str | None]:
         """The run of `overrides` as `load_settings` takes it: (scenario, overrides,
@@ -207,7 +218,7 @@ def load_spec(
 
     source = str(path)
     data: SpecFile = validate(SpecFile, read_layered(path, SWEEP_DIR, "sweep spec"), source)
-    check_name(source, data.analysis)
+    check_name(source, data.analysis, data.table, [*data.grid, *data.random, "controller"])
     random = dict(data.random)
     count, seed = random.pop("samples", 0), random.pop("draw_seed", 0)
     count, ranges = _draws(source, data, random, count, seed, samples)
@@ -251,6 +262,7 @@ def load_spec(
         data.replicas,
         data.edge_replicas,
         data.analysis,
+        data.table,
     )
 
 
