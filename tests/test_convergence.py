@@ -22,6 +22,10 @@ from biped_sim.experiments.convergence import (
 from biped_sim.experiments.convergence_table import study_table
 from biped_sim.sim.model import load_scene, physics_of
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 
 def _walk(**changes: Any) -> dict[str, Any]:
     case = {

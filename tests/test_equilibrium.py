@@ -11,6 +11,10 @@ from biped_sim.experiments.pool import run_job
 from biped_sim.experiments.two_link import posture_job, posture_row
 from biped_sim.sim.model import G, PendulumParams
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 # (F_x, F_z) [N]: horizontal and vertical parts both varied.
 FORCES = [(3.0, 0.0), (-4.0, 0.0), (2.0, -10.0), (-3.0, 8.0), (5.0, 5.0), (-1.5, -15.0)]
 

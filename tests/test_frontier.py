@@ -25,6 +25,10 @@ from biped_sim.experiments.replicas import Spread, replicas
 from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 README = Path(__file__).resolve().parents[1] / "README.md"
 NUMBER = r"[-+]?\d+\.\d+"
 GEARED = "geared, 2 ms"  # the specs' variant of the geared drives with 2 ms latency

@@ -21,6 +21,10 @@ from biped_sim.sim.actuators import driven_joints
 from biped_sim.sim.model import load_scene
 from biped_sim.sim.sensing import Encoders, LoadCellADC
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 SCENE = ROBOT_DIR / "biped" / "scene.xml"
 GEARED = Hardware(actuators="geared")
 

@@ -519,6 +519,7 @@ def _interrupt(proc: subprocess.Popen[str], tmp_path: Path) -> None:
     assert rows == int(match[1]) and 1 <= rows < 6
 
 
+@pytest.mark.slow
 def test_ctrl_c_on_a_sweep_is_one_line_exit_130_and_ends_the_workers(tmp_path: Path) -> None:
     proc, workers = _start_sweep(tmp_path, "--workers", "2")
     try:
@@ -531,6 +532,7 @@ def test_ctrl_c_on_a_sweep_is_one_line_exit_130_and_ends_the_workers(tmp_path: P
                 os.kill(pid, signal.SIGKILL)
 
 
+@pytest.mark.slow
 def test_ctrl_c_on_a_dask_sweep_is_one_line_exit_130_and_cancels_its_jobs(tmp_path: Path) -> None:
     """On a cluster the workers are the cluster's: the sweep starts no process, and Ctrl-C
     leaves the scheduler none of its jobs."""
@@ -550,6 +552,7 @@ def test_ctrl_c_on_a_dask_sweep_is_one_line_exit_130_and_cancels_its_jobs(tmp_pa
                 os.kill(proc.pid, signal.SIGKILL)
 
 
+@pytest.mark.slow
 def test_a_killed_sweep_leaves_no_worker_running(tmp_path: Path) -> None:
     """SIGKILL gives the parent no chance to stop its pool: each worker sees its parent gone
     within PARENT_POLL_S and ends itself."""

@@ -17,6 +17,10 @@ import pytest
 
 from biped_sim import paths
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 PROJECT = Path(__file__).resolve().parents[1]
 PACKAGE = PROJECT / "src" / "biped_sim"
 DATA = ("robots", "scenarios", "controllers", "sweeps", "examples")

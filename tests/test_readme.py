@@ -32,6 +32,10 @@ from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 README = Path(__file__).resolve().parents[1] / "README.md"
 SECONDS = 60.0
 NUMBER = r"[-+]?\d+\.\d+"

@@ -41,6 +41,7 @@ def finite(numbers: Any) -> bool:
     return not isinstance(numbers, float) or math.isfinite(numbers)
 
 
+@pytest.mark.slow
 def test_report_writes_every_figure_and_a_summary_with_finite_numbers(tmp_path: Path) -> None:
     n = write_report(tmp_path, SMALL, workers=2)
     for name in FIGURES.values():
@@ -59,6 +60,7 @@ def test_report_writes_every_figure_and_a_summary_with_finite_numbers(tmp_path: 
     assert not re.search(r"\bnan\b|\binf\b", md, re.IGNORECASE)
 
 
+@pytest.mark.slow
 def test_a_controller_without_the_gravity_keys_walks_and_the_report_says_why_no_ablation(
     tmp_path: Path,
 ) -> None:

@@ -58,9 +58,10 @@ def settings() -> dict[str, dict[str, str]]:
 
 
 SETTINGS = settings()
-pytestmark = pytest.mark.skipif(
-    platform.machine() != "x86_64", reason="the kernels compared are x86-64's"
-)
+pytestmark = [
+    pytest.mark.skipif(platform.machine() != "x86_64", reason="the kernels compared are x86-64's"),
+    pytest.mark.slow,
+]
 
 
 def fingerprint(name: str, change: dict[str, str], tmp: Path) -> dict[str, Any]:

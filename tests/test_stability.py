@@ -22,6 +22,10 @@ from biped_sim.experiments.pool import run_job
 from biped_sim.experiments.two_link import RH_FRACTIONS, rh_job, rh_point, rh_row
 from biped_sim.sim.model import G, PendulumParams, load_scene
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 FORCES = [(0.0, 0.0), (3.0, 0.0), (-4.0, -6.0), (2.0, 8.0)]
 
 

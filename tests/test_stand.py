@@ -8,6 +8,10 @@ import numpy as np
 import pytest
 from conftest import run_scenario
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 
 @pytest.mark.parametrize("slope_deg", [0.0, 5.0, -5.0, 15.0, -15.0])
 def test_biped_stands_still_for_30_s(slope_deg: float) -> None:

@@ -274,6 +274,7 @@ def test_a_results_file_of_another_sweep_is_refused(tmp_path: Path) -> None:
         ResultsFile(path, ["noise"])
 
 
+@pytest.mark.slow
 def test_the_same_sweep_runs_on_a_dask_cluster(tmp_path: Path) -> None:
     from dask.distributed import LocalCluster
 
@@ -316,6 +317,7 @@ def test_a_worker_that_dies_is_recorded_as_failed_and_the_rest_go_on() -> None:
     assert {i: v for i, v in out.items() if i != 2} == {0: 0, 1: 10, 3: 30, 4: 40, 5: 50}
 
 
+@pytest.mark.slow
 def test_a_dask_worker_that_dies_is_recorded_as_failed_and_the_rest_go_on() -> None:
     """On a cluster of worker processes, Dask gives up on the jobs of a worker that died (here at
     the first death); the one that dies again alone is failed, the one beside it reruns."""

@@ -22,6 +22,10 @@ from biped_sim.show.display import gl_backend
 from biped_sim.show.video import VideoSettings, frame_rows, renderer
 from biped_sim.sim.model import load_scene
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 LABEL_ROWS = 14  # [px] the time stamp's strip at the top of each frame
 
 

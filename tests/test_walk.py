@@ -4,9 +4,11 @@ the filter, determinism."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from conftest import run_scenario
 
 
+@pytest.mark.slow
 def test_noise_without_the_filter_makes_it_fall() -> None:
     """The paper: "the robot still sometimes fell over because of high-frequency noise in the
     load cell signals"; the same 1 N noise with the 25 Hz filter off. README: on flat ground

@@ -30,6 +30,10 @@ from biped_sim.robots import load_robot
 from biped_sim.settings import load_controller
 from biped_sim.sim.model import G
 
+pytestmark = (
+    pytest.mark.slow
+)  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
+
 ROBOT = load_robot()
 WALK = load_controller("walk", {})[0]
 

@@ -37,6 +37,7 @@ SOURCES = (
     "control/walk/params.py",
     "control/walk/phases.py",
     "control/walk/stability.py",
+    "control/walk/keeping.py",
     "control/stand/controller.py",
     "control/pendulum/controller.py",
 )
