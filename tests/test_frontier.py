@@ -302,5 +302,5 @@ def test_a_target_is_held_when_every_run_of_every_cell_meets_the_criterion() -> 
     assert held([row(-6.0, True), row(-7.0, True)], ["slope"]) == "**yes**, 2 of 2"
     replicated = [row(-7.0, True, 1), row(-7.0, False, 2)]
     assert held([row(-6.0, True), *replicated], ["slope"]) == (
-        "no, 1 of 2; missed slope -7: walks 1/2 3.10; fell 1/2 3.0 s"
+        "no, 1 of 2; missed slope -7: fell 1/2 3.0 s; walks 1/2 3.10"  # a tie: by name
     )
