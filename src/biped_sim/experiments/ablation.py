@@ -71,7 +71,7 @@ def unmet(cell: str | None) -> list[str]:
     return cell.split("; ") if cell else []
 
 
-def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """The ablation's table from the spec's runs: each run's slope, its variant as the gravity
     term, its outcome, steps, distance and the criterion's verdict."""
     from biped_sim.experiments.analyses import Analysed

@@ -33,7 +33,7 @@ class Analysed:
 class Analysis:
     """A table of a spec's rows (in the spec's run order), and what each run must keep for it."""
 
-    analyse: Callable[[SweepSpec, Rows], Analysed]
+    tabulate: Callable[[SweepSpec, Rows], Analysed]
     figures: tuple[str, ...] = ()  # summary fields each row holds beyond the results file's
     keep: Callable[[RunResult], Any] | None = None  # what a run keeps in the `kept` column
     figure: Callable[[Any, str], None] | None = None  # draws `Analysed.data` to a PNG path
@@ -41,11 +41,11 @@ class Analysis:
 
 
 ANALYSES = {
-    "ablation": Analysis(ablation.analyse),
-    "walks": Analysis(walks.analyse, figures=walks.MORE_FIGURES),
-    "invariance": Analysis(invariance.analyse, keep=invariance.keep, figure=invariance.figure),
-    "departures": Analysis(departures.analyse),
-    "frontier": Analysis(frontier.analyse, laid_out=True),
+    "ablation": Analysis(ablation.tabulate),
+    "walks": Analysis(walks.tabulate, figures=walks.MORE_FIGURES),
+    "invariance": Analysis(invariance.tabulate, keep=invariance.keep, figure=invariance.figure),
+    "departures": Analysis(departures.tabulate),
+    "frontier": Analysis(frontier.tabulate, laid_out=True),
 }
 """Every analysis by the name a spec gives."""
 

@@ -140,7 +140,7 @@ DEPARTURES = (
 )
 
 
-def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """The departures table from the spec's runs: each DEPARTURES row with, where the spec has a
     variant of its topic (the switch), that variant's runs on the spec's grounds."""
     from biped_sim.experiments.analyses import Analysed

@@ -142,7 +142,7 @@ def layouts() -> dict[str, tuple[SweepSpec, str]]:
     return out
 
 
-def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """A spec's runs as a frontier `table` per variant, laid out by its `[table]` (lines by
     `across`, columns by `down`), each cell its run or its replicas."""
     from biped_sim.experiments.analyses import Analysed
@@ -240,6 +240,6 @@ def tables(results: Path) -> dict[str, str]:
     specs = {spec.path.stem: spec for spec, _ in layouts().values()}
     out: dict[str, str] = {}
     for spec in specs.values():
-        parts = analyse(spec, _rows(results, spec)).parts
+        parts = tabulate(spec, _rows(results, spec)).parts
         out |= parts or {}
     return out | {marker: summary(results, variant, specs) for marker, variant in SUMMARIES.items()}

@@ -120,7 +120,7 @@ def _whole(
     return {slope: p for slope, p in profiles.items() if p is not None}
 
 
-def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """The invariance table (and its data, the figure's) from the spec's walks at -5, 0 and +5
     degrees, their profiles kept by each run."""
     from biped_sim.experiments.analyses import Analysed

@@ -129,7 +129,7 @@ def analysed(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """The spec's analysis of a results file's `rows` (those of its own runs, in its order)."""
     analysis = analysis_of(spec)
     assert analysis is not None, f"{spec.path}: no analysis"
-    return analysis.analyse(spec, in_order(spec, rows))
+    return analysis.tabulate(spec, in_order(spec, rows))
 
 
 GAINS = ("balance.kp", "balance.kf")

@@ -27,7 +27,7 @@ def walk_row(slope_deg: float, sensing: str, result: RunResult) -> dict[str, Any
     }
 
 
-def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """The walks table from the spec's runs: each run's slope and load cells (its noise and
     its controller's filter, from its settings) and its WALK_KEYS."""
     from biped_sim.experiments.analyses import Analysed
