@@ -87,7 +87,8 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "grip, forward push": ("frontier-push", ("walk_grip", "1.5 N s forward"), "5.5", {}),
     "grip, friction 0.3": ("frontier-friction", ("walk_grip",), "0.3", {}),
     "grip, 3 N noise": ("frontier-noise", ("walk_grip", "3"), "3", {}),
-    "grip geared, cross-slope +4 up": ("frontier-cross-geared", ("walk_grip", "5"), "4", {}),
+    # (+4 on +5 is no case: its run itself scuffs, 2.24 m, a verdict none of its 8 replicas show)
+    "grip geared, cross-slope -6 up": ("frontier-cross-geared", ("walk_grip", "5"), "-6", {}),
     "reach, torsion, +5 up": ("torsion-cross", ("walk_reach", "5"), "5", {}),
     "reach, torsion, +6 up": ("torsion-cross", ("walk_reach", "5"), "6", {}),
     "cross file, torsion, -7 up": ("torsion-cross", ("walk_cross", "5"), "-7", {}),
