@@ -95,7 +95,7 @@ def check_outputs(args: argparse.Namespace) -> None:
         check_output("--readme", args.readme)
         names = [args.marker or args.command]
         if args.command == "sweep":
-            names = _spec_markers(args)
+            names = []  # its spec's markers, checked once the spec is loaded (`spec_markers`)
         if args.command == "frontier":
             from biped_sim.experiments.frontier import SUMMARIES, layouts
 
@@ -104,14 +104,9 @@ def check_outputs(args: argparse.Namespace) -> None:
             check_markers("--readme", Path(args.readme), name)
 
 
-def _spec_markers(args: argparse.Namespace) -> list[str]:
+def spec_markers(args: argparse.Namespace, spec: Any) -> list[str]:
     """The markers `sweep --readme` writes: --marker, or its spec's own (one per table its
     `[table]` lays out), or the spec's name."""
-    from biped_sim.config import resolve
-    from biped_sim.experiments.sweep_spec import load_spec
-    from biped_sim.paths import SWEEP_DIR
-
-    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"))
     if spec.table is not None:
         if args.marker is not None:
             raise ConfigError(
@@ -121,6 +116,15 @@ def _spec_markers(args: argparse.Namespace) -> list[str]:
             )
         return list(spec.table.markers.values())
     return [args.marker or spec.path.stem]
+
+
+def check_spec_markers(args: argparse.Namespace, spec: Any) -> None:
+    """Before the runs: --readme holds every marker `sweep` will write for `spec`."""
+    from biped_sim.experiments.markers import check_markers
+
+    if args.readme is not None:
+        for name in spec_markers(args, spec):
+            check_markers("--readme", Path(args.readme), name)
 
 
 def readme(args: argparse.Namespace, name: str, table: str) -> None:

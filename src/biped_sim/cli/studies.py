@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import readme, saved_study, say, sets
+from biped_sim.cli.common import check_spec_markers, readme, saved_study, say, sets
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import check_output, write_json
 from biped_sim.settings import load_settings
@@ -80,6 +80,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             raise ConfigError(
                 f"--{flag}", getattr(args, flag), "expected with a spec that names an analysis"
             )
+    check_spec_markers(args, spec)
     drawn = analysis is not None and analysis.figure is not None  # --plot: the analysis's figure
     axes, measure = _heat_map_flags(args, spec, drawn)
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)

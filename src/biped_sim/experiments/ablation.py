@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING, Any
 
 from biped_sim.experiments.pool import Job
 from biped_sim.paths import SWEEP_DIR
-from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult
 
 if TYPE_CHECKING:
@@ -78,7 +77,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
 
     table = []
     for r in rows:
-        scenario = load_settings(*spec.job(r["overrides"]))[0]
+        scenario = spec.settings(r["overrides"])[0]
         keys = ("outcome", "fell_at_s", "steps", "distance_m")
         table.append(
             {"slope_deg": scenario.slope_deg, "gravity": r["variant"]}

@@ -9,7 +9,6 @@ from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import AnalysisError
 from biped_sim.experiments.ablation import unmet
-from biped_sim.settings import load_settings
 
 if TYPE_CHECKING:
     from biped_sim.experiments.analyses import Analysed
@@ -152,7 +151,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     out = []
     for d in DEPARTURES:
         runs = [r for r in rows if r["variant"] == d.topic]
-        slopes = [load_settings(*spec.job(r["overrides"]))[0].slope_deg for r in runs]
+        slopes = [spec.settings(r["overrides"])[0].slope_deg for r in runs]
         out.append(
             {
                 "topic": d.topic,

@@ -13,7 +13,6 @@ from biped_sim.control.kinematics import HINGES
 from biped_sim.errors import AnalysisError
 from biped_sim.experiments.results import KEPT
 from biped_sim.robots.biped.metrics import LEFT
-from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult
 
 if TYPE_CHECKING:
@@ -125,7 +124,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     degrees, their profiles kept by each run."""
     from biped_sim.experiments.analyses import Analysed
 
-    slopes = [load_settings(*spec.job(r["overrides"]))[0].slope_deg for r in rows]
+    slopes = [spec.settings(r["overrides"])[0].slope_deg for r in rows]
     if sorted(slopes) != [-5.0, 0.0, 5.0]:
         raise AnalysisError(f"{spec.path}: expected walks at -5, 0 and +5 deg (got {slopes})")
     profiles = {slope: r[KEPT] for slope, r in zip(slopes, rows, strict=True)}

@@ -148,6 +148,11 @@ class SweepSpec:
         controller), each controller path from the spec's folder."""
         return _job(self.path.parent, self.scenario, overrides, self.controller)
 
+    def settings(self, overrides: dict[str, Any]) -> tuple[Any, Any]:
+        """The run of `overrides`'s (scenario, controller) settings (`settings.load_settings`)."""
+        scenario, controller, _, _ = load_settings(*self.job(overrides))
+        return scenario, controller
+
     @property
     def axes(self) -> list[str]:
         """The swept parameters' names, grid first, then the ranges, `variant` and `replica`."""

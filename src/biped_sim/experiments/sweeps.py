@@ -21,7 +21,6 @@ from biped_sim.experiments.edges import at_edges
 from biped_sim.experiments.pool import Failed, pool_size, run_each, run_figures, sigint_held
 from biped_sim.experiments.results import ResultsFile, read_rows
 from biped_sim.experiments.sweep_spec import Run, SweepSpec
-from biped_sim.settings import load_settings
 from biped_sim.sim.model import PendulumParams, load_scene
 
 CONNECT_TIMEOUT = "10s"  # to reach a Dask scheduler
@@ -144,7 +143,7 @@ def stability_boundary(
     x, y) curves; none for other sweeps."""
     if {x, y} != set(GAINS) or "balance.kd" in spec.axes:
         return ()
-    scenario, controller, _, _ = load_settings(*spec.job(spec.fixed))
+    scenario, controller = spec.settings(spec.fixed)
     if not isinstance(controller, PendulumController) or controller.feedback != "force":
         return ()
     params = PendulumParams.from_model(load_scene("pendulum", payload_kg=scenario.payload_kg))

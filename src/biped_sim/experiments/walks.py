@@ -7,7 +7,6 @@ import math
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.experiments.results import FIGURES
-from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult
 
 if TYPE_CHECKING:
@@ -34,7 +33,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
 
     table = []
     for r in rows:
-        scenario, controller, _, _ = load_settings(*spec.job(r["overrides"]))
+        scenario, controller = spec.settings(r["overrides"])
         noise = f"{scenario.noise_n:g} N noise" if scenario.noise_n else "no noise"
         sensing = sensing_label(noise, controller.filter.cutoff_hz)
         table.append(
