@@ -9,14 +9,16 @@ import pytest
 
 from biped_sim.cli import main
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.analyses import ANALYSES
+from biped_sim.experiments.analyses import ANALYSES, STUDIES
+from biped_sim.experiments.study_spec import is_study, load_study
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.paths import SWEEP_DIR
 
 
 def test_every_analysis_serves_a_shipped_spec() -> None:
-    named = {load_spec(p).analysis for p in SWEEP_DIR.glob("*.toml")}
-    assert set(ANALYSES) <= named
+    specs = SWEEP_DIR.glob("*.toml")
+    named = {(load_study(p) if is_study(p) else load_spec(p)).analysis for p in specs}
+    assert {*ANALYSES, *STUDIES} <= named
 
 
 def test_a_spec_names_a_known_analysis(tmp_path: Path) -> None:

@@ -10,14 +10,13 @@ from typing import Any
 import pytest
 
 from biped_sim.api import load_scenario, simulate
+from biped_sim.cli import main
 from biped_sim.experiments.convergence import (
     REFERENCE,
     TOLERANCES,
-    Plan,
     compare,
-    judged,
+    judge_candidates,
     noise_floor,
-    study,
 )
 from biped_sim.experiments.convergence_table import study_table
 from biped_sim.sim.model import load_scene, physics_of
@@ -82,23 +81,42 @@ def test_the_references_own_noise_floor_widens_a_tolerance_where_it_is_wider() -
     assert not compare(ref, [_walk(steps=24), candidate[1]], floor)["within"]
 
 
-def test_the_study_chooses_the_cheapest_candidate_within_tolerance() -> None:
+SHRUNKEN = """
+base = "convergence"
+[study]
+walk_s = 3.0
+posture_s = 3.0
+rh_s = 2.0
+timed_s = 1.0
+rh_kp = [10.0]
+walks = [{ name = "flat", scenario = "flat" }]
+pushes = []
+stands = []
+postures = [{ force_x_n = 3.0, force_z_n = 0.0 }]
+grid = [
+  { timestep_s = 0.00025, cone = "elliptic", impratio = 100.0 },  # the reference, run once
+  { timestep_s = 0.0005, cone = "elliptic", impratio = 100.0 },
+  { timestep_s = 0.001, cone = "elliptic", impratio = 100.0 },
+]
+solver = [{ iterations = 10 }]
+"""
+
+
+def test_the_study_chooses_the_cheapest_candidate_within_tolerance(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     """A shrunken library (a 3 s walk, one eq. (15) posture, one Routh-Hurwitz row) under the
-    reference and two candidates, then the solver stage on the cheaper."""
-    plan = Plan(
-        walk_s=3.0,
-        walks=(("flat", "flat", {}),),
-        pushes=(),
-        stands=(),
-        posture_s=3.0,
-        posture_forces=((3.0, 0.0),),
-        rh_s=2.0,
-        rh_kp=(10.0,),
-        grid=(REFERENCE | {"timestep_s": 0.0005}, REFERENCE | {"timestep_s": 0.001}),
-        solver=({"iterations": 10},),
-        timed_s=1.0,
-    )
-    out = study(plan, workers=2)
+    reference and two candidates, then the solver stage on the cheaper: `biped-sim sweep` on a
+    spec laid on the shipped one, then again on its saved study, judged without running."""
+    spec = tmp_path / "small.toml"
+    spec.write_text(SHRUNKEN)
+    argv = ["sweep", str(spec), "--out", str(tmp_path), "--workers", "2", "--quiet"]
+    assert main([*argv, "--json", str(tmp_path / "judged.json")]) == 0
+    out = json.loads((tmp_path / "judged.json").read_text())
+    assert json.loads((tmp_path / "small.json").read_text())["rows"] == out["rows"]
+    assert "the study's runs, judged" in capsys.readouterr().out
+    assert main(argv) == 0
+    assert "the saved study judged again" in capsys.readouterr().out
     assert len(out["replicas"]) == 3 and len(out["floor"]) == 10
     assert [r["physics"] for r in out["rows"]] == [
         REFERENCE,
@@ -137,7 +155,7 @@ def test_the_readmes_table_is_the_saved_studys_judged_today() -> None:
     docs/convergence.json: the MJCF's 0.5 ms elliptic physics is the only candidate cheaper
     than the reference within tolerance."""
     root = Path(__file__).resolve().parents[1]
-    out = judged(json.loads((root / "docs" / "convergence.json").read_text()))
+    out = judge_candidates(json.loads((root / "docs" / "convergence.json").read_text()))
     table = study_table(out | {"timed": [], "chosen": REFERENCE})
     readme = (root / "README.md").read_text()
     shown = readme.split("<!-- convergence:start -->")[1].split("<!-- convergence:end -->")[0]

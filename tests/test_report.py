@@ -13,11 +13,11 @@ import pytest
 
 from biped_sim.cli import main
 from biped_sim.experiments import report
-from biped_sim.experiments.report import FIGURES, Plan, write_report
+from biped_sim.experiments.report import FIGURES, ReportPlan, write_report
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
 
-SMALL = Plan(
+SMALL = ReportPlan(
     walk_s=6.0,
     gravity=("model",),
     fig5_window_s=(2.0, 6.0),

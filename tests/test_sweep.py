@@ -15,10 +15,12 @@ import pytest
 
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
+from biped_sim.experiments.analyses import STUDIES
 from biped_sim.experiments.edges import at_edges, own, verdicts
 from biped_sim.experiments.frontier import replicated
 from biped_sim.experiments.pool import Failed, run_each
 from biped_sim.experiments.results import ResultsFile, as_drawn, read_rows
+from biped_sim.experiments.study_spec import is_study, load_study
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.experiments.sweeps import run_sweep, stability_boundary
 from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
@@ -420,7 +422,11 @@ def test_the_sweep_command_writes_the_results_and_the_heat_map(tmp_path: Path) -
 
 @pytest.mark.parametrize("path", sorted(SWEEP_DIR.glob("*.toml")), ids=lambda p: p.stem)
 def test_the_shipped_specs_are_valid(path: Path) -> None:
-    """Each shipped spec loads and sweeps; a study's spec (one with an analysis) may be small."""
+    """Each shipped spec loads and sweeps; a spec with an analysis may be small, and a study's
+    runs are its `[study]` table's (tests/test_study_spec.py)."""
+    if is_study(path):
+        assert load_study(path).analysis in STUDIES
+        return
     spec = load_spec(path)
     assert len(spec.runs()) >= (3 if spec.analysis else 10) and spec.axes
 

@@ -18,7 +18,6 @@ from biped_sim.cli.run import add_run, add_view
 from biped_sim.cli.stability import add_stability
 from biped_sim.cli.studies import (
     add_bench,
-    add_convergence,
     add_frontier,
     add_report,
     add_sweep,
@@ -44,7 +43,6 @@ def parser() -> argparse.ArgumentParser:
         add_stability,
         add_sweep,
         add_bench,
-        add_convergence,
         add_frontier,
         add_report,
     ):

@@ -139,21 +139,6 @@ def readme(args: argparse.Namespace, name: str, table: str) -> None:
     say(args, table)
 
 
-def saved_study(path: str) -> dict[str, Any]:
-    """A study written by `convergence --json`, or a one-line `ConfigError`."""
-    import json
-
-    try:
-        out = json.loads(Path(path).read_text())
-    except OSError as e:
-        raise ConfigError("--from", None, f"cannot read {path!r} ({e.strerror})") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise ConfigError("--from", None, f"expected a JSON file (got {path!r}: {e})") from None
-    if not isinstance(out, dict) or not {"rows", "replicas"} <= out.keys():
-        raise ConfigError("--from", None, f"expected a study written by --json (got {path!r})")
-    return out
-
-
 def scenario_command(sub: Any, name: str, help_: str, func: Any) -> argparse.ArgumentParser:
     """A subcommand on one scenario: SCENARIO, --controller and --set."""
     sp = sub.add_parser(name, help=help_)

@@ -7,8 +7,9 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import check_spec_markers, readme, saved_study, say, sets
+from biped_sim.cli.common import check_spec_markers, readme, say, sets
 from biped_sim.errors import ConfigError
+from biped_sim.experiments.markers import check_markers
 from biped_sim.outputs import check_output, write_json
 from biped_sim.settings import load_settings
 
@@ -40,20 +41,6 @@ def cmd_frontier(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_convergence(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.convergence import Plan, rejudge, study
-    from biped_sim.experiments.convergence_table import study_table
-
-    if args.from_json:
-        out = rejudge(saved_study(args.from_json))
-    else:
-        out = study(Plan(walk_s=args.seconds), args.workers)
-    if args.json:
-        write_json(args.json, out)
-    readme(args, "convergence", study_table(out))
-    return 0
-
-
 def cmd_report(args: argparse.Namespace) -> int:
     from biped_sim.experiments.report import write_report
 
@@ -67,12 +54,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.experiments.analyses import analysis_of
     from biped_sim.experiments.edges import own
     from biped_sim.experiments.results import read_rows
+    from biped_sim.experiments.study_spec import is_study
     from biped_sim.experiments.sweep_spec import load_spec
     from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.paths import SWEEP_DIR
     from biped_sim.sim.run import OUTCOMES
 
-    spec = load_spec(resolve(args.spec, SWEEP_DIR, "sweep spec"), args.samples, sets(args.set))
+    found = resolve(args.spec, SWEEP_DIR, "sweep spec")
+    if is_study(found):
+        return _study(args, found)
+    spec = load_spec(found, args.samples, sets(args.set))
     check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
     analysis = analysis_of(spec)
     for flag in ("readme", "json"):
@@ -93,6 +84,36 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         analysis.figure(done.data, args.plot)
     elif args.plot:
         _heat_map(args, spec, rows, axes, measure)
+    return 0
+
+
+def _study(args: argparse.Namespace, path: Path) -> int:
+    """A study spec: its stages run (or its saved study at `--out` judged again), its table
+    printed and with --readme written between its markers."""
+    from biped_sim.experiments.analyses import STUDIES
+    from biped_sim.experiments.study_spec import load_study, saved_study
+
+    spec = load_study(path, sets(args.set))
+    for flag in ("samples", "scheduler", "plot", "axes", "measure", "facet"):
+        if getattr(args, flag) is not None:
+            raise ConfigError(
+                f"--{flag}", getattr(args, flag), f"expected none with {path.stem}, a study spec"
+            )
+    saved = Path(args.out) / f"{path.stem}.json"
+    check_output("--out", saved)
+    if args.readme is not None:
+        check_markers("--readme", Path(args.readme), args.marker or path.stem)
+    study = STUDIES[spec.analysis]
+    if saved.is_file():
+        out = study.rejudge(saved_study(saved, spec))
+        print(f"{saved}: the saved study judged again")
+    else:
+        out = study.run(spec.plan, args.workers)
+        write_json(saved, out)
+        print(f"{saved}: the study's runs, judged")
+    if args.json:
+        write_json(args.json, out)
+    readme(args, path.stem, study.tabulate(out))
     return 0
 
 
@@ -237,27 +258,6 @@ def add_bench(sub: Any) -> None:
     bn.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (median)")
     bn.add_argument("--json", metavar="FILE", help="write the benchmark as JSON")
     bn.set_defaults(func=cmd_bench)
-
-
-def add_convergence(sub: Any) -> None:
-    """The `convergence` subcommand."""
-    cv = sub.add_parser(
-        "convergence",
-        help="the physics (timestep, cone, impratio, solver) against a 0.25 ms reference, "
-        "over the scenario library",
-    )
-    cv.add_argument("--seconds", type=float, default=60.0, help="simulated time per walk [s]")
-    cv.add_argument("--workers", type=int, help="processes (default: the cores)")
-    cv.add_argument("--json", metavar="FILE", help="write every case's metrics as JSON")
-    cv.add_argument(
-        "--from",
-        dest="from_json",
-        metavar="FILE",
-        help="judge and tabulate a study written by --json again, without running it",
-    )
-    cv.add_argument("--readme", metavar="FILE", help="replace the table between the markers")
-    cv.add_argument("--marker", help="the markers' name (default: convergence)")
-    cv.set_defaults(func=cmd_convergence)
 
 
 def add_frontier(sub: Any) -> None:

@@ -2,7 +2,8 @@
 where it has one, a figure and its data), written by `biped-sim sweep` beside the results file.
 
 An analysis may ask each run for more than a results file's figures: summary fields
-(`figures`), and what a function keeps of the whole run in the worker (`keep`, a JSON cell)."""
+(`figures`), and what a function keeps of the whole run in the worker (`keep`, a JSON cell).
+A study (`STUDIES`) runs its own stages from the spec's `[study]` table instead of a grid."""
 
 from __future__ import annotations
 
@@ -11,7 +12,15 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments import ablation, departures, frontier, invariance, walks
+from biped_sim.experiments import (
+    ablation,
+    convergence,
+    convergence_table,
+    departures,
+    frontier,
+    invariance,
+    walks,
+)
 
 if TYPE_CHECKING:
     from biped_sim.experiments.sweep_spec import SweepSpec
@@ -50,6 +59,25 @@ ANALYSES = {
 """Every analysis by the name a spec gives."""
 
 
+@dataclass(frozen=True)
+class Study:
+    """An analysis that runs its own stages from a spec's `[study]` table (`study_spec`), where
+    what it runs next depends on what it has run."""
+
+    plan: type  # the `[study]` table's schema
+    run: Callable[[Any, int | None], dict[str, Any]]  # (plan, workers) -> the study, judged
+    rejudge: Callable[[dict[str, Any]], dict[str, Any]]  # a saved study, judged again
+    tabulate: Callable[[dict[str, Any]], str]  # the study's Markdown table
+
+
+STUDIES = {
+    "convergence": Study(
+        convergence.Library, convergence.study, convergence.rejudge, convergence_table.study_table
+    ),
+}
+"""Every study by the name a spec gives."""
+
+
 def analysis_of(spec: SweepSpec) -> Analysis | None:
     """The spec's analysis, if it names one."""
     return None if spec.analysis is None else ANALYSES[spec.analysis]
@@ -60,7 +88,7 @@ def check_name(source: str, name: str | None, table: Any, swept: list[str]) -> N
     analysis lays one out, over swept keys (a one-line `ConfigError` otherwise)."""
     if name is not None and name not in ANALYSES:
         raise ConfigError(
-            source, "analysis", f"expected one of {', '.join(ANALYSES)} (got {name!r})"
+            source, "analysis", f"expected one of {', '.join([*ANALYSES, *STUDIES])} (got {name!r})"
         )
     wants = name is not None and ANALYSES[name].laid_out
     if (table is not None) != wants:

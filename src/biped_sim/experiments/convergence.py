@@ -1,5 +1,6 @@
-"""`biped-sim convergence`: the physics (MuJoCo's timestep, friction cone, impratio, solver
-iterations and tolerance) chosen by how little it changes what the simulation shows.
+"""The convergence study (`biped-sim sweep convergence`): the physics (MuJoCo's timestep,
+friction cone, impratio, solver iterations and tolerance) chosen by how little it changes what
+the simulation shows.
 
 Every case of a scenario library (walks on the paper's grounds and at the robustness limits and
 just past them, cross-slopes, pushes, low friction, a payload, standing, the two-link eq. (15)
@@ -17,10 +18,12 @@ from __future__ import annotations
 
 import math
 import statistics
-from dataclasses import asdict, dataclass
 from functools import cache
 from typing import Any
 
+from pydantic import Field
+
+from biped_sim.config import _Settings
 from biped_sim.experiments.pool import Job, run_many
 from biped_sim.experiments.two_link import (
     RH_FRACTIONS,
@@ -37,16 +40,6 @@ from biped_sim.sim.run import RunResult
 
 REFERENCE = {"timestep_s": 0.00025, "cone": "elliptic", "impratio": 100.0}
 """The fine physics every candidate is judged against."""
-GRID = [
-    {"timestep_s": dt, "cone": cone, "impratio": impratio}
-    for dt in (0.00025, 0.0005, 0.001)
-    for cone in ("elliptic", "pyramidal")
-    for impratio in (1.0, 100.0)
-]
-"""Stage one. A 2 ms timestep is not a candidate: the controllers run at 1 kHz, and a timestep
-must divide the control period (`settings.substeps`)."""
-SOLVER = [{"iterations": n} for n in (20, 10, 5)] + [{"tolerance": t} for t in (1e-6, 1e-4)]
-"""Stage two: the solver's iterations and tolerance (MJCF: 100, 1e-8) on stage one's choice."""
 
 TOLERANCES = {
     "steps": 1,  # per case
@@ -68,54 +61,66 @@ PERTURBATIONS: tuple[tuple[str, dict[str, Any]], ...] = (
 switches on thresholds), and how far they move each metric is the floor no physics can beat."""
 
 
-@dataclass(frozen=True)
-class Plan:
-    """What the study runs."""
+class Walk(_Settings):
+    """A walk of the library: a scenario and its keys."""
 
-    walk_s: float = 60.0  # [s] the walks, as the robustness maps judge them
-    push_s: float = 20.0  # [s] the pushes (from 5 s), as `robust_push` judges them
-    stand_s: float = 30.0  # [s]
-    posture_s: float = 20.0  # [s] each eq. (15) run, the force from 1 s
-    rh_s: float = 15.0  # [s] each Routh-Hurwitz run
-    posture_forces: tuple[tuple[float, float], ...] = ((-6.0, 0.0), (6.0, 0.0), (3.0, 10.0))
-    rh_kp: tuple[float, ...] = (5.0, 10.0, 20.0, 40.0)  # [N m/rad], kd from the controller file
-    walks: tuple[tuple[str, str, dict[str, Any]], ...] = (
-        ("flat", "flat", {}),
-        ("-5 deg", "downhill_5deg", {}),
-        ("+5 deg", "uphill_5deg", {}),
-        ("-7 deg", "flat", {"slope_deg": -7.0}),
-        ("-8 deg", "flat", {"slope_deg": -8.0}),
-        ("+15 deg", "flat", {"slope_deg": 15.0}),
-        ("+16 deg", "flat", {"slope_deg": 16.0}),
-        ("cross +4 deg", "flat", {"cross_slope_deg": 4.0}),
-        ("cross -4 deg", "flat", {"cross_slope_deg": -4.0}),
-        ("cross +6 deg", "flat", {"cross_slope_deg": 6.0}),
-        ("cross -6 deg", "flat", {"cross_slope_deg": -6.0}),
-        ("friction 0.5", "flat", {"friction": 0.5}),
-        ("payload 0.5 kg", "flat", {"payload_kg": 0.5}),
-    )
-    pushes: tuple[tuple[str, list[float]], ...] = (
-        ("push 2 N s left", [0.0, 2.0, 0.0]),
-        ("push 1 N s right", [0.0, -1.0, 0.0]),
-        ("push 3 N s left", [0.0, 3.0, 0.0]),
-    )
-    stands: tuple[tuple[str, float], ...] = (("stand", 0.0), ("stand +15 deg", 15.0))
-    timed_s: float = 20.0  # [s] each walk timed again to choose (`timed`)
-    grid: tuple[dict[str, Any], ...] = tuple(GRID)
-    solver: tuple[dict[str, Any], ...] = tuple(SOLVER)
+    name: str = Field(min_length=1)
+    scenario: str = Field(min_length=1)
+    set: dict[str, Any] = Field(default_factory=dict)
 
 
-def cases(plan: Plan) -> list[tuple[str, str, Job]]:
+class Push(_Settings):
+    """A push on flat ground at 5 s, for 0.1 s."""
+
+    name: str = Field(min_length=1)
+    impulse_ns: list[float] = Field(min_length=3, max_length=3)  # [N s] world frame
+
+
+class Stand(_Settings):
+    """Standing on a slope."""
+
+    name: str = Field(min_length=1)
+    slope_deg: float
+
+
+class Posture(_Settings):
+    """Eq. (15): the two-link model under a constant force (F_x, 0, F_z)."""
+
+    force_x_n: float
+    force_z_n: float
+
+
+class Library(_Settings):
+    """The cases and the candidates the study runs: the spec's `[study]` table (sweeps/convergence.toml)."""
+
+    walk_s: float = Field(gt=0.0)  # [s] each walk
+    push_s: float = Field(gt=5.1)  # [s] each push run (the push from 5 s)
+    stand_s: float = Field(gt=0.0)  # [s]
+    posture_s: float = Field(gt=1.0)  # [s] each eq. (15) run, the force from 1 s
+    rh_s: float = Field(gt=0.0)  # [s] each Routh-Hurwitz run
+    timed_s: float = Field(gt=0.0)  # [s] each walk timed again to choose (`timed`)
+    rh_kp: list[float]  # [N m/rad] the Routh-Hurwitz rows, kd from the controller file
+    walks: list[Walk]
+    pushes: list[Push]
+    stands: list[Stand]
+    postures: list[Posture]
+    grid: list[dict[str, Any]] = Field(min_length=1)  # stage one's candidates (physics keys)
+    solver: list[dict[str, Any]]  # stage two's, each over stage one's choice
+
+
+def cases(plan: Library) -> list[tuple[str, str, Job]]:
     """(name, kind, job) of every case: kind `walk`, `stand`, `posture` or `rh`."""
     out: list[tuple[str, str, Job]] = [
-        (name, "walk", (sc, {"seconds": plan.walk_s} | o, None)) for name, sc, o in plan.walks
+        (w.name, "walk", (w.scenario, {"seconds": plan.walk_s} | w.set, None)) for w in plan.walks
     ]
-    for name, impulse in plan.pushes:
-        push = {"push.impulse_ns": impulse, "push.start_s": 5.0, "push.duration_s": 0.1}
-        out.append((name, "walk", ("flat", {"seconds": plan.push_s} | push, None)))
-    for name, slope in plan.stands:
-        out.append((name, "stand", ("stand", {"seconds": plan.stand_s, "slope_deg": slope}, None)))
-    for fx, fz in plan.posture_forces:
+    for p in plan.pushes:
+        push = {"push.impulse_ns": p.impulse_ns, "push.start_s": 5.0, "push.duration_s": 0.1}
+        out.append((p.name, "walk", ("flat", {"seconds": plan.push_s} | push, None)))
+    for s in plan.stands:
+        job = ("stand", {"seconds": plan.stand_s, "slope_deg": s.slope_deg}, None)
+        out.append((s.name, "stand", job))
+    for f in plan.postures:
+        fx, fz = f.force_x_n, f.force_z_n
         out.append((f"eq. (15) {fx:+g},{fz:+g} N", "posture", posture_job(fx, fz, plan.posture_s)))
     params, kd = _pendulum()
     for kp in plan.rh_kp:
@@ -237,7 +242,7 @@ def compare(
     }
 
 
-def study(plan: Plan = Plan(), workers: int | None = None) -> dict[str, Any]:
+def study(plan: Library, workers: int | None = None) -> dict[str, Any]:
     """Run the library under the reference, its perturbed replicas and every candidate of both
     stages (the second around the first's cheapest within tolerance); return the runs judged and
     the physics chosen (`rejudge`)."""
@@ -257,12 +262,14 @@ def study(plan: Plan = Plan(), workers: int | None = None) -> dict[str, Any]:
     grid = [REFERENCE] + [p for p in plan.grid if p != REFERENCE]
     runs = run([physics(p) for p in grid] + [physics(REFERENCE) | v for _, v in PERTURBATIONS])
     out: dict[str, Any] = {
-        "plan": asdict(plan),
+        "plan": plan.model_dump(),
         "perturbations": [label for label, _ in PERTURBATIONS],
         "replicas": runs[len(grid) :],
         "rows": [{"physics": p, "cases": c} for p, c in zip(grid, runs[: len(grid)], strict=True)],
     }
-    best = min((r for r in judged(out)["rows"] if r["within"]), key=lambda r: r["physics_cost"])
+    best = min(
+        (r for r in judge_candidates(out)["rows"] if r["within"]), key=lambda r: r["physics_cost"]
+    )
     stage2 = [best["physics"] | s for s in plan.solver]
     out["rows"] += [
         {"physics": p, "cases": c}
@@ -271,7 +278,7 @@ def study(plan: Plan = Plan(), workers: int | None = None) -> dict[str, Any]:
     return rejudge(out)
 
 
-def judged(out: dict[str, Any]) -> dict[str, Any]:
+def judge_candidates(out: dict[str, Any]) -> dict[str, Any]:
     """A study's runs (`rows` of physics and cases, the first the reference's, and its
     `replicas`) judged by `TOLERANCES` against the reference's noise floor."""
     ref = out["rows"][0]["cases"]
@@ -294,7 +301,7 @@ def judged(out: dict[str, Any]) -> dict[str, Any]:
 
 
 TIMED: tuple[tuple[str, dict[str, Any]], ...] = (("flat", {}), ("flat", {"friction": 0.5}))
-"""The walks (`Plan.timed_s` each) timed again, one after another in this process, to compare the candidates within
+"""The walks (`Library.timed_s` each) timed again, one after another in this process, to compare the candidates within
 tolerance: the library's physics times come from runs side by side under the machine's load."""
 TIMED_REPEATS = 3
 SAVING = 0.10
@@ -343,8 +350,8 @@ def choose(
 
 
 def rejudge(out: dict[str, Any]) -> dict[str, Any]:
-    """A study's runs (from `study`, or saved by `--json`) judged (`judged`) and the physics
+    """A study's runs (from `study`, or saved by `--json`) judged (`judge_candidates`) and the physics
     chosen (`choose`)."""
-    out = judged(out)
+    out = judge_candidates(out)
     chosen, timings = choose(out["rows"], out["plan"]["timed_s"])
     return out | {"timed": timings, "chosen": chosen}

@@ -132,10 +132,11 @@ def _value(key: Any) -> Any:
 def layouts() -> dict[str, tuple[SweepSpec, str]]:
     """Every shipped spec laid out by the frontier analysis: each table's marker, with its spec
     and its variant (the ideal robot's where the spec has no variants)."""
+    from biped_sim.experiments.study_spec import is_study
     from biped_sim.experiments.sweep_spec import load_spec
 
     out: dict[str, tuple[SweepSpec, str]] = {}
-    for path in sorted(SWEEP_DIR.glob("*.toml")):
+    for path in sorted(p for p in SWEEP_DIR.glob("*.toml") if not is_study(p)):
         spec = load_spec(path)
         if spec.table is not None:
             out |= {marker: (spec, variant) for variant, marker in spec.table.markers.items()}

@@ -2,7 +2,7 @@
 
 Every run of the report (the walks, with the paper's controller or one's own, and their gravity
 ablation, eq. (15)'s posture over forces, the Routh-Hurwitz grid) goes to one process pool, the longest first; the figures and `report.md`
-are drawn from the results. A `Plan` says what runs: its defaults (60 s walks; 106 CPU-s, 54 s
+are drawn from the results. A `ReportPlan` says what runs: its defaults (60 s walks; 106 CPU-s, 54 s
 wall on two idle cores) fit five minutes, and a test shrinks them.
 """
 
@@ -57,7 +57,7 @@ PENDULUM = "pendulum"  # the two-link scenario (eq. 2) of the posture sweep and 
 
 
 @dataclass(frozen=True)
-class Plan:
+class ReportPlan:
     """What the report runs."""
 
     walk_s: float = 60.0  # [s] each walk: every slope x gravity variant of the ablation
@@ -74,7 +74,7 @@ class Plan:
 
 
 def write_report(
-    out: Path, plan: Plan = Plan(), workers: int | None = None, controller: str = "walk"
+    out: Path, plan: ReportPlan = ReportPlan(), workers: int | None = None, controller: str = "walk"
 ) -> dict[str, Any]:
     """Run the plan, the walks with `controller` (a name in controllers/ or a path), write the
     figures and `out/report.md`; return the numbers reported. A bad controller is a one-line
@@ -142,7 +142,7 @@ def _gravity(labels: tuple[str, ...] | None) -> tuple[tuple[str, dict[str, Any]]
 
 def _figures(
     out: Path,
-    plan: Plan,
+    plan: ReportPlan,
     walked: dict[float, RunResult],
     posture: list[dict[str, Any]],
     rh: list[dict[str, Any]],
@@ -179,7 +179,7 @@ def _shown(path: Path) -> str:
 
 
 def markdown(
-    plan: Plan, n: dict[str, Any], gains: dict[str, float], unfit: dict[float, RunResult]
+    plan: ReportPlan, n: dict[str, Any], gains: dict[str, float], unfit: dict[float, RunResult]
 ) -> str:
     """The summary: what ran, then each figure with its numbers."""
     walks = {r["slope_deg"]: r for r in n["walks"]}
@@ -219,7 +219,7 @@ def markdown(
 
 
 def _what_ran(
-    plan: Plan, n: dict[str, Any], gains: dict[str, float], walks: dict[float, Any]
+    plan: ReportPlan, n: dict[str, Any], gains: dict[str, float], walks: dict[float, Any]
 ) -> list[str]:
     """The report's table of what ran for each figure."""
     terms = len({r["gravity"] for r in n["ablation"]})

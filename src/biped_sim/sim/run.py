@@ -89,7 +89,7 @@ def simulate(
             probes[k] = probe()
         if watch is not None and k % every == 0:
             row = slice(k, k + 1)
-            watch(columns(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
+            watch(run_series(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
         if stepper.advance() != "ok":
             break
         if bar is not None and k % 100 == 0:
@@ -97,7 +97,7 @@ def simulate(
     if bar is not None:
         bar.close()
     n = k + 1
-    series = columns(buffers, probes, spec, slice(0, n)) | plant.truth(n)
+    series = run_series(buffers, probes, spec, slice(0, n)) | plant.truth(n)
     result = RunResult(
         names[0], names[1], stepper.outcome, stepper.fell_at, series, settings=scenario
     )
@@ -133,7 +133,7 @@ def split_columns(
     return out
 
 
-def columns(
+def run_series(
     buffers: dict[str, np.ndarray],
     probes: np.ndarray,
     spec: tuple[tuple[str, int, type], ...],
