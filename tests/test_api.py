@@ -9,6 +9,7 @@ from typing import Any
 
 import mujoco
 import numpy as np
+import pages
 import pytest
 
 import biped_sim
@@ -16,23 +17,38 @@ from biped_sim.cli import main
 from biped_sim.settings import load_settings
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
-README = Path(__file__).resolve().parents[1] / "README.md"
+
+
+def python_block(page: Path, after: str) -> str:
+    """The first ```python block after `after` on `page`, as it is written there."""
+    text = page.read_text()
+    return text[text.index(after) :].split("```python\n", 1)[1].split("```", 1)[0]
 
 
 @pytest.mark.slow
-def test_the_readme_snippet_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """The README's Python example, as it is written there."""
-    text = README.read_text()
-    section = text[text.index("## Python, and controllers of one's own") :]
-    snippet = section.split("```python\n", 1)[1].split("```", 1)[0]
+def test_the_guides_snippet_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The guide's Python example (docs/guide/controllers.md), as it is written there."""
+    snippet = python_block(pages.DOCS / "guide" / "controllers.md", "# Python")
     monkeypatch.chdir(tmp_path)
     names: dict[str, Any] = {}
-    exec(snippet, names)  # noqa: S102 (the README's own code)
+    exec(snippet, names)  # noqa: S102 (the page's own code)
     scenario, paper, result = names["scenario"], names["paper"], names["result"]
     assert scenario.slope_deg == 5.0 and paper.double_support.balance.kf == -120.0
     assert result.outcome == "ok" and result.success is result.summary.success
     assert result.summary.steps > 15 and len(result.series["time"]) == 20000
     assert (tmp_path / "walk.json").is_file() and (tmp_path / "walk.png").is_file()
+
+
+def test_the_readmes_controller_runs_as_it_says(capsys: pytest.CaptureFixture[str]) -> None:
+    """The README's controller of one's own, whole and at most ~15 lines of class: it stands the
+    5 s and does not walk, as its comment says."""
+    snippet = python_block(pages.README, "**Plug in a controller of your own**")
+    body = snippet.split("class ", 1)[1].split("\n\n\n", 1)[0]
+    assert len(body.splitlines()) <= 15
+    exec(snippet, {})  # noqa: S102 (the README's own code)
+    printed = capsys.readouterr().out.split()
+    said = snippet.split("# ", 1)[1].split(":")[0].split()  # after the print: "ok False 0"
+    assert printed == said == ["ok", "False", "0"]
 
 
 def test_a_result_is_written_from_python(tmp_path: Path) -> None:

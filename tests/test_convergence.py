@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+import pages
 import pytest
 
 from biped_sim.api import load_scenario, simulate
@@ -157,7 +158,7 @@ def test_the_readmes_table_is_the_saved_studys_judged_today() -> None:
     root = Path(__file__).resolve().parents[1]
     out = judge_candidates(json.loads((root / "docs" / "convergence.json").read_text()))
     table = study_table(out | {"timed": [], "chosen": REFERENCE})
-    readme = (root / "README.md").read_text()
+    readme = pages.text()
     shown = readme.split("<!-- convergence:start -->")[1].split("<!-- convergence:end -->")[0]
     assert [line for line in table.splitlines() if line.startswith("|")] == [
         line for line in shown.splitlines() if line.startswith("|")

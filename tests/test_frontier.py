@@ -1,7 +1,7 @@
-"""The README's frontier and the default's reach (Robustness, Frontier; How real it is), held at
+"""The frontier and the default's reach (docs/results) (Robustness, Frontier; How real it is), held at
 their endpoints.
 
-Each case is one cell of a frontier table in the README: the run it names is made from its spec
+Each case is one cell of a frontier table on its page: the run it names is made from its spec
 in `sweeps/` (the same overrides a sweep runs), all in one process pool, and must read as the
 cell does: the same verdict ("walks", "no fall (speed)", "fell"), a distance within 5 %, a fall
 within 0.5 s; where the README's text quotes a run's steps, those within 2, and its other
@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pages
 import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
@@ -29,7 +30,6 @@ pytestmark = (
     pytest.mark.slow
 )  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
 
-README = Path(__file__).resolve().parents[1] / "README.md"
 NUMBER = r"[-+]?\d+\.\d+"
 GEARED = "geared, 2 ms"  # the specs' variant of the geared drives with 2 ms latency
 
@@ -132,7 +132,7 @@ LAYOUTS = layouts()
 def readme_lines(marker: str) -> list[list[str]]:
     """The cells of the README's table between `marker`'s markers, its heading first."""
     pattern = rf"<!-- {marker}:start -->\n(.*?)\n<!-- {marker}:end -->"
-    block = re.search(pattern, README.read_text(), re.DOTALL)
+    block = re.search(pattern, pages.text(), re.DOTALL)
     assert block, f"README has no {marker} markers"
     rows = block.group(1).strip().splitlines()
     return [[c.strip() for c in row.strip().strip("|").split("|")] for row in rows[:1] + rows[2:]]
@@ -249,14 +249,14 @@ def test_the_tables_command_checks_its_results_before_writing(
     from biped_sim.cli import main
 
     readme = tmp_path / "README.md"
-    readme.write_text(README.read_text())
-    assert main(["frontier", "--out", str(tmp_path), "--readme", str(readme)]) == 2
+    readme.write_text(pages.text())
+    assert main(["frontier", "--out", str(tmp_path), "--page", str(readme)]) == 2
     err = capsys.readouterr().err.strip()
     assert "expected frontier_cross.csv" in err and len(err.splitlines()) == 1
     (tmp_path / "frontier_cross.csv").write_text("a,b\n1,2\n")
     assert main(["frontier", "--out", str(tmp_path)]) == 2
     assert "expected the results of sweeps/frontier_cross.toml" in capsys.readouterr().err
-    assert readme.read_text() == README.read_text()
+    assert readme.read_text() == pages.text()
 
 
 def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None:

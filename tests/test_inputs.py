@@ -126,31 +126,31 @@ def test_run_checks_its_outputs_before_the_run(
             "--out: expected a writable path (got '/proc/out': No such file or directory)",
         ),
         (
-            ["sweep", "walks", "--json", "adir", "--readme", "R.md"],
+            ["sweep", "walks", "--json", "adir", "--page", "R.md"],
             "--json: expected a file, not a directory (got 'adir')",
         ),
         (
-            ["sweep", "walks", "--readme", "afile"],
-            "--readme: expected <!-- walks:start --> ... <!-- walks:end --> markers in 'afile'",
+            ["sweep", "walks", "--page", "afile"],
+            "--page: expected <!-- walks:start --> ... <!-- walks:end --> markers in 'afile'",
         ),
         (
-            ["sweep", "walks", "--readme", "R.md", "--marker", "ablation"],
+            ["sweep", "walks", "--page", "R.md", "--marker", "ablation"],
             (
-                "--readme: expected <!-- ablation:start --> ... <!-- ablation:end --> markers in "
+                "--page: expected <!-- ablation:start --> ... <!-- ablation:end --> markers in "
                 "'R.md'"
             ),
         ),
         (
-            ["sweep", "ablation", "--readme", "adir"],
-            "--readme: expected a file, not a directory (got 'adir')",
+            ["sweep", "ablation", "--page", "adir"],
+            "--page: expected a file, not a directory (got 'adir')",
         ),
         (
-            ["sweep", "departures", "--readme", "latin1.md"],
-            "--readme: expected a UTF-8 text file (got 'latin1.md')",
+            ["sweep", "departures", "--page", "latin1.md"],
+            "--page: expected a UTF-8 text file (got 'latin1.md')",
         ),
         (
-            ["sweep", "departures", "--readme", "none.md"],
-            "--readme: cannot read 'none.md' (No such file or directory)",
+            ["sweep", "departures", "--page", "none.md"],
+            "--page: cannot read 'none.md' (No such file or directory)",
         ),
         (
             ["sweep", "invariance", "--plot", "afile/p.png"],
@@ -291,8 +291,8 @@ def test_a_toml_file_not_in_utf8_is_one_line(
             "--set: seconds: expected greater than 0 (got 0)",
         ),
         (
-            ["sweep", "gains_pendulum", "--readme", "R.md", "--marker", "walks"],
-            "--readme: R.md: expected with a spec that names an analysis",
+            ["sweep", "gains_pendulum", "--page", "R.md", "--marker", "walks"],
+            "--page: R.md: expected with a spec that names an analysis",
         ),
         (
             ["sweep", "walks", "--set", "slope=3"],

@@ -1,6 +1,6 @@
-"""The README's walking numbers, each held within a stated band.
+"""The walking numbers of the docs' result pages, each held within a stated band.
 
-The tables are read from the README between their markers and the same runs are made once per
+The tables are read from their pages between their markers and the same runs are made once per
 module, in one process pool: a number that moves out of its band fails here. The ablation table
 must be exactly what `biped-sim sweep ablation` writes.
 
@@ -14,10 +14,10 @@ moment within 0.5 s; Fig. 1's RMS differences: the CoP's +-1 mm, the joints' +-0
 from __future__ import annotations
 
 import re
-from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pages
 import pytest
 
 from biped_sim.control.kinematics import HINGES
@@ -36,7 +36,6 @@ pytestmark = (
     pytest.mark.slow
 )  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
 
-README = Path(__file__).resolve().parents[1] / "README.md"
 SECONDS = 60.0
 NUMBER = r"[-+]?\d+\.\d+"
 
@@ -44,7 +43,7 @@ NUMBER = r"[-+]?\d+\.\d+"
 def readme_block(marker: str) -> str:
     """The README's text between `marker`'s markers."""
     pattern = rf"<!-- {marker}:start -->\n(.*?)\n<!-- {marker}:end -->"
-    block = re.search(pattern, README.read_text(), re.DOTALL)
+    block = re.search(pattern, pages.text(), re.DOTALL)
     assert block, f"README has no {marker} markers"
     return block.group(1)
 
@@ -151,7 +150,7 @@ def test_the_ablation_table_is_what_the_command_writes(
     assert len(made.data["rows"]) == 3 * 4  # three grounds, four gravity terms
     assert readme_block(marker) == made.table, (
         f"README's {marker} table differs from the runs: regenerate it with `biped-sim sweep ablation"
-        f"{' --set sagittal.mode=cop' if mode == 'cop' else ''} --readme README.md"
+        f"{' --set sagittal.mode=cop' if mode == 'cop' else ''} --page"
         f"{' --marker ' + marker if marker != 'ablation' else ''}`"
     )
 
@@ -254,7 +253,7 @@ def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
 
 def section_table(heading: str) -> list[list[str]]:
     """The body rows of the first table after `heading` in the README."""
-    text = README.read_text()
+    text = pages.text()
     lines = text[text.index(heading) :].splitlines()
     start = next(i for i, line in enumerate(lines) if line.startswith("|"))
     end = next(i for i in range(start, len(lines)) if not lines[i].startswith("|"))
@@ -288,7 +287,7 @@ def test_the_steep_slopes_table_holds(runs: dict[str, Any]) -> None:
     """README, claim 6: every row of the steep-slope table (`sweeps/gravity_steep.toml`, 30 s
     walks): 'walks' with its distance within 5 %, or 'fell' within 0.5 s."""
     rows = section_table("**Steeper slopes at the default gains**")
-    header = README.read_text().split("**Steeper slopes at the default gains**")[1]
+    header = pages.text().split("**Steeper slopes at the default gains**")[1]
     slopes = [
         float(c) for c in header[header.index("| gravity term") :].split("\n")[0].split("|")[2:-1]
     ]

@@ -1,6 +1,6 @@
 """biped_sim: Ito et al.'s biped and its ground-reaction-force balance control, in MuJoCo.
 
-The public API (README, Python): `load_scenario`, `load_controller`, `simulate` -> `RunResult`,
+The public API (docs: reference, the Python API): `load_scenario`, `load_controller`, `simulate` -> `RunResult`,
 and `write_rrd`, `plot`, `write_video` of a result; a controller of one's own implements
 `Controller` (`reset(robot: Robot)`, `step(obs: Observation)`). Its names load on first use, so
 that `biped-sim` can check MUJOCO_GL before anything imports MuJoCo.

@@ -60,7 +60,7 @@ def write_json(result: RunResult, path: str | Path) -> None:
 
 
 def write_rrd(result: RunResult, path: str | Path) -> None:
-    """The run as a rerun recording (README, Recordings)."""
+    """The run as a rerun recording (docs: guide, recordings)."""
     from biped_sim.show.record import write_rrd as write
 
     assert result.settings is not None
@@ -77,7 +77,7 @@ def plot(result: RunResult, path: str | Path, window_s: tuple[float, float] | No
 def write_video(
     result: RunResult, path: str | Path, fps: float = 25.0, size: tuple[int, int] = (320, 240)
 ) -> int:
-    """The run rendered to a .gif or .mp4 (needs OpenGL: README, Video); the frame count."""
+    """The run rendered to a .gif or .mp4 (needs OpenGL: docs: guide, recordings); the frame count."""
     from biped_sim.show.video import VideoSettings, check_video
     from biped_sim.show.video import write_video as write
 

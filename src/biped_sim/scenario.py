@@ -11,7 +11,7 @@ from pydantic import Field
 from biped_sim.config import _Settings
 from biped_sim.errors import ConfigError
 
-MAX_SLOPE_DEG = 30.0  # [deg] beyond what the robot walks (README: robustness)
+MAX_SLOPE_DEG = 30.0  # [deg] beyond what the robot walks (docs: robustness)
 
 
 class Success(_Settings):
@@ -45,7 +45,7 @@ class Fault(_Settings):
     """A load-cell fault from `start_s` on, in what the controller reads (after the noise)."""
 
     cell: str | int  # a load cell's name (kinematics.CELLS, or F_H, F_T) or its index
-    kind: FaultKind
+    kind: FaultKind  # a dead cell (0 N), a stuck one, or spikes
     start_s: float = Field(0.0, ge=0.0)  # [s]
     magnitude_n: float = Field(0.0, ge=0.0, le=1000.0)  # [N] spikes only
     rate_hz: float = Field(0.0, ge=0.0, le=1000.0)  # [Hz] spikes only
@@ -67,7 +67,7 @@ class Physics(_Settings):
 
 
 class Hardware(_Settings):
-    """How far the robot is from ideal (README: How real it is); each key off by default."""
+    """How far the robot is from ideal (docs: how real it is); each key off by default."""
 
     actuators: Literal["ideal", "geared"] = "ideal"  # torque sources, or the MJCF's `geared` drives
     armature_scale: float = Field(1.0, gt=0.0, le=10.0)  # the geared drives' reflected inertia, x
@@ -128,7 +128,7 @@ def load_cell_hold(hardware: Hardware, rate_hz: float, source: str) -> int:
 class Scenario(_Settings):
     """What is simulated."""
 
-    model: Literal["pendulum", "biped"]
+    model: Literal["pendulum", "biped"]  # the robot (robots/)
     controller: str = Field(min_length=1)  # name in controllers/ or a path
     seconds: float = Field(gt=0.0, le=600.0)  # [s] simulated time
     slope_deg: float = Field(0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG)  # [deg], + rises toward +x
@@ -146,7 +146,7 @@ class Scenario(_Settings):
     payload_kg: float = Field(0.0, ge=0.0, le=5.0)  # [kg] added to the body/torso, at its CoM
     initial_theta_deg: float = Field(0.0, ge=-10.0, le=10.0)  # [deg] pendulum's initial ankle angle
     noise_n: float = Field(0.0, ge=0.0, le=10.0)  # [N] std of Gaussian noise on each load cell
-    seed: int = Field(0, ge=0)
+    seed: int = Field(0, ge=0)  # of the load-cell noise's stream
     # 0: the run itself; k > 0: its replica k, 1e-6 N more noise on each cell from a stream seeded
     # by the seed and k (sensing.REPLICA_N): how an outcome near an edge is stated
     replica: int = Field(0, ge=0)

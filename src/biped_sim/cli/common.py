@@ -80,7 +80,7 @@ def check_numbers(args: argparse.Namespace) -> None:
 
 def check_outputs(args: argparse.Namespace) -> None:
     """Before any work: every file or folder the command will write can be written (the
-    command's own flags among --json, --rrd, --plot, --out, --readme); --video is checked with
+    command's own flags among --json, --rrd, --plot, --out, --page); --video is checked with
     its renderer (`video.check_video`)."""
     if getattr(args, "json", None) != STDOUT:
         check_output("--json", getattr(args, "json", None))
@@ -89,10 +89,11 @@ def check_outputs(args: argparse.Namespace) -> None:
         check_output("--plot", args.plot, plot_suffixes())
     if getattr(args, "out", None) is not None:
         check_output("--out", args.out, directory=True)
-    if getattr(args, "readme", None) is not None:
+    if getattr(args, "page", None) is not None:
         from biped_sim.experiments.markers import check_markers
 
-        check_output("--readme", args.readme)
+        if args.page:
+            check_output("--page", args.page)
         names = [args.marker or args.command]
         if args.command == "sweep":
             names = []  # its spec's markers, checked once the spec is loaded (`spec_markers`)
@@ -101,11 +102,19 @@ def check_outputs(args: argparse.Namespace) -> None:
 
             names = [*layouts(), *SUMMARIES]
         for name in names:
-            check_markers("--readme", Path(args.readme), name)
+            check_markers("--page", page_for(args, name), name)
+
+
+def page_for(args: argparse.Namespace, name: str) -> Path:
+    """The page a table's markers are written in: --page FILE, or with --page alone the
+    marker's own page under ./docs (`markers.home`)."""
+    from biped_sim.experiments.markers import home
+
+    return Path(args.page) if args.page else home(name, Path("docs"))
 
 
 def spec_markers(args: argparse.Namespace, spec: Any) -> list[str]:
-    """The markers `sweep --readme` writes: --marker, or its spec's own (one per table its
+    """The markers `sweep --page` writes: --marker, or its spec's own (one per table its
     `[table]` lays out), or the spec's name."""
     if spec.table is not None:
         if args.marker is not None:
@@ -119,23 +128,24 @@ def spec_markers(args: argparse.Namespace, spec: Any) -> list[str]:
 
 
 def check_spec_markers(args: argparse.Namespace, spec: Any) -> None:
-    """Before the runs: --readme holds every marker `sweep` will write for `spec`."""
+    """Before the runs: --page holds every marker `sweep` will write for `spec`."""
     from biped_sim.experiments.markers import check_markers
 
-    if args.readme is not None:
+    if args.page is not None:
         for name in spec_markers(args, spec):
-            check_markers("--readme", Path(args.readme), name)
+            check_markers("--page", page_for(args, name), name)
 
 
-def readme(args: argparse.Namespace, name: str, table: str) -> None:
-    """Print `table`; with `--readme`, write it between the `name` (or `--marker`) markers."""
+def write_table(args: argparse.Namespace, name: str, table: str) -> None:
+    """Print `table`; with `--page`, write it between the `name` (or `--marker`) markers."""
     from biped_sim.experiments.markers import write_between_markers
 
-    if args.readme:
+    if args.page is not None:
+        page = page_for(args, args.marker or name)
         try:
-            write_between_markers(Path(args.readme), args.marker or name, table)
+            write_between_markers(page, args.marker or name, table)
         except (OSError, ValueError) as e:
-            raise ConfigError(args.readme, None, f"cannot update the {name} table ({e})") from None
+            raise ConfigError(str(page), None, f"cannot update the {name} table ({e})") from None
     say(args, table)
 
 

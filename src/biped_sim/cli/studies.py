@@ -1,4 +1,4 @@
-"""The commands of many runs: sweeps, the studies that write the README's tables, the report
+"""The commands of many runs: sweeps, the studies that write the docs' tables, the report
 and the benchmark."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import check_spec_markers, readme, say, sets
+from biped_sim.cli.common import check_spec_markers, page_for, say, sets, write_table
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.markers import check_markers
 from biped_sim.outputs import check_output, write_json
@@ -37,7 +37,7 @@ def cmd_frontier(args: argparse.Namespace) -> int:
 
     for marker, table in tables(Path(args.out)).items():
         say(args, f"{marker}:")
-        readme(args, marker, table)
+        write_table(args, marker, table)
     return 0
 
 
@@ -66,7 +66,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     spec = load_spec(found, args.samples, sets(args.set))
     check_output("--out", Path(args.out) / f"{spec.path.stem}.csv")  # the results file
     analysis = analysis_of(spec)
-    for flag in ("readme", "json"):
+    for flag in ("page", "json"):
         if getattr(args, flag) is not None and analysis is None:
             raise ConfigError(
                 f"--{flag}", getattr(args, flag), "expected with a spec that names an analysis"
@@ -89,7 +89,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def _study(args: argparse.Namespace, path: Path) -> int:
     """A study spec: its stages run (or its saved study at `--out` judged again), its table
-    printed and with --readme written between its markers."""
+    printed and with --page written between its markers."""
     from biped_sim.experiments.analyses import STUDIES
     from biped_sim.experiments.study_spec import load_study, saved_study
 
@@ -101,8 +101,9 @@ def _study(args: argparse.Namespace, path: Path) -> int:
             )
     saved = Path(args.out) / f"{path.stem}.json"
     check_output("--out", saved)
-    if args.readme is not None:
-        check_markers("--readme", Path(args.readme), args.marker or path.stem)
+    if args.page is not None:
+        name = args.marker or path.stem
+        check_markers("--page", page_for(args, name), name)
     study = STUDIES[spec.analysis]
     if saved.is_file():
         out = study.rejudge(saved_study(saved, spec))
@@ -113,7 +114,7 @@ def _study(args: argparse.Namespace, path: Path) -> int:
         print(f"{saved}: the study's runs, judged")
     if args.json:
         write_json(args.json, out)
-    readme(args, path.stem, study.tabulate(out))
+    write_table(args, path.stem, study.tabulate(out))
     return 0
 
 
@@ -178,7 +179,7 @@ def _write_analysis(
     args: argparse.Namespace, spec: Any, rows: list[dict[str, Any]], path: Path
 ) -> Any:
     """The spec's analysis of its rows: its table beside the results file (`<spec>.md`), printed,
-    and with --readme between its markers; its data with --json."""
+    and with --page between its markers; its data with --json."""
     from biped_sim.experiments.sweeps import analysed
 
     done = analysed(spec, rows)
@@ -186,11 +187,11 @@ def _write_analysis(
     if args.json:
         write_json(args.json, done.data)
     if done.parts is None:
-        readme(args, spec.path.stem, done.table)
+        write_table(args, spec.path.stem, done.table)
         return done
     for marker, table in done.parts.items():  # each between its own markers (the spec's [table])
         say(args, f"{marker}:")
-        readme(args, marker, table)
+        write_table(args, marker, table)
     return done
 
 
@@ -239,9 +240,12 @@ def add_sweep(sub: Any) -> None:
     )
     sw.add_argument("--json", metavar="FILE", help="write the spec's analysis's data as JSON")
     sw.add_argument(
-        "--readme",
+        "--page",
+        nargs="?",
+        const="",
         metavar="FILE",
-        help="write the spec's analysis's table between its markers (default: the spec's name)",
+        help="write the spec's analysis's table between its markers (named as the spec) in FILE, "
+        "or without FILE in the page under ./docs that holds them",
     )
     sw.add_argument("--marker", help="the markers' name (default: the spec's name)")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -268,7 +272,14 @@ def add_frontier(sub: Any) -> None:
         "torsion_cross and robust_* sweeps' results",
     )
     fr.add_argument("--out", default="out", metavar="DIR", help="the sweeps' --out (default: out/)")
-    fr.add_argument("--readme", metavar="FILE", help="replace each table between its markers")
+    fr.add_argument(
+        "--page",
+        nargs="?",
+        const="",
+        metavar="FILE",
+        help="replace each table between its markers in FILE, or without FILE in the page under "
+        "./docs that holds them",
+    )
     fr.set_defaults(func=cmd_frontier, marker=None)
 
 

@@ -24,9 +24,9 @@ class PythonController(_Settings):
         extra="forbid", frozen=True, strict=True, allow_inf_nan=False, populate_by_name=True
     )
 
-    type: Literal["python"]
-    class_: str = Field(alias="class", min_length=1)
-    params: dict[str, Any] = Field(default_factory=dict)
+    type: Literal["python"]  # a class of one's own
+    class_: str = Field(alias="class", min_length=1)  # "module:Class" or "file.py:Class"
+    params: dict[str, Any] = Field(default_factory=dict)  # the class's keyword arguments
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz] control rate
     filter: Filter = Filter()
 

@@ -37,6 +37,6 @@ class GainTuning(_Settings):
     extra mass from the load sum, each phase's kf kept inside its window at that mass and the
     encoders' posture (control.walk.keeping.kept_kf)."""
 
-    enabled: bool = False
+    enabled: bool = False  # off: the file's gains as they are
     cutoff_hz: float = Field(0.5, gt=0.0, le=50.0)  # [Hz] first-order low-pass on the estimates
     margin: float = Field(0.5, gt=0.0, lt=1.0)  # kf within [margin/2, 1 - margin/2] of its window

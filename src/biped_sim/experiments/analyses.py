@@ -35,7 +35,7 @@ class Analysed:
 
     table: str
     data: Any
-    parts: dict[str, str] | None = None  # several tables, by their markers (`--readme`)
+    parts: dict[str, str] | None = None  # several tables, by their markers (`--page`)
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ DEPARTURES = (
         "`M g P_CoP` from the measured CoP (eq. 24's slope form)",
         '`gravity = "model"`: `-dV/dphi` (double support) and `M g L sin(theta)` (single) from '
         "the encoders and the model's masses, in the sole's frame",
-        "the raw `M g P_CoP` feeds the ankle torque back through the CoP and falls (README, the "
+        "the raw `M g P_CoP` feeds the ankle torque back through the CoP and falls (docs: the "
         "ablation); the model's term needs no slope, which the controller never learns",
     ),
     Departure(
@@ -60,7 +60,7 @@ DEPARTURES = (
         "not stated for walking (the sagittal hip motor gives zero output in double support)",
         '`sagittal.mode = "square"`: each support sole held square to the torso by a PD',
         "the gait controls the lateral plane only, as the paper's does; `cop` runs eq. (24) on "
-        "the sagittal CoP instead (README, the option)",
+        "the sagittal CoP instead (docs: the ablation, the option)",
     ),
     Departure(
         "swing ankle",
@@ -74,7 +74,7 @@ DEPARTURES = (
         "the same (`hips.sway_feedforward = false`), on the torso's roll relative to the "
         "support sole, with a 0.15 rad sin^2 lift bump over 0.4 s",
         "the lift bump is the trajectory that lifts the swing foot; with the swing leg's weight "
-        "held by a feed-forward (`true`, the default before issue 9) the gait needed less bump",
+        "held by a feed-forward (`true`) the gait needed less bump",
     ),
     Departure(
         "the lift bump",
@@ -87,7 +87,7 @@ DEPARTURES = (
         '"the integral operation as the low-pass filter" against high-frequency noise',
         "a 25 Hz second-order Butterworth on each cell (`filter.cutoff_hz`)",
         "the paper does not give its filter; without noise the filter changes little (below); "
-        "with 1 N of noise it is what walks (README, the walks table)",
+        "with 1 N of noise it is what walks (docs: walking)",
     ),
     Departure(
         "switching CoP",
@@ -134,7 +134,7 @@ DEPARTURES = (
         "ideal torque sources within +-8 N m (hips) and +-4 N m (ankles), 1 kHz control, exact "
         "encoders, no latency",
         "the paper gives no motor data; `[hardware]` puts an assumed geared DC motor on each "
-        "joint, a command latency and coarser sensors (README: How real it is)",
+        "joint, a command latency and coarser sensors (docs: how real it is)",
     ),
 )
 

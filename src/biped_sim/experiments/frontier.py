@@ -1,10 +1,10 @@
-"""The frontier's and the default's reach's tables (README: Robustness, Frontier): each run of
+"""The frontier's and the default's reach's tables (docs: robustness, frontier): each run of
 the `frontier_*` and `robust_*` specs as one cell, "walks 3.15" (the scenario's criterion met;
 the distance in m), "no fall (speed) 1.68" (ran 60 s, missed the named parts of the criterion)
 or "fell 8.8 s", or where an edge has replicas their counts and ranges; and a spec's results
 file as a Markdown table over two of its swept keys.
 
-    biped-sim frontier --out out --readme README.md     # the README's tables, from out/
+    biped-sim frontier --out out --page     # the docs' tables, from out/
 """
 
 from __future__ import annotations
@@ -173,7 +173,7 @@ TARGETS: dict[str, tuple[str, Callable[[dict[str, Any]], bool]]] = {
 }
 """The frontier's six targets (60 s, the scenario's criterion): each one's spec and its cells."""
 SUMMARIES = {"frontier-summary": "ideal", "frontier-summary-geared": "geared, 2 ms"}
-"""The README's tables of the targets held, by variant."""
+"""The tables of the targets held, by variant."""
 SHOWN_MISSES = 2  # a summary cell names at most this many of the cells missed
 
 

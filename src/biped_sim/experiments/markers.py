@@ -36,3 +36,21 @@ def check_markers(flag: str, path: Path, name: str) -> None:
         raise ConfigError(flag, None, f"expected a UTF-8 text file (got {str(path)!r})") from None
     if not pattern.search(body):
         raise ConfigError(flag, None, f"expected {start} ... {end} markers in {str(path)!r}")
+
+
+def home(name: str, docs: Path) -> Path:
+    """The page under `docs` that holds the `name` markers: every generated table has one (a
+    one-line ConfigError naming `--page` where none or several do)."""
+    start = _markers(name)[0]
+    found = sorted(
+        p for p in docs.rglob("*.md") if "_build" not in p.parts and start in p.read_text()
+    )
+    if len(found) != 1:
+        where = "none" if not found else ", ".join(map(str, found))
+        raise ConfigError(
+            "--page",
+            None,
+            f"expected one page under {str(docs)!r} holding {start} (found {where}; run from the "
+            "repository's folder, or name the page: --page FILE)",
+        )
+    return found[0]

@@ -27,7 +27,7 @@ again, with a replicated run's verdict its replicas' (all met it, none did, or m
 replicas move the edge no further.
 
 `analysis = "ablation"` names what `biped-sim sweep` makes of the runs (`analyses.ANALYSES`):
-a table, written beside the results file and with `--readme` into a Markdown file.
+a table, written beside the results file and with `--page` into a Markdown file.
 
 `base = "base/frontier"` lays the spec on another (a name in sweeps/ or a `.toml` path from the
 spec's folder), tables merged key by key as a controller file's are: a family of specs shares its

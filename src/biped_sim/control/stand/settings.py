@@ -17,8 +17,8 @@ class StandController(_Settings):
     Elsewhere (ankle rolls, hip motors): a joint-space PD holding the home posture.
     """
 
-    type: Literal["stand"]
-    gravity: GravityTerm = "model"
+    type: Literal["stand"]  # standing on both soles
+    gravity: GravityTerm = "model"  # eq. (2)'s model term, the slope form M g P_CoP, or none
     rate_hz: float = Field(1000.0, gt=0.0, le=2000.0)  # [Hz]
     p_d: float = Field(0.0, ge=-0.08, le=0.08)  # [m] desired CoP, soles' x, from the soles' centre
     sagittal: Gains

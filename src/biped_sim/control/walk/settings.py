@@ -20,7 +20,7 @@ class Sagittal(_Settings):
     as the lateral one is.
     """
 
-    mode: Literal["square", "cop"]
+    mode: Literal["square", "cop"]  # the soles held square to the torso, or eq. (24) on P_x
     balance: (
         Gains  # kp, kd on the torso's lean on the soles, -(hip + ankle pitch); kf on P_x - p_d_m
     )
@@ -54,7 +54,7 @@ class SingleSupport(_Settings):
     slant_start_s: float = Field(ge=0.0, le=5.0)  # [s] into single support
     min_dwell_s: float = Field(ge=0.0, le=2.0)  # [s] before touchdown may fire
     pitch_kp: float = Field(ge=0.0)  # [N m/rad] support sole square to the torso
-    pitch_kd: float = Field(ge=0.0)
+    pitch_kd: float = Field(ge=0.0)  # [N m s/rad]
 
 
 class Hips(_Settings):
@@ -63,9 +63,9 @@ class Hips(_Settings):
     swing_rad: float = Field(ge=0.0, le=0.5)  # [rad] hip_swing target, +- by support side
     swing_s: float = Field(gt=0.0, le=5.0)  # [s] quintic to it
     swing_kp: float = Field(ge=0.0)  # [N m/rad]
-    swing_kd: float = Field(ge=0.0)
+    swing_kd: float = Field(ge=0.0)  # [N m s/rad]
     sway_kp: float = Field(ge=0.0)  # [N m/rad] on the torso's roll relative to the support sole
-    sway_kd: float = Field(ge=0.0)
+    sway_kd: float = Field(ge=0.0)  # [N m s/rad]
     lift_rad: float = Field(
         ge=0.0, le=0.5
     )  # [rad] sin^2 bump of torso roll that lifts the swing foot
@@ -80,7 +80,7 @@ class SwingAnkle(_Settings):
     """The swing sole held parallel to the support sole, softened late in the swing."""
 
     kp: float = Field(ge=0.0)  # [N m/rad]
-    kd: float = Field(ge=0.0)
+    kd: float = Field(ge=0.0)  # [N m s/rad]
     soften_after_s: float = Field(ge=0.0, le=5.0)  # [s]
     soften: float = Field(ge=0.0, le=1.0)  # kp factor after that
 
@@ -97,8 +97,8 @@ class Switching(_Settings):
 class WalkController(_Settings):
     """The phase-switching gait of the paper's "Actual control" and "Switching" sections."""
 
-    type: Literal["walk"]
-    gravity: GravityTerm = "model"
+    type: Literal["walk"]  # the walking controller
+    gravity: GravityTerm = "model"  # eq. (2)'s model term, the slope form M g P_CoP, or none
     gravity_cop_cutoff_hz: float = Field(
         0.0, ge=0.0, le=200.0
     )  # [Hz] low-pass on `cop`'s P_CoP; 0 off
