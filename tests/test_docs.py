@@ -119,3 +119,18 @@ def test_page_alone_writes_a_table_to_its_home_page(
     (tmp_path / "docs" / "b.md").write_text("<!-- walks:start -->\n<!-- walks:end -->\n")
     with pytest.raises(ConfigError, match="found docs/a.md, docs/b.md"):
         home("walks", Path("docs"))
+
+
+def test_each_headline_result_is_its_pages() -> None:
+    """Every number of a headline result in the README stands on the page it links to, where
+    the tests hold it."""
+    text = pages.README.read_text()
+    shown = text.split("## What it shows", 1)[1].split("\n\n", 2)[1]
+    bullets = [b for b in shown.splitlines() if b.startswith("- ")]
+    assert len(bullets) == 5
+    for bullet in bullets:
+        link = re.findall(r"\]\((docs/[^)#]+)\)", bullet)[0]
+        page = " ".join((ROOT / link).read_text().split())
+        claim = bullet.split("([", 1)[0]
+        for number in re.findall(r"\d+(?:\.\d+)?", claim):
+            assert re.search(rf"(?<![\d.]){re.escape(number)}(?![\d])", page), (number, link)

@@ -21,8 +21,8 @@ FORCES = [(3.0, 0.0), (-4.0, 0.0), (2.0, -10.0), (-3.0, 8.0), (5.0, 5.0), (-1.5,
 
 @pytest.mark.parametrize("fx, fz", FORCES)
 def test_stationary_posture_of_eq15(pendulum_params: PendulumParams, fx: float, fz: float) -> None:
-    """theta_f = atan(-F_x / (M g - F_z)) to the README's 0.001 deg (simulated within 0.00013 deg
-    of it), the ankle torque within 5e-5 N m of zero (README: <= 1.3e-5), the CoP within 0.001 mm
+    """theta_f = atan(-F_x / (M g - F_z)) to the claims page's 0.001 deg (simulated within 0.00013 deg
+    of it), the ankle torque within 5e-5 N m of zero (the page: <= 1.3e-5), the CoP within 0.001 mm
     of the foot's centre (20 s runs, the force from 1 s)."""
     p = pendulum_params
     row = posture_row(p, fx, fz, run_job(posture_job(fx, fz)))

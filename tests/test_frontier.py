@@ -130,11 +130,8 @@ LAYOUTS = layouts()
 
 
 def readme_lines(marker: str) -> list[list[str]]:
-    """The cells of the README's table between `marker`'s markers, its heading first."""
-    pattern = rf"<!-- {marker}:start -->\n(.*?)\n<!-- {marker}:end -->"
-    block = re.search(pattern, pages.text(), re.DOTALL)
-    assert block, f"README has no {marker} markers"
-    rows = block.group(1).strip().splitlines()
+    """The cells of the table between `marker`'s markers, its heading first."""
+    rows = pages.block(marker).strip().splitlines()
     return [[c.strip() for c in row.strip().strip("|").split("|")] for row in rows[:1] + rows[2:]]
 
 

@@ -40,17 +40,9 @@ SECONDS = 60.0
 NUMBER = r"[-+]?\d+\.\d+"
 
 
-def readme_block(marker: str) -> str:
-    """The README's text between `marker`'s markers."""
-    pattern = rf"<!-- {marker}:start -->\n(.*?)\n<!-- {marker}:end -->"
-    block = re.search(pattern, pages.text(), re.DOTALL)
-    assert block, f"README has no {marker} markers"
-    return block.group(1)
-
-
 def table(marker: str) -> list[list[str]]:
-    """The body rows of the README's table between `marker`'s markers, as cells."""
-    lines = readme_block(marker).strip().splitlines()[2:]
+    """The body rows of the table between `marker`'s markers, as cells."""
+    lines = pages.block(marker).strip().splitlines()[2:]
     return [[c.strip() for c in line.strip("|").split("|")] for line in lines]
 
 
@@ -148,8 +140,8 @@ def test_the_ablation_table_is_what_the_command_writes(
 ) -> None:
     made = analysed_rows(f"ablation-{mode}", runs[f"ablation-{mode}"])
     assert len(made.data["rows"]) == 3 * 4  # three grounds, four gravity terms
-    assert readme_block(marker) == made.table, (
-        f"README's {marker} table differs from the runs: regenerate it with `biped-sim sweep ablation"
+    assert pages.block(marker) == made.table, (
+        f"the {marker} table differs from the runs: regenerate it with `biped-sim sweep ablation"
         f"{' --set sagittal.mode=cop' if mode == 'cop' else ''} --page"
         f"{' --marker ' + marker if marker != 'ablation' else ''}`"
     )
@@ -251,19 +243,10 @@ def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
     assert falls[0] == pytest.approx(first, abs=0.5) and falls[-1] == pytest.approx(last, abs=0.5)
 
 
-def section_table(heading: str) -> list[list[str]]:
-    """The body rows of the first table after `heading` in the README."""
-    text = pages.text()
-    lines = text[text.index(heading) :].splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
-    end = next(i for i in range(start, len(lines)) if not lines[i].startswith("|"))
-    return [[c.strip() for c in line.strip("|").split("|")] for line in lines[start + 2 : end]]
-
-
 def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
     """README, Faults: each fault's outcome word, its steps +-2 and distance within 5 %; the
     first run of the spec is the walk without a fault."""
-    rows = section_table("### Faults")
+    rows = table("faults")
     results = runs["faults"][1:]
     assert len(rows) == len(results)
     for cells, result in zip(rows, results, strict=True):
@@ -286,11 +269,9 @@ def test_a_stuck_cell_stops_the_walk_in_most_replicas(cell: str, stop: int) -> N
 def test_the_steep_slopes_table_holds(runs: dict[str, Any]) -> None:
     """README, claim 6: every row of the steep-slope table (`sweeps/gravity_steep.toml`, 30 s
     walks): 'walks' with its distance within 5 %, or 'fell' within 0.5 s."""
-    rows = section_table("**Steeper slopes at the default gains**")
-    header = pages.text().split("**Steeper slopes at the default gains**")[1]
-    slopes = [
-        float(c) for c in header[header.index("| gravity term") :].split("\n")[0].split("|")[2:-1]
-    ]
+    rows = table("gravity-steep")
+    header = pages.block("gravity-steep").strip().splitlines()[0]
+    slopes = [float(c) for c in header.split("|")[2:-1]]
     cells = {
         (row[0], slope): text for row in rows for slope, text in zip(slopes, row[1:], strict=True)
     }

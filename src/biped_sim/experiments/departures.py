@@ -29,10 +29,14 @@ DEPARTURES = (
     Departure(
         "gravity term on slopes",
         "`M g P_CoP` from the measured CoP (eq. 24's slope form)",
-        '`gravity = "model"`: `-dV/dphi` (double support) and `M g L sin(theta)` (single) from '
-        "the encoders and the model's masses, in the sole's frame",
+        '`gravity = "model"`: `-dV/dphi = -M g dz/dphi` (double support, z the CoM\'s height '
+        "normal to the sole) and `M g L sin(theta)` (single) from the encoders and the model's "
+        "masses, in the sole's frame",
         "the raw `M g P_CoP` feeds the ankle torque back through the CoP and falls (docs: the "
-        "ablation); the model's term needs no slope, which the controller never learns",
+        "ablation); the model's term needs no slope, which the controller never learns. The "
+        "switch applies the raw `M g P_CoP` in both phases and in the sagittal law, where the "
+        "paper used it in single support with its integral as the low-pass; "
+        "`gravity_cop_cutoff_hz` low-passes it instead (the ablation's reading)",
     ),
     Departure(
         "single-support law",
@@ -40,7 +44,9 @@ DEPARTURES = (
         "eq. (24) on the support ankle roll with `P_d` 20 mm inward of the foot's centre, 20 mm "
         "more after 0.3 s (the paper's slant that promotes landing)",
         "eq. (24) is eq. (2) with the CoP as the feedback variable (the paper offers both); the "
-        "inward `P_d` keeps the CoM over the support foot while the other swings",
+        "inward `P_d` keeps the CoM over the support foot while the other swings. The switch "
+        "puts `P_d` at the foot's centre but keeps eq. (24) and the slant: it measures the "
+        "inward offset, not eq. (2)",
     ),
     Departure(
         "the slant late in single support",
@@ -51,9 +57,24 @@ DEPARTURES = (
     Departure(
         "kp, kd reference in double support",
         "eq. (24) on phi with `theta_d` (not given for double support)",
-        "kp, kd act on a CoM quintic (the same 0.8 s and end point as `P_d(t)`), seen through "
-        "`dCoM/dphi`",
-        "a fixed `phi_d` would hold the body back while `P_d` moves; built in, not switchable",
+        "kp, kd act on a CoM quintic (the same 0.8 s and end point as `P_d(t)`) from the CoM's "
+        "measured position and velocity at the phase's start, seen through `dCoM/dphi`",
+        "a fixed `phi_d` would hold the body back while `P_d` moves, and a quintic from rest "
+        "would jerk it at the start; built in, not switchable",
+    ),
+    Departure(
+        "kp, kd reference in single support",
+        "eq. (24) on the support ankle with `theta_d` (not given)",
+        "kp, kd act on the CoM above the support ankle, aimed at `P_d` (where, statically, the "
+        "CoP sits under the CoM)",
+        "the posture whose CoP is the law's target; built in",
+    ),
+    Departure(
+        "lateral integral",
+        "eq. (24)'s integral of `P_CoP - P_d` (its start not stated)",
+        "reset to zero at every phase change",
+        "each phase's `P_d` is in another sole's frame; built in (the sagittal one is carried "
+        "over unless `sagittal.reset_integral`)",
     ),
     Departure(
         "ankle pitches",
@@ -71,10 +92,18 @@ DEPARTURES = (
     Departure(
         "hip sway in single support",
         "PD trajectory tracking without gravity compensation",
-        "the same (`hips.sway_feedforward = false`), on the torso's roll relative to the "
-        "support sole, with a 0.15 rad sin^2 lift bump over 0.4 s",
+        "a PD (`hips.sway_feedforward = false`) on the torso's roll relative to the support "
+        "sole, so the support ankle roll is in it, not in joint space, with a 0.15 rad sin^2 "
+        "lift bump over 0.4 s",
         "the lift bump is the trajectory that lifts the swing foot; with the swing leg's weight "
         "held by a feed-forward (`true`) the gait needed less bump",
+    ),
+    Departure(
+        "hip swing in single support",
+        "PD trajectory tracking in joint space (the trajectory not given)",
+        "a quintic from the hip's angle at the phase's start to +-`hips.swing_rad` over "
+        "`hips.swing_s`, PD gains `hips.swing_kp`, `hips.swing_kd` (controllers/walk.toml)",
+        "the paper gives no trajectory; built in",
     ),
     Departure(
         "the lift bump",
@@ -86,7 +115,9 @@ DEPARTURES = (
         "load-cell filter",
         '"the integral operation as the low-pass filter" against high-frequency noise',
         "a 25 Hz second-order Butterworth on each cell (`filter.cutoff_hz`)",
-        "the paper does not give its filter; without noise the filter changes little (below); "
+        "read here as: the paper filtered nothing but eq. (24)'s integral, so the Butterworth "
+        "is a departure (the ablation reads the paper's low-pass as one of the gravity term "
+        "instead, `gravity_cop_cutoff_hz`); without noise the filter changes little (below); "
         "with 1 N of noise it is what walks (docs: walking)",
     ),
     Departure(
@@ -94,7 +125,8 @@ DEPARTURES = (
         "double -> single support when the monitored CoP reaches a threshold",
         "the CoP low-passed at 10 Hz (`double_support.switch_cutoff_hz`), within 20 mm of the new "
         "foot's centre",
-        "right after landing the CoP chatters across the threshold",
+        "right after landing the CoP chatters across the threshold; the switch sets a 200 Hz "
+        "cut-off (the bound), not no filter",
     ),
     Departure(
         "dwell times",
@@ -112,7 +144,8 @@ DEPARTURES = (
         "P_d's start",
         "the CoP at the start of double support",
         "the support sole's CoP low-passed at 10 Hz (`double_support.start_cutoff_hz`)",
-        "the landing's impact throws the CoP across at touchdown",
+        "the landing's impact throws the CoP across at touchdown; the switch sets a 200 Hz "
+        "cut-off (the bound), not no filter",
     ),
     Departure(
         "FALLEN",
@@ -127,6 +160,28 @@ DEPARTURES = (
         "160 x 130 mm, the cells (and the contacts, 4 mm spheres) at (+-70, +-55) mm: 10 mm in "
         "from the corners",
         "the width is not given (models/biped/README.md); built in",
+    ),
+    Departure(
+        "contacts",
+        "a sole on the floor",
+        "four 4 mm spheres a sole at the cells, MuJoCo's condim 3: no torsional friction",
+        "a sole bearing on one cell pivots freely about it (docs: frontier, why the cross-slopes "
+        "drift); the switch gives every floor contact 5 mm of torsional friction (condim 4)",
+    ),
+    Departure(
+        "ankle height",
+        "the two-link model's ankle at the ground (Fig. 2)",
+        "the biped's ankle axes 40 mm above the sole bottom (models/biped/README.md)",
+        "the robot's, assumed; so in single support `W P_y` is about `1.05 (-tau)`, not `-tau`; "
+        "built in",
+    ),
+    Departure(
+        "joints",
+        "not given",
+        "the MJCF's armature, damping and ranges on every joint (models/biped/biped.xml, its "
+        "`hip` and `ankle` classes)",
+        "a motor's reflected inertia and friction, assumed; built in (`[hardware]` adds a geared "
+        "drive)",
     ),
     Departure(
         "actuators and sensing",
