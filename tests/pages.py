@@ -29,8 +29,8 @@ def page_of(marker: str) -> Path:
 
 
 def block(marker: str) -> str:
-    """The text between `marker`'s markers, on its page."""
-    pattern = rf"<!-- {re.escape(marker)}:start -->\n(.*?)<!-- {re.escape(marker)}:end -->"
+    """The text between `marker`'s markers, on its page (as its command writes it)."""
+    pattern = rf"<!-- {re.escape(marker)}:start -->\n(.*?)\n<!-- {re.escape(marker)}:end -->"
     found = re.search(pattern, page_of(marker).read_text(), re.DOTALL)
     assert found, f"no {marker} markers"
     return found.group(1)

@@ -134,16 +134,27 @@ def test_the_walks_table_holds(runs: dict[str, Any], mode: str, marker: str) -> 
         assert all(checks.values()), (where, [k for k, ok in checks.items() if not ok], r)
 
 
-@pytest.mark.parametrize("mode, marker", [("square", "ablation"), ("cop", "ablation-sagittal")])
-def test_the_ablation_table_is_what_the_command_writes(
-    runs: dict[str, Any], mode: str, marker: str
+@pytest.mark.parametrize(
+    "name, marker",
+    [
+        ("ablation-square", "ablation"),
+        ("ablation-cop", "ablation-sagittal"),
+        ("walks-square", "walks"),
+        ("walks-cop", "walks-sagittal"),
+        ("departures", "departures"),
+    ],
+)
+def test_the_pages_table_is_what_the_command_writes(
+    runs: dict[str, Any], name: str, marker: str
 ) -> None:
-    made = analysed_rows(f"ablation-{mode}", runs[f"ablation-{mode}"])
-    assert len(made.data["rows"]) == 3 * 4  # three grounds, four gravity terms
-    assert pages.block(marker) == made.table, (
-        f"the {marker} table differs from the runs: regenerate it with `biped-sim sweep ablation"
-        f"{' --set sagittal.mode=cop' if mode == 'cop' else ''} --page"
-        f"{' --marker ' + marker if marker != 'ablation' else ''}`"
+    """The table on its page, to the character, is what `biped-sim sweep` writes of the runs."""
+    spec, sets = STUDIES[name]
+    command = " ".join(
+        ["biped-sim sweep", spec, *(f"--set {k}={v}" for k, v in sets.items()), "--page"]
+        + ([] if marker == spec else ["--marker", marker])
+    )
+    assert pages.block(marker) == analysed_rows(name, runs[name]).table, (
+        f"the {marker} table differs from its runs: regenerate it with `{command}`"
     )
 
 
