@@ -4,6 +4,7 @@ one's own, controller files that name code, the registry."""
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 from typing import Any
 
@@ -223,3 +224,24 @@ def test_a_sweep_ranges_over_controllers_side_by_side(tmp_path: Path) -> None:
     rows = (out / "two.csv").read_text().splitlines()
     assert len(rows) == 5 and sum("cop_stepper" in r for r in rows) == 2 and png.stat().st_size
     assert rows[0].split(",")[:3] == ["scenario", "controller", "slope"]  # the controller once
+
+
+class SlowFirstStep:
+    """A controller whose first step waits, as the first run's compiling does."""
+
+    def reset(self, robot: biped_sim.Robot) -> None:
+        self.n, self.first = len(robot.motors), True
+
+    def step(self, obs: biped_sim.Observation) -> np.ndarray:
+        if self.first:
+            time.sleep(1.5)
+            self.first = False
+        return np.zeros(self.n)
+
+
+def test_a_first_step_that_waits_is_said_to_be_compiling(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    scenario = biped_sim.load_scenario("pendulum", seconds=0.05)
+    biped_sim.simulate(scenario, SlowFirstStep(), progress=True)
+    assert "compiling the controllers" in capsys.readouterr().err

@@ -228,3 +228,17 @@ def test_the_viewer_runs_the_scenarios_push_and_judges_the_fall() -> None:
     out = view_under_xvfb("flat", "--seconds", "3", *sets)
     assert out.returncode == 0, out.stderr
     assert re.search(r", fell at [0-9.]+ s$", out.stdout.strip()), out.stdout
+
+
+def test_a_command_that_draws_nothing_loads_no_opengl() -> None:
+    """With `MUJOCO_GL` unset, `run` without `--video` imports MuJoCo with its OpenGL off."""
+    code = (
+        "import sys; from biped_sim.cli import main; "
+        "main(['run', 'pendulum', '--seconds', '0.01', '--quiet']); "
+        "print('OpenGL' in sys.modules, __import__('os').environ['MUJOCO_GL'])"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "MUJOCO_GL"}
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, check=False
+    )
+    assert done.stdout.split()[-2:] == ["False", "disable"], done.stderr

@@ -23,7 +23,7 @@ from biped_sim.cli.studies import (
     add_sweep,
 )
 from biped_sim.errors import AnalysisError, BipedSimError, Interrupted
-from biped_sim.show.display import check_gl
+from biped_sim.show.display import check_gl, skip_gl
 
 
 class _Parser(argparse.ArgumentParser):
@@ -65,6 +65,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     previous = signal.signal(signal.SIGINT, _interrupt)
     try:
+        if not (args.command == "view" or getattr(args, "video", None)):
+            skip_gl()  # it draws nothing
         check_gl()
         check_numbers(args)
         check_outputs(args)

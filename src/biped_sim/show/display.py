@@ -2,18 +2,22 @@
 and whether a display exists for the interactive viewer.
 
 MuJoCo fixes its backend when `mujoco` is first imported, so `biped_sim` sets `MUJOCO_GL` on its
-own import, and only when the user has not.
+own import, and only when the user has not; a command that draws nothing turns it off
+(`skip_gl`), which spares MuJoCo's import the GL libraries.
 """
 
 from __future__ import annotations
 
 import glob
 import os
+import sys
 import warnings
 from collections.abc import Mapping, Sequence
 
 from biped_sim.errors import ConfigError
 
+USER_GL = os.environ.get("MUJOCO_GL")
+"""`MUJOCO_GL` as the user left it, before `choose_gl`."""
 INSTALL_HINT = (
     "on a CPU install Mesa's OSMesa (Debian: apt-get install libosmesa6) and set MUJOCO_GL=osmesa; "
     "on a GPU set MUJOCO_GL=egl"
@@ -47,6 +51,13 @@ def choose_gl() -> None:
     backend = gl_backend(os.environ, has_gpu())
     if backend is not None:
         os.environ.setdefault("MUJOCO_GL", backend)
+
+
+def skip_gl() -> None:
+    """For a command that draws nothing: where the user left `MUJOCO_GL` unset and MuJoCo is not
+    imported yet, `disable`, so that importing it loads no OpenGL library (0.4-0.7 s here)."""
+    if USER_GL is None and "mujoco" not in sys.modules:
+        os.environ["MUJOCO_GL"] = "disable"
 
 
 def check_gl() -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -77,6 +78,7 @@ def simulate(
     watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
     wall0 = time.perf_counter()
     bar = progress_bar(scenario.seconds, names) if progress else None
+    notice = compiling_notice(bar)
     k = -1
     for k in range(nsteps):
         obs = stepper.observe()
@@ -92,6 +94,9 @@ def simulate(
             watch(run_series(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
         if stepper.advance() != "ok":
             break
+        if k == 0 and notice is not None and bar is not None:
+            notice.cancel()
+            bar.set_postfix_str("")
         if bar is not None and k % 100 == 0:
             bar.update(round(min(100, nsteps - k) / rate_hz, 3))
     if bar is not None:
@@ -114,9 +119,25 @@ def progress_bar(seconds: float, names: tuple[str, str]) -> Any:
         total=round(seconds, 1),
         desc=scenario_label(names),
         unit="sim s",
-        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}{postfix}]",
         leave=False,
     )
+
+
+COMPILING = "compiling the controllers: once, then cached"
+"""What the progress bar says while the first control step waits for numba (a fresh install, or
+a changed source): about 15 s."""
+
+
+def compiling_notice(bar: Any) -> threading.Timer | None:
+    """A timer that tells the progress bar `COMPILING` if the first control step takes over a
+    second (cancelled once it is done)."""
+    if bar is None:
+        return None
+    timer = threading.Timer(1.0, bar.set_postfix_str, (COMPILING,))
+    timer.daemon = True
+    timer.start()
+    return timer
 
 
 def split_columns(
