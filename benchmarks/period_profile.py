@@ -1,0 +1,165 @@
+"""Benchmark: where a control period's time goes (no thresholds; run it, read it).
+
+    python benchmarks/period_profile.py [--scenario flat] [--seconds 10] [--set KEY=VALUE ...]
+                                        [--markdown]
+
+Runs the scenario through the one stepper as `simulate` does, timing each part of every control
+period with `time.perf_counter`: the scenario's forces and the sensors (`observe`), the
+controller (`step`), the command (`act`), the recorded row, MuJoCo's `mj_step` and the judge's
+checks after it (divergence, the fall test). Inside `mj_step`, MuJoCo's own timers (through
+`mjcb_time`, libgomp's `omp_get_wtime`, a C function, so timing costs no Python call; see
+`use_c_clock`): position
+(kinematics, inertia, collision, constraint making and projection), velocity, actuation, the
+constraint solver and its iterations per physics step, in double and single support apart. It
+prints microseconds per control period and each part's share.
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import json
+import statistics
+import time
+from typing import Any
+
+import mujoco
+import numpy as np
+
+TIMERS = (
+    ("step", "mjTIMER_STEP"),
+    ("  position", "mjTIMER_POSITION"),
+    ("    collision", "mjTIMER_POS_COLLISION"),
+    ("    constraint making", "mjTIMER_POS_MAKE"),
+    ("    constraint projection", "mjTIMER_POS_PROJECT"),
+    ("  velocity", "mjTIMER_VELOCITY"),
+    ("  actuation", "mjTIMER_ACTUATION"),
+    ("  constraint solver", "mjTIMER_CONSTRAINT"),
+    ("  advance (integrator)", "mjTIMER_ADVANCE"),
+)
+"""MuJoCo's timers shown, by the part of `mj_step` each times."""
+
+
+def use_c_clock() -> None:
+    """MuJoCo's timers from a C clock (seconds): libgomp's `omp_get_wtime`, or where the machine
+    has no libgomp, Python's `time.perf_counter` (a Python call per timer: the timers then
+    include it)."""
+    try:
+        mujoco.set_mjcb_time(ctypes.CDLL("libgomp.so.1").omp_get_wtime)
+    except OSError:
+        mujoco.set_mjcb_time(time.perf_counter)
+
+
+def phase_of(ctrl: Any) -> str:
+    """The walking controller's phase as a support: double (or any other controller), single."""
+    machine = getattr(ctrl, "machine", None)
+    if machine is None or machine.phase.name == "DOUBLE_SUPPORT":
+        return "double"
+    return "single"
+
+
+def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> dict[str, Any]:
+    """One run of the scenario, each part of each control period timed."""
+    from biped_sim.settings import load_settings
+    from biped_sim.sim.stepper import Stepper, build
+
+    scenario, controller, _, _ = load_settings(scenario_name, {"seconds": seconds} | overrides)
+    plant, ctrl, robot = build(scenario, controller)
+    stepper = Stepper(plant, robot.rate_hz)
+    model, data = plant.model, plant.data
+    nsteps = round(seconds * robot.rate_hz)
+    plant.start_recording(nsteps)
+    parts = {
+        p: np.zeros(nsteps) for p in ("observe", "control", "act", "record", "mj_step", "judge")
+    }
+    iterations: dict[str, list[int]] = {"double": [], "single": []}
+    timers = {name: 0.0 for name, _ in TIMERS}
+    clock = time.perf_counter
+    n = 0
+    for k in range(nsteps):
+        t0 = clock()
+        obs = stepper.observe()
+        t1 = clock()
+        u = ctrl.step(obs)
+        t2 = clock()
+        stepper.act(u)
+        t3 = clock()
+        plant.record(k)
+        t4 = clock()
+        for _ in range(stepper.nsub):
+            mujoco.mj_step(model, data)
+            iterations[phase_of(ctrl)].append(int(data.solver_niter[0]))
+        t5 = clock()
+        stepper.k += 1
+        fell = any(data.warning.number.tolist()) or plant.fallen()
+        t6 = clock()
+        for name, p in zip(
+            parts, (t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4, t6 - t5), strict=True
+        ):
+            parts[name][k] = p
+        n = k + 1
+        if fell:
+            break
+    for name, timer in TIMERS:
+        timers[name] = float(data.timer[getattr(mujoco.mjtTimer, timer)].duration)
+    per = {name: 1e6 * float(v[:n].sum()) / n for name, v in parts.items()}
+    return {
+        "scenario": scenario_name,
+        "periods": n,
+        "substeps": stepper.nsub,
+        "per_period_us": per,
+        "mujoco_per_period_us": {name: 1e6 * v / n for name, v in timers.items()},
+        "iterations": {
+            phase: {
+                "steps": len(its),
+                "mean": statistics.fmean(its) if its else float("nan"),
+                "p95": float(np.percentile(its, 95)) if its else float("nan"),
+            }
+            for phase, its in iterations.items()
+        },
+    }
+
+
+def report(p: dict[str, Any], markdown: bool) -> str:
+    total = sum(p["per_period_us"].values())
+    rows = [(name, us) for name, us in p["per_period_us"].items()]
+    rows += [(f"mj_step: {name.strip()}", us) for name, us in p["mujoco_per_period_us"].items()]
+    its = p["iterations"]
+    head = (
+        f"{p['scenario']}: {p['periods']} control periods of {p['substeps']} physics steps; "
+        f"{total:.1f} us a period; solver iterations a physics step: double support "
+        f"{its['double']['mean']:.2f} (p95 {its['double']['p95']:g}), single support "
+        f"{its['single']['mean']:.2f} (p95 {its['single']['p95']:g})"
+    )
+    lines = [head]
+    if markdown:
+        lines += ["", "| part | us a period | share |", "|---|---|---|"]
+        lines += [f"| {name} | {us:.1f} | {100 * us / total:.0f} % |" for name, us in rows]
+    else:
+        lines += [f"  {name:<40} {us:8.1f} us  {100 * us / total:5.1f} %" for name, us in rows]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--scenario", default="flat")
+    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    ap.add_argument("--markdown", action="store_true", help="the table in Markdown")
+    ap.add_argument("--json", metavar="FILE")
+    args = ap.parse_args()
+    overrides = {}
+    for item in args.set:
+        key, _, value = item.partition("=")
+        overrides[key] = json.loads(value)
+    use_c_clock()
+    profile(args.scenario, 0.1, overrides)  # compiled code loaded (or compiled) first
+    result = profile(args.scenario, args.seconds, overrides)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(result, f, indent=2)
+    print(report(result, args.markdown))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,30 @@
+"""The benchmarks run: the control period's profile on a short walk (its numbers are timings, read
+by a person, not held)."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+from pathlib import Path
+
+BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
+
+
+def _load(name: str) -> object:
+    spec = importlib.util.spec_from_file_location(name, BENCHMARKS / f"{name}.py")
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_the_period_profile_times_every_part() -> None:
+    bench = _load("period_profile")
+    bench.use_c_clock()  # type: ignore[attr-defined]
+    p = bench.profile("flat", 0.2, {})  # type: ignore[attr-defined]
+    assert p["periods"] == 200 and p["substeps"] == 2
+    assert set(p["per_period_us"]) == {"observe", "control", "act", "record", "mj_step", "judge"}
+    assert 0.0 < p["mujoco_per_period_us"]["step"] < p["per_period_us"]["mj_step"]
+    assert p["iterations"]["double"]["steps"] == 400  # 0.2 s: double support only
+    assert "us a period" in bench.report(p, markdown=True)  # type: ignore[attr-defined]
