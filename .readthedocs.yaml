@@ -1,0 +1,16 @@
+# Read the Docs: the same build as .ci/run's (Sphinx, warnings as errors), once the repository is
+# published there.
+version: 2
+build:
+  os: ubuntu-24.04
+  tools:
+    python: "3.11"
+sphinx:
+  configuration: docs/conf.py
+  fail_on_warning: true
+python:
+  install:
+    - method: pip
+      path: .
+      extra_requirements:
+        - docs
