@@ -1,7 +1,7 @@
 """Benchmark: where a control period's time goes (no thresholds; run it, read it).
 
     python benchmarks/period_profile.py [--scenario flat] [--seconds 10] [--set KEY=VALUE ...]
-                                        [--markdown]
+                                        [--markdown] [--json FILE] [--page FILE]
 
 Runs the scenario through the one stepper as `simulate` does, timing each part of every control
 period with `time.perf_counter`: the scenario's forces and the sensors (`observe`), the
@@ -104,7 +104,7 @@ def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> di
         timers[name] = float(data.timer[getattr(mujoco.mjtTimer, timer)].duration)
     per = {name: 1e6 * float(v[:n].sum()) / n for name, v in parts.items()}
     return {
-        "scenario": scenario_name,
+        "scenario": scenario_name + "".join(f" {k}={v}" for k, v in overrides.items()),
         "periods": n,
         "substeps": stepper.nsub,
         "per_period_us": per,
@@ -147,6 +147,9 @@ def main() -> None:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
     ap.add_argument("--markdown", action="store_true", help="the table in Markdown")
     ap.add_argument("--json", metavar="FILE")
+    ap.add_argument(
+        "--page", metavar="FILE", help="write the Markdown table between its period-profile markers"
+    )
     args = ap.parse_args()
     overrides = {}
     for item in args.set:
@@ -158,7 +161,14 @@ def main() -> None:
     if args.json:
         with open(args.json, "w") as f:
             json.dump(result, f, indent=2)
-    print(report(result, args.markdown))
+    text = report(result, args.markdown or args.page is not None)
+    if args.page:
+        from pathlib import Path
+
+        from biped_sim.experiments.markers import write_between_markers
+
+        write_between_markers(Path(args.page), "period-profile", text)
+    print(text)
 
 
 if __name__ == "__main__":
