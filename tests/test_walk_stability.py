@@ -27,7 +27,7 @@ from biped_sim.experiments.held_phases import grid
 from biped_sim.experiments.pool import run_job, run_many
 from biped_sim.experiments.replicas import Spread, replicas, spread
 from biped_sim.robots import load_robot
-from biped_sim.settings import load_controller
+from biped_sim.settings import controller_file
 from biped_sim.sim.model import G
 
 pytestmark = (
@@ -35,7 +35,7 @@ pytestmark = (
 )  # the whole suite runs it; the quick tier (-m "not slow") leaves it out
 
 ROBOT = load_robot()
-WALK = load_controller("walk", {})[0]
+WALK = controller_file("walk", {})[0]
 
 
 def held(phase: str) -> tuple[object, float]:

@@ -17,8 +17,7 @@ from typing import Any
 from biped_sim.config import apply_overrides, read_toml, resolve, validate
 from biped_sim.paths import SCENARIO_DIR
 from biped_sim.scenario import RUN_FLAGS, Scenario
-from biped_sim.settings import check_scenario
-from biped_sim.settings import load_controller as _load_controller
+from biped_sim.settings import check_scenario, controller_file
 from biped_sim.sim.run import RunResult
 from biped_sim.sim.run import simulate as _simulate
 
@@ -40,7 +39,7 @@ def load_scenario(
 
 def load_controller(name_or_path: str | Path, overrides: dict[str, Any] | None = None) -> Any:
     """A controller file (a name in `controllers/` or a path) with dotted-key `overrides`."""
-    return _load_controller(str(name_or_path), overrides or {})[0]
+    return controller_file(str(name_or_path), overrides or {})[0]
 
 
 def simulate(scenario: Scenario, controller: Any = None, *, progress: bool = False) -> RunResult:

@@ -86,7 +86,7 @@ def check_scenario(scenario: Scenario, source: str) -> None:
                 )
 
 
-def load_controller(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
+def controller_file(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
     """Read and validate a controller file alone, with dotted-key overrides applied."""
     path = resolve(name, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_controller(path), overrides, str(path))

@@ -11,7 +11,7 @@ from biped_sim.cli.common import say, vector
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import write_json
-from biped_sim.settings import load_controller
+from biped_sim.settings import controller_file
 
 
 def stability_controller(
@@ -23,7 +23,7 @@ def stability_controller(
     overrides: dict[str, Any] = {f"{gains_key}.{k}": v for k, v in gains.items()}
     if args.gravity:
         overrides["gravity"] = args.gravity
-    controller, path = load_controller(args.controller or default, overrides)
+    controller, path = controller_file(args.controller or default, overrides)
     if not isinstance(controller, kind):
         raise ConfigError(str(path), "type", f"expected {expected} (got {controller.type!r})")
     return controller, path
