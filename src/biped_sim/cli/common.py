@@ -90,8 +90,6 @@ def check_outputs(args: argparse.Namespace) -> None:
     if getattr(args, "out", None) is not None:
         check_output("--out", args.out, directory=True)
     if getattr(args, "page", None) is not None:
-        from biped_sim.experiments.markers import check_markers
-
         if args.page:
             check_output("--page", args.page)
         names = [args.marker or args.command]
@@ -101,8 +99,7 @@ def check_outputs(args: argparse.Namespace) -> None:
             from biped_sim.experiments.frontier import SUMMARIES, layouts
 
             names = [*layouts(), *SUMMARIES]
-        for name in names:
-            check_markers("--page", page_for(args, name), name)
+        check_pages(args, names)
 
 
 def page_for(args: argparse.Namespace, name: str) -> Path:
@@ -127,12 +124,12 @@ def spec_markers(args: argparse.Namespace, spec: Any) -> list[str]:
     return [args.marker or spec.path.stem]
 
 
-def check_spec_markers(args: argparse.Namespace, spec: Any) -> None:
-    """Before the runs: --page holds every marker `sweep` will write for `spec`."""
+def check_pages(args: argparse.Namespace, names: list[str]) -> None:
+    """Before the runs: with --page, each marker of `names` stands on its page (`page_for`)."""
     from biped_sim.experiments.markers import check_markers
 
     if args.page is not None:
-        for name in spec_markers(args, spec):
+        for name in names:
             check_markers("--page", page_for(args, name), name)
 
 

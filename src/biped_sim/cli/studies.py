@@ -7,9 +7,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import check_spec_markers, page_for, say, sets, write_table
+from biped_sim.cli.common import check_pages, say, sets, spec_markers, write_table
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.markers import check_markers
 from biped_sim.outputs import check_output, write_json
 from biped_sim.settings import load_settings
 
@@ -71,7 +70,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             raise ConfigError(
                 f"--{flag}", getattr(args, flag), "expected with a spec that names an analysis"
             )
-    check_spec_markers(args, spec)
+    check_pages(args, spec_markers(args, spec))
     drawn = analysis is not None and analysis.figure is not None  # --plot: the analysis's figure
     axes, measure = _heat_map_flags(args, spec, drawn)
     path, made = run_sweep(spec, Path(args.out), args.workers, args.scheduler, not args.quiet)
@@ -101,9 +100,7 @@ def _study(args: argparse.Namespace, path: Path) -> int:
             )
     saved = Path(args.out) / f"{path.stem}.json"
     check_output("--out", saved)
-    if args.page is not None:
-        name = args.marker or path.stem
-        check_markers("--page", page_for(args, name), name)
+    check_pages(args, [args.marker or path.stem])
     study = STUDIES[spec.analysis]
     if saved.is_file():
         out = study.rejudge(saved_study(saved, spec))
