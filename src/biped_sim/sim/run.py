@@ -94,12 +94,12 @@ def simulate(
             watch(run_series(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
         if stepper.advance() != "ok":
             break
-        if k == 0 and notice is not None and bar is not None:
-            notice.cancel()
-            bar.set_postfix_str("")
         if bar is not None and k % 100 == 0:
+            if k == 0:
+                compiled(bar, notice)
             bar.update(round(min(100, nsteps - k) / rate_hz, 3))
     if bar is not None:
+        compiled(bar, notice)  # also where the run ended in its first step
         bar.close()
     n = k + 1
     series = run_series(buffers, probes, spec, slice(0, n)) | plant.truth(n)
@@ -138,6 +138,13 @@ def compiling_notice(bar: Any) -> threading.Timer | None:
     timer.daemon = True
     timer.start()
     return timer
+
+
+def compiled(bar: Any, notice: threading.Timer | None) -> None:
+    """The first control step is done: no `COMPILING` notice (cancelled, or cleared)."""
+    if notice is not None:
+        notice.cancel()
+    bar.set_postfix_str("")
 
 
 def split_columns(
