@@ -98,20 +98,19 @@ def _number(x: float) -> str:
 
 
 def _bounds(field: Any) -> str:
-    out = []
-    for item in field.metadata:
-        out += [
-            f"{sym} {_number(getattr(item, a))}"
-            for kind, a, sym in BOUNDS
-            if isinstance(item, kind)
-        ]
-    lengths = [m for m in field.metadata if isinstance(m, MinLen | MaxLen)]
-    if {type(m) for m in lengths} == {MinLen, MaxLen}:
-        low = next(m.min_length for m in lengths if isinstance(m, MinLen))
-        high = next(m.max_length for m in lengths if isinstance(m, MaxLen))
+    meta = field.metadata
+    out = [
+        f"{sym} {_number(getattr(m, a))}"
+        for m in meta
+        for kind, a, sym in BOUNDS
+        if isinstance(m, kind)
+    ]
+    low = next((m.min_length for m in meta if isinstance(m, MinLen)), 0)
+    high = next((m.max_length for m in meta if isinstance(m, MaxLen)), None)
+    if high is not None:
         out.append(f"{low} items" if low == high else f"{low}-{high} items")
-    elif lengths and isinstance(lengths[0], MinLen) and lengths[0].min_length:
-        out.append(f"length >= {lengths[0].min_length}")
+    elif low:
+        out.append(f"length >= {low}")
     return ", ".join(out)
 
 

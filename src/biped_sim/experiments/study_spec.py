@@ -53,15 +53,16 @@ def load_study(path: Path, sets: dict[str, Any] | None = None) -> StudySpec:
     data: StudyFile = validate(StudyFile, read_layered(path, SWEEP_DIR, "sweep spec"), source)
     schema = STUDIES[data.analysis].plan
     try:
-        validate(schema, data.study, source)
+        plan = validate(schema, data.study, source)
     except ConfigError as e:
         raise ConfigError(source, f"study.{e.key}" if e.key else "study", e.expected) from None
-    for key, value in (sets or {}).items():
+    for key, value in (sets or {}).items():  # each alone, so that an error names its key
         try:
             validate(schema, data.study | {key: value}, "--set")
         except ConfigError as e:
             raise ConfigError("--set", key, e.expected) from None
-    plan = validate(schema, data.study | (sets or {}), "--set")
+    if sets:
+        plan = validate(schema, data.study | sets, "--set")
     return StudySpec(path, data.analysis, plan)
 
 
@@ -76,7 +77,7 @@ def saved_study(path: Path, spec: StudySpec) -> dict[str, Any]:
         raise ConfigError(str(path), None, f"expected a study's JSON ({e})") from None
     if not isinstance(out, dict) or not {"plan", "rows", "replicas"} <= out.keys():
         raise ConfigError(str(path), None, "expected a study written by `biped-sim sweep`")
-    if out["plan"] != json.loads(json.dumps(spec.plan.model_dump())):
+    if out["plan"] != spec.plan.model_dump(mode="json"):
         raise ConfigError(
             str(path),
             "plan",
