@@ -35,11 +35,11 @@ def test_stationary_posture_of_eq15(pendulum_params: PendulumParams, fx: float, 
 
 def test_eq2_settles_faster_than_eq1_after_a_force_step() -> None:
     """The same gains and force step (3 N at 1 s); settling to 5 % of the change in theta, to the
-    README's 0.1 s."""
+    claims page's 0.1 s."""
     eq2 = run_scenario("pendulum")
     eq1 = run_scenario("pendulum_no_gravity")
     assert eq2.outcome == eq1.outcome == "ok"
     assert eq2.summary.final.theta_deg == pytest.approx(eq1.summary.final.theta_deg, abs=0.05)
-    # README: 3.0 s and 23.3 s (7.8 x slower)
+    # the claims page: 3.0 s and 23.3 s (7.8 x slower)
     assert eq2.summary.settling_s == pytest.approx(3.0, abs=0.05)
     assert eq1.summary.settling_s == pytest.approx(23.3, abs=0.1)

@@ -55,7 +55,7 @@ def choose_gl() -> None:
 
 def skip_gl() -> None:
     """For a command that draws nothing: where the user left `MUJOCO_GL` unset and MuJoCo is not
-    imported yet, `disable`, so that importing it loads no OpenGL library (0.4-0.7 s here)."""
+    imported yet, `disable`, so that importing it loads no OpenGL library."""
     if USER_GL is None and "mujoco" not in sys.modules:
         os.environ["MUJOCO_GL"] = "disable"
 

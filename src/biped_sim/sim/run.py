@@ -126,7 +126,7 @@ def progress_bar(seconds: float, names: tuple[str, str]) -> Any:
 
 COMPILING = "compiling the controllers: once, then cached"
 """What the progress bar says while the first control step waits for numba (a fresh install, or
-a changed source): about 15 s."""
+a changed source)."""
 
 
 def compiling_notice(bar: Any) -> threading.Timer | None:
