@@ -152,7 +152,7 @@ def test_the_default_physics_walks_as_the_reference_within_the_studys_tolerances
 
 
 def test_the_readmes_table_is_the_saved_studys_judged_today() -> None:
-    """README's convergence table (all but the timings) and the numbers its text quotes, from
+    """The docs' convergence table (all but the timings) and the numbers its text quotes, from
     docs/convergence.json: the MJCF's 0.5 ms elliptic physics is the only candidate cheaper
     than the reference within tolerance."""
     root = Path(__file__).resolve().parents[1]

@@ -4,7 +4,7 @@ their endpoints.
 Each case is one cell of a frontier table on its page: the run it names is made from its spec
 in `sweeps/` (the same overrides a sweep runs), all in one process pool, and must read as the
 cell does: the same verdict ("walks", "no fall (speed)", "fell"), a distance within 5 %, a fall
-within 0.5 s; where the README's text quotes a run's steps, those within 2, and its other
+within 0.5 s; where the docs' text quotes a run's steps, those within 2, and its other
 quoted figures within the bands beside them.
 """
 
@@ -125,7 +125,7 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "default, 2 N s forward at 5.25 s": ("robust-push", ("walk", "2 N s forward"), "5.25", {}),
     "default, 1 kg down": ("robust-payload", ("walk", "-5"), "1", {}),
 }
-"""The cells held, with the figures the README's text quotes for them."""
+"""The cells held, with the figures the docs' text quotes for them."""
 LAYOUTS = layouts()
 
 
@@ -210,7 +210,7 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
         )
 
 
-EDGES = [  # README, Frontier: (controller, slope, replicas that walk, the first and last fall [s])
+EDGES = [  # docs, Frontier: (controller, slope, replicas that walk, the first and last fall [s])
     ("walk", -8.0, 0, (4.6, 10.9)),
     ("walk", -7.0, 8, None),
     ("walk", 15.0, 8, None),
@@ -223,7 +223,7 @@ EDGES = [  # README, Frontier: (controller, slope, replicas that walk, the first
 
 
 def test_the_slopes_limits_over_replicas() -> None:
-    """README, Frontier: 8 replicas of each limit's cell and the next (60 s): the walks that
+    """docs, Frontier: 8 replicas of each limit's cell and the next (60 s): the walks that
     meet the criterion (+-1) and the falls' first and last moments (+-0.5 s)."""
     jobs = [
         job
@@ -257,7 +257,7 @@ def test_the_tables_command_checks_its_results_before_writing(
 
 
 def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None:
-    """README, Why the cross-slopes drift: `walk_reach` on +5 degrees, cross-slope +5, 20 s."""
+    """docs, Why the cross-slopes drift: `walk_reach` on +5 degrees, cross-slope +5, 20 s."""
     scenario = load_scenario("flat", seconds=20.0, slope=5.0, cross_slope=5.0)
     d = simulate(scenario, load_controller("walk_reach")).series
     w, x, y, z = d["qpos"][:, 3:7].T
@@ -277,7 +277,7 @@ def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None
 
 
 def test_the_sagittal_law_finds_the_slope_over_tens_of_seconds() -> None:
-    """README, Frontier: `walk_reach` on +17 degrees, the torso's pitch (world, + forward) over
+    """docs, Frontier: `walk_reach` on +17 degrees, the torso's pitch (world, + forward) over
     5 s windows: tilted back with the floor at first, upright by the end of the 60 s."""
     d = simulate(load_scenario("flat", slope=17.0), load_controller("walk_reach")).series
     t, pitch = d["time"], d["pitch"]

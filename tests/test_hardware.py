@@ -1,6 +1,6 @@
-"""The scenario's `hardware` keys (README: How real it is): each reaches the model or the sensors
+"""The scenario's `hardware` keys (docs: How real it is): each reaches the model or the sensors
 as stated; off, as by default, the robot is the MJCF's and the sensors the simulator's; the
-default gait walks geared with a 2 ms latency (the README's row, within the bands of
+default gait walks geared with a 2 ms latency (the docs' row, within the bands of
 tests/test_readme.py)."""
 
 from __future__ import annotations
@@ -204,7 +204,7 @@ def test_the_sensor_keys_reach_the_observation() -> None:
 
 
 def test_geared_with_a_2ms_latency_walks_as_the_readme_says() -> None:
-    """The README's `walks-real` row for flat ground without noise: 60 s, geared, 2 ms."""
+    """The the docs' `walks-real` row for flat ground without noise: 60 s, geared, 2 ms."""
     cells = next(c for c in table("walks-real") if c[:2] == ["+0", "no noise, 25 Hz filter"])
     sets = {"hardware.actuators": "geared", "hardware.latency_s": 0.002}
     s = run_job(("flat", sets, None)).summary

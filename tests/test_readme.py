@@ -7,7 +7,7 @@ must be exactly what `biped-sim sweep ablation` writes.
 Bands, for runs that walked: steps +-2, distance and speed within 5 %, lateral drift within 1
 percentage point of the distance, swing clearance +-1 mm, saturation +-0.05 points, the
 double-support CoP RMS error +-1.5 mm and its lag +-10 ms; for runs that fell, the outcome word
-(the moment of a fall with noise and the filter off is chance: README, Walking), elsewhere the
+(the moment of a fall with noise and the filter off is chance: docs, Walking), elsewhere the
 moment within 0.5 s; Fig. 1's RMS differences: the CoP's +-1 mm, the joints' +-0.2 degree.
 """
 
@@ -53,7 +53,7 @@ STUDIES = {
     "ablation-cop": ("ablation", {"sagittal.mode": "cop"}),
     "departures": ("departures", {}),
 }
-"""The README's tables that specs with an analysis write: (spec, `--set` values)."""
+"""The the docs' tables that specs with an analysis write: (spec, `--set` values)."""
 
 
 def study(name: str) -> SweepSpec:
@@ -201,7 +201,7 @@ def test_the_departures_table_holds(runs: dict[str, Any]) -> None:
 
 
 def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
-    """README, the ablation: in single support `W P_y = 1.05 (-tau) + c` on the true cells
+    """docs, the ablation: in single support `W P_y = 1.05 (-tau) + c` on the true cells
     (r^2 0.95-0.97), 1.03 through the filter (r^2 0.86-0.88); the correlation of `M g P_CoP`
     with the model's term 0.47 and 0.40 on the left and right feet (true cells), 0.57 and 0.50
     (filtered); a 20 s flat walk. Bands: the slope +-0.03, r^2 +-0.03, the correlation +-0.05."""
@@ -230,7 +230,7 @@ def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
 
 
 def test_the_controller_enters_single_support_before_the_old_sole_lifts() -> None:
-    """README, the plot at the top: the controller's single support starts a median 75 ms
+    """docs, the plot at the top: the controller's single support starts a median 75 ms
     (56-82 ms) before the true lift-off of the old support sole; a 20 s flat walk. Band: the
     median +-10 ms."""
     s = run_job(("flat", {"seconds": 20.0}, None)).series
@@ -247,7 +247,7 @@ def test_the_controller_enters_single_support_before_the_old_sole_lifts() -> Non
 def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
     cutoff_hz: float, first: float, last: float
 ) -> None:
-    """README, the ablation: `M g P_CoP` low-passed at 2, 5 and 20 Hz falls on flat ground in
+    """docs, the ablation: `M g P_CoP` low-passed at 2, 5 and 20 Hz falls on flat ground in
     8 of 8 replicas, at 5.6-12.2, 1.5 and 1.2-2.3 s (each end +-0.5 s)."""
     falls = spread(("flat", {"gravity": "cop", "gravity_cop_cutoff_hz": cutoff_hz}, None)).falls
     assert len(falls) == 8, falls
@@ -255,7 +255,7 @@ def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
 
 
 def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
-    """README, Faults: each fault's outcome word, its steps +-2 and distance within 5 %; the
+    """docs, Faults: each fault's outcome word, its steps +-2 and distance within 5 %; the
     first run of the spec is the walk without a fault."""
     rows = table("faults")
     results = runs["faults"][1:]
@@ -269,7 +269,7 @@ def test_the_faults_table_holds(runs: dict[str, Any]) -> None:
 
 @pytest.mark.parametrize("cell, stop", [("left_sole_front_outer", 6), ("right_sole_rear_inner", 7)])
 def test_a_stuck_cell_stops_the_walk_in_most_replicas(cell: str, stop: int) -> None:
-    """README, Faults: of 8 replicas of the stuck cell's 20 s walk, 6 (left front outer) and 7
+    """docs, Faults: of 8 replicas of the stuck cell's 20 s walk, 6 (left front outer) and 7
     (right rear inner) stop stepping (fewer than 10 steps), the others walk (+-1)."""
     stuck = {"seconds": 20.0, "faults": [{"cell": cell, "kind": "stuck", "start_s": 5.0}]}
     runs = spread(("flat", stuck, None)).results
@@ -278,7 +278,7 @@ def test_a_stuck_cell_stops_the_walk_in_most_replicas(cell: str, stop: int) -> N
 
 
 def test_the_steep_slopes_table_holds(runs: dict[str, Any]) -> None:
-    """README, claim 6: every row of the steep-slope table (`sweeps/gravity_steep.toml`, 30 s
+    """docs, claim 6: every row of the steep-slope table (`sweeps/gravity_steep.toml`, 30 s
     walks): 'walks' with its distance within 5 %, or 'fell' within 0.5 s."""
     rows = table("gravity-steep")
     header = pages.block("gravity-steep").strip().splitlines()[0]
@@ -300,7 +300,7 @@ RAW, LOW_PASS, NONE = "cop (paper's M g P_CoP)", "cop, 0.5 Hz low-pass", "none (
 
 
 def kf_map_cell(params: dict[str, Any]) -> bool:
-    """The kf maps' cells the README states apart (every cell that falls, and +10 degrees without
+    """The kf maps' cells the docs state apart (every cell that falls, and +10 degrees without
     single support's integral); the cells that walk are the maps' and the steep table's
     remainder."""
     kf = params.get("single_support.balance.kf", params.get("double_support.balance.kf"))
@@ -320,12 +320,12 @@ def kf_map_cell(params: dict[str, Any]) -> bool:
 
 @pytest.mark.parametrize("phase", ["single", "double"])
 def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
-    """README, claim 6's kf maps (30 s walks): the raw M g P_CoP falls in every cell within
+    """docs, claim 6's kf maps (30 s walks): the raw M g P_CoP falls in every cell within
     2.1 s; four times the default kf falls with every form (single support 1.0-1.2 s, double
     1.2-2.3 s); -10 degrees falls everywhere (1.0-5.2 s); the low-passed form without single
     support's integral (kf 0, 0.25 x) falls on every slope (3.4-6.9 s); at +10 degrees without
     single support's integral `model` and `none` walk 1.33 m (5 %). Fall moments are the
-    README's, to its one decimal."""
+    the docs', to its one decimal."""
     name = f"gravity_kf_{phase}"
     key = f"{phase}_support.balance.kf"
     for params, result in zip(runs[f"{name}-params"], runs[name], strict=True):
@@ -354,7 +354,7 @@ def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
 def test_without_gravity_compensation_a_weak_integral_scuffs_in_some_replicas(
     slope: float, walk: int
 ) -> None:
-    """README, claim 6's kf maps: `none` at 0.25 times single support's kf, 30 s on -5 and 0
+    """docs, claim 6's kf maps: `none` at 0.25 times single support's kf, 30 s on -5 and 0
     degrees, meets the criterion in 6 and 7 of 8 replicas (+-1); the others scuff."""
     sets = {"gravity": "none", "single_support.balance.kf": -37.5, "seconds": 30.0}
     runs = spread(("flat", sets | {"slope_deg": slope}, None)).results
@@ -363,7 +363,7 @@ def test_without_gravity_compensation_a_weak_integral_scuffs_in_some_replicas(
 
 
 def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:
-    """README, the option: from 10 s on, with `square` soles the torso leans 5.7-6.4 degrees
+    """docs, the option: from 10 s on, with `square` soles the torso leans 5.7-6.4 degrees
     downhill on +-5 degrees; with `cop` it is within 0.9-1.1 degree of the vertical on all three
     grounds and the mean left ankle pitch is +3.95, -1.11 and -6.35 degrees on -5, 0 and +5
     (bands: +-0.5 degree)."""

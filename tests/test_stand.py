@@ -15,7 +15,7 @@ pytestmark = (
 
 @pytest.mark.parametrize("slope_deg", [0.0, 5.0, -5.0, 15.0, -15.0])
 def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
-    """README: one controller file stands still 30 s on flat ground, +-5 and +-15 degrees."""
+    """docs: one controller file stands still 30 s on flat ground, +-5 and +-15 degrees."""
     result = run_scenario("stand", slope_deg=slope_deg)
     s = result.summary
     assert result.outcome == "ok" and s.sim_s == pytest.approx(30.0, abs=0.01)
@@ -24,8 +24,8 @@ def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
     assert s.load_sum_n == pytest.approx(
         s.model["weight_n"] * math.cos(math.radians(slope_deg)), rel=0.005
     )
-    # Still: the torso moved under 0.05 mm over the last 25 s (README: 0.007 mm on +-5 degrees,
-    # 0.024 on +-15), and the true CoP sits at P_d = 0 between the soles (README: 1e-5 mm).
+    # Still: the torso moved under 0.05 mm over the last 25 s (docs: 0.007 mm on +-5 degrees,
+    # 0.024 on +-15), and the true CoP sits at P_d = 0 between the soles (docs: 1e-5 mm).
     assert s.torso_drift_mm < 0.05
     assert np.abs(s.final.cop_mm).max() < 1e-4
     # The torso ends 1.32 degree from the vertical on +-5 degrees, 3.91 on +-15 (+-0.05).

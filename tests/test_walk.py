@@ -1,4 +1,4 @@
-"""Walking behaviour beyond the README's tables (tests/test_readme.py holds those): noise without
+"""Walking behaviour beyond the docs' tables (tests/test_readme.py holds those): noise without
 the filter, determinism."""
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ from conftest import run_scenario
 @pytest.mark.slow
 def test_noise_without_the_filter_makes_it_fall() -> None:
     """The paper: "the robot still sometimes fell over because of high-frequency noise in the
-    load cell signals"; the same 1 N noise with the 25 Hz filter off. README: on flat ground
+    load cell signals"; the same 1 N noise with the 25 Hz filter off. docs: on flat ground
     seeds 1-8 all fall within 30 s, at 2.1-13.6 s (band: 1.6-14.1 s)."""
     runs = [
         run_scenario("flat", noise_n=1.0, seed=seed, filter__cutoff_hz=0.0, seconds=30.0)

@@ -175,7 +175,7 @@ def test_kf_interval_edges() -> None:
 def test_the_default_gains_operating_points_and_windows(
     phase: str, q_deg: float, inertia: float, a: float, b: float, lo: float
 ) -> None:
-    """The README's numbers: the model at the nominal P_d, the window of the file's kp, kd and
+    """The the docs' numbers: the model at the nominal P_d, the window of the file's kp, kd and
     where kf -150 N/s sits in it (within 0.1 % of each)."""
     r = analyse(ROBOT, WALK, phase)
     assert r.stable
@@ -189,7 +189,7 @@ def test_the_default_gains_operating_points_and_windows(
 def test_the_windows_against_held_phases(phase: str, agree: int) -> None:
     """32 triples per phase (experiments.held_phases): every one outside the window fails to
     settle; inside, the disagreements lie in the lowest 40 % of the window (the weakly damped
-    pair near kf = lo, where the soles reach their edges), and their number is as the README
+    pair near kf = lo, where the soles reach their edges), and their number is as the docs
     says."""
     rows = grid(WALK, phase)
     outside = [run for f, report, run in rows if not report.stable]
@@ -220,7 +220,7 @@ def test_tuning_leaves_a_walk_bit_identical_where_kf_is_inside() -> None:
     np.testing.assert_array_equal(off.series["qpos"], on.series["qpos"])
 
 
-FALLS = [  # README, Frontier: (cell, (the first and last fall of its 8 replicas within 12 s [s]))
+FALLS = [  # docs, Frontier: (cell, (the first and last fall of its 8 replicas within 12 s [s]))
     ({"payload_kg": 0.82, "slope_deg": -5.0}, (4.8, 5.5)),
     ({"slope_deg": -8.0}, (4.6, 10.9)),
     ({"slope_deg": 16.0}, (3.2, 4.1)),
@@ -232,9 +232,9 @@ FALLS = [  # README, Frontier: (cell, (the first and last fall of its 8 replicas
 
 
 def test_tuning_changes_none_of_the_frontiers_falls() -> None:
-    """README, Frontier: the tuned default ends as the untuned one at the frontier's cells that
+    """docs, Frontier: the tuned default ends as the untuned one at the frontier's cells that
     fall early (0.82 kg on -5 degrees, slopes -8 and +16, 1.5 N s to the right at 5.5 s): each
-    of 8 replicas falls within 12 s, the first and last fall within 0.5 s of the README's, and
+    of 8 replicas falls within 12 s, the first and last fall within 0.5 s of the docs', and
     tuned bit for bit as untuned."""
     jobs = [
         job
@@ -257,7 +257,7 @@ def test_tuning_changes_none_of_the_frontiers_falls() -> None:
     [(0.0, -445.5, -260.2), (1.0, -369.6, -203.6), (1.5, -343.6, -184.9), (3.0, -288.8, -146.8)],
 )
 def test_the_windows_shrink_with_a_payload(payload: float, double: float, single: float) -> None:
-    """The README's lo at each payload, within 0.1 %."""
+    """The the docs' lo at each payload, within 0.1 %."""
     for phase, lo in (("double", double), ("single", single)):
         assert analyse(ROBOT, WALK, phase, payload_kg=payload).kf_window[0] == pytest.approx(
             lo, rel=1e-3
