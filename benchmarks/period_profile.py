@@ -73,7 +73,6 @@ def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> di
         p: np.zeros(nsteps) for p in ("observe", "control", "act", "record", "mj_step", "judge")
     }
     iterations: dict[str, list[int]] = {"double": [], "single": []}
-    timers = {name: 0.0 for name, _ in TIMERS}
     clock = time.perf_counter
     n = 0
     for k in range(nsteps):
@@ -100,8 +99,7 @@ def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> di
         n = k + 1
         if fell:
             break
-    for name, timer in TIMERS:
-        timers[name] = float(data.timer[getattr(mujoco.mjtTimer, timer)].duration)
+    timers = {name: float(data.timer[getattr(mujoco.mjtTimer, t)].duration) for name, t in TIMERS}
     per = {name: 1e6 * float(v[:n].sum()) / n for name, v in parts.items()}
     return {
         "scenario": scenario_name + "".join(f" {k}={v}" for k, v in overrides.items()),
