@@ -29,6 +29,9 @@ SOURCES = (
     "robots/__init__.py",
     "robots/biped/biped.xml",
     "sim/sensing.py",
+    "sim/native.py",
+    "sim/periods.py",
+    "robots/biped/plant.py",
     "control/kinematics.py",
     "control/laws.py",
     "control/stability.py",
@@ -38,6 +41,8 @@ SOURCES = (
     "control/walk/phases.py",
     "control/walk/stability.py",
     "control/walk/keeping.py",
+    "control/walk/gait.py",
+    "control/walk/controller.py",
     "control/stand/controller.py",
     "control/pendulum/controller.py",
 )

@@ -4,8 +4,8 @@ This is what the real robot knows of itself: its own links and masses, and the s
 angles. The free joint is held at the identity, so every position here is in the torso frame;
 a `SoleFrame` re-expresses them in a sole's frame. Nothing here knows the floor.
 
-MuJoCo does the forward kinematics (`mj_kinematics`, `mj_comPos` on a private `MjData`). The
-geometry on its arrays is compiled (`biped_sim.jit`): as Python, a walking step's few hundred
+MuJoCo does the forward kinematics (`mj_kinematics`, `mj_comPos` on a private `MjData`, called
+from compiled code by address: `sim.native`, `forward`). The geometry on its arrays is compiled (`biped_sim.jit`): as Python, a walking step's few hundred
 float operations on 3-vectors cost some 20 us, compiled about 1. The compiled functions take the
 pose, MuJoCo's arrays (`Kinematics.pose`), and the tree, the model's constants
 (`Kinematics.tree`), as plain tuples (numba receives them faster than named ones), read by the
@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 
 from biped_sim.jit import njit
+from biped_sim.sim import native
 from biped_sim.sim.model import CELLS
 
 Vec = tuple[float, float, float]
@@ -188,11 +189,31 @@ def com_rate(
     return (x / mass, y / mass, z / mass)
 
 
+class Native(NamedTuple):
+    """What `forward` needs of a `Kinematics`: MuJoCo's functions, the model's and data's
+    addresses (`sim.native`), the data's qpos and where the hinges start in it."""
+
+    functions: tuple[int, ...]
+    model: int
+    data: int
+    qpos: np.ndarray
+    start: int
+
+
+@njit
+def forward(kin: Native, motor_q: np.ndarray) -> None:
+    """The pose from the six motor angles: the hinges set (`set_hinges`), then MuJoCo's
+    `mj_kinematics` and `mj_comPos` (the subtree CoMs)."""
+    set_hinges(kin.qpos, kin.start, motor_q)
+    native.call(kin.functions[native.MJ_KINEMATICS], kin.model, kin.data)
+    native.call(kin.functions[native.MJ_COMPOS], kin.model, kin.data)
+
+
 class Kinematics:
     """Forward kinematics from the motor encoders on a private `MjData` of the robot-only model.
 
     `update` (or `set_joints`) runs MuJoCo's kinematics; `pose` and `tree` are what the compiled
-    functions above read.
+    functions above read, `native` what `forward` reads.
     """
 
     def __init__(self, model: mujoco.MjModel) -> None:
@@ -237,11 +258,17 @@ class Kinematics:
         )
         self.pose = tuple(getattr(self.data, name) for name in POSE)  # views, set in place
         self._qpos = self.data.qpos
+        self.native = Native(
+            native.functions(),
+            native.address(model),
+            native.address(self.data),
+            self._qpos,
+            self.hinges.start,
+        )
 
     def update(self, motor_q: np.ndarray) -> None:
-        """Set the pose from the six motor angles."""
-        set_hinges(self._qpos, self.hinges.start, motor_q)
-        self._forward()
+        """Set the pose from the six motor angles (`forward`)."""
+        forward(self.native, motor_q)
 
     def set_joints(self, q: np.ndarray) -> None:
         """Set the pose from the eight hinge angles (qpos order, see `joint_angles`)."""

@@ -8,6 +8,8 @@ sensors) into preallocated rows, and `truth` derives the series from them after 
 
 from __future__ import annotations
 
+from typing import Any
+
 import mujoco
 import numpy as np
 
@@ -115,10 +117,21 @@ class Plant:
     def fallen(self) -> bool:
         raise NotImplementedError
 
+    def fall_test(self) -> Any:
+        """The fall test's arrays for compiled code (`sim.periods.compiled_fall`); None: the
+        plant has no compiled fall test."""
+        return None
+
     def start_recording(self, steps: int) -> None:
-        """Preallocate `steps` rows of the raw state."""
-        self.rows = {name: np.empty((steps, *getattr(self.data, name).shape)) for name in self.raw}
-        self._sources = [(self.rows[name], getattr(self.data, name)) for name in self.raw]
+        """Preallocate `steps` rows of the raw state: `rows` by name, and `flat`, each array's
+        rows (steps, size) beside its `MjData` source, flat (views of the same memory)."""
+        sources = [getattr(self.data, name) for name in self.raw]
+        self.flat = tuple((np.empty((steps, a.size)), a.reshape(-1)) for a in sources)
+        self.rows = {
+            name: rows.reshape(steps, *a.shape)
+            for name, a, (rows, _) in zip(self.raw, sources, self.flat, strict=True)
+        }
+        self._sources = [(self.rows[name], a) for name, a in zip(self.raw, sources, strict=True)]
 
     def record(self, k: int) -> None:
         """Copy this instant's raw state into row `k`."""

@@ -16,6 +16,7 @@ from biped_sim.robots import robot_judge
 from biped_sim.scenario import Scenario
 from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.model import physics_of
+from biped_sim.sim.periods import Recording
 from biped_sim.sim.plant import Plant
 from biped_sim.sim.stepper import Stepper, build
 from biped_sim.sim.summary import Summary
@@ -46,6 +47,9 @@ class RunResult:
         """The run met its scenario's success criterion."""
         return self.summary.success
 
+
+CHUNK = 100
+"""Control periods per call of the compiled loop (`Stepper.run`), and per progress bar step."""
 
 Monitor = Callable[[dict[str, np.ndarray]], None]
 """Receives the latest recorded row of every series (a live viewer)."""
@@ -79,8 +83,10 @@ def simulate(
     wall0 = time.perf_counter()
     bar = progress_bar(scenario.seconds, names) if progress else None
     notice = compiling_notice(bar)
-    k = -1
-    for k in range(nsteps):
+    recording = Recording(times, applied, loads, plant.flat, probes)
+    fast = stepper.compile(ctrl, recording) if watch is None else None
+    k = -1 if fast is None else run_compiled(stepper, fast, nsteps, bar, notice)
+    for k in range(nsteps if fast is None else 0):  # the Python loop
         obs = stepper.observe()
         u = stepper.act(ctrl.step(obs))
         times[k] = data.time
@@ -94,10 +100,10 @@ def simulate(
             watch(run_series(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
         if stepper.advance() != "ok":
             break
-        if bar is not None and k % 100 == 0:
+        if bar is not None and k % CHUNK == 0:
             if k == 0:
                 compiled(bar, notice)
-            bar.update(round(min(100, nsteps - k) / rate_hz, 3))
+            bar.update(round(min(CHUNK, nsteps - k) / rate_hz, 3))
     if bar is not None:
         compiled(bar, notice)  # also where the run ended in its first step
         bar.close()
@@ -109,6 +115,21 @@ def simulate(
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
     result.summary.warning = stepper.warning
     return result
+
+
+def run_compiled(stepper: Stepper, fast: Any, nsteps: int, bar: Any, notice: Any) -> int:
+    """`nsteps` periods in compiled code (`Stepper.run`), `CHUNK` a call (the first alone,
+    which may compile); returns the last one run."""
+    start = k = 0
+    while start < nsteps and stepper.outcome == "ok":
+        stop = min(nsteps, start + (CHUNK if start else 1))
+        k = stepper.run(fast, start, stop)
+        if bar is not None:
+            if not start:
+                compiled(bar, notice)
+            bar.update(round((stop - start) / stepper.rate_hz, 3))
+        start = stop
+    return k
 
 
 def progress_bar(seconds: float, names: tuple[str, str]) -> Any:

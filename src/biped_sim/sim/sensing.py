@@ -244,9 +244,10 @@ class Sensors:
         return Observation(data.time, q, qd, load)
 
 
-def first_order(previous: float | None, x: float, cutoff_hz: float, dt: float) -> float:
-    """One step of a first-order low-pass, starting at the first sample."""
-    if previous is None:
+@njit
+def first_order(previous: float, x: float, cutoff_hz: float, dt: float) -> float:
+    """One step of a first-order low-pass, starting at the first sample (`previous` NaN)."""
+    if math.isnan(previous):
         return x
     a = dt / (dt + 1.0 / (2.0 * math.pi * cutoff_hz))
     return previous + a * (x - previous)

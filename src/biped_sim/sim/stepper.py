@@ -1,7 +1,8 @@
 """The one stepper: a run's control periods as the real robot lives them, used by `simulate`,
 the viewer and the Gymnasium environment alike. Each period: `observe` (the scenario's force and
 push applied, the sensors read), `act` (the motors' command), `advance` (the physics, then the
-judge's outcome: the fall test and MuJoCo's divergence check)."""
+judge's outcome: the fall test and MuJoCo's divergence check). `compile` and `run` do the same
+periods in compiled code (`sim.periods`), where the controller and the plant provide it."""
 
 from __future__ import annotations
 
@@ -14,7 +15,19 @@ from biped_sim.control.registry import make
 from biped_sim.robots import plant_class
 from biped_sim.scenario import Scenario
 from biped_sim.scenario import substeps as physics_substeps
+from biped_sim.sim import native
 from biped_sim.sim.controller import Controller, Robot
+from biped_sim.sim.periods import (
+    DIVERGED,
+    FALLS,
+    FELL,
+    STEPS,
+    Forces,
+    Periods,
+    Recording,
+    periods,
+    sensing_of,
+)
 from biped_sim.sim.plant import Plant
 from biped_sim.sim.sensing import Observation
 
@@ -26,11 +39,12 @@ class Stepper:
     until the plant falls or MuJoCo diverges (`fell_at`, the moment; `warning`, MuJoCo's)."""
 
     def __init__(self, plant: Plant, rate_hz: float) -> None:
-        self.plant, self.data = plant, plant.data
+        self.plant, self.data, self.rate_hz = plant, plant.data, rate_hz
         plant.reset()
         self.nsub = substeps(plant, rate_hz)
         self.k = 0  # the control period
-        self.outcome, self.fell_at = "ok", None
+        self.outcome = "ok"
+        self.fell_at: float | None = None
         self.warning: dict[str, Any] | None = None
 
     def observe(self) -> Observation:
@@ -55,6 +69,63 @@ class Stepper:
         elif self.plant.fallen():
             self.outcome, self.fell_at = "fell", self.data.time
         return self.outcome
+
+    def compile(self, controller: Controller, recording: Recording) -> tuple[Periods, Any] | None:
+        """The compiled periods' arrays and the controller's state for `run`, filling
+        `recording`; None where the controller's state or the plant's fall test has no
+        compiled form (`sim.periods`) or a cell is faulty: the Python loop runs those."""
+        state_of = getattr(controller, "compiled_state", None)
+        state, test = state_of() if state_of else None, self.plant.fall_test()
+        if type(state) not in STEPS or type(test) not in FALLS:
+            return None
+        plant, data = self.plant, self.data
+        sensing = sensing_of(plant.sensors, data, len(recording.times))
+        if sensing is None:
+            return None
+        start, stop, push = plant.push
+        forces = Forces(
+            data.xfrc_applied[plant.body_id],
+            plant.force,
+            float(plant.scenario.force_start_s),
+            start,
+            stop,
+            push,
+        )
+        at = native.address(data)
+        p = Periods(
+            native.functions(),
+            native.address(plant.model),
+            at,
+            at + native.time_offset(),
+            self.nsub,
+            forces,
+            sensing,
+            data.ctrl,
+            data.actuator_force,
+            data.warning.number,
+            test,
+            recording,
+            np.empty(len(sensing.q_adr)),
+            np.empty(len(sensing.q_adr)),
+            np.empty(len(sensing.cell_adr)),
+            np.empty(plant.model.nu),
+        )
+        return p, state
+
+    def run(self, compiled: tuple[Periods, Any], start: int, stop: int) -> int:
+        """Control periods `start` to `stop` (exclusive) in compiled code (`compile`), each as
+        `observe`, `act`, `advance` and the recorded row; returns the last one run (where the
+        outcome left "ok", the run ends)."""
+        p, state = compiled
+        k, status = periods(p, state, start, stop)
+        self.k = k + 1
+        if status == DIVERGED:
+            at = float(p.recording.times[k])
+            self.outcome, self.fell_at = "diverged", at
+            self.warning = mujoco_warning(self.data, at)
+        elif status == FELL:
+            self.outcome, self.fell_at = "fell", self.data.time
+        return int(k)
 
 
 def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot]:

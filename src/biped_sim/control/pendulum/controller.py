@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -44,8 +45,8 @@ class PendulumBalance:
         self.dt = 1.0 / s.rate_hz
         self.tau_f = 0.0  # eq. (9): the integral term, kf times the integrand, accumulated
         self.gains: Gains = s.balance
-        self.theta_f: float | None = None  # [rad] the estimated equilibrium (tuning)
-        self.load_sum: float | None = None  # [N]
+        self.theta_f = math.nan  # [rad] the estimated equilibrium (tuning); NaN before one
+        self.load_sum = math.nan  # [N]
         self.law = (s.feedback == "force", GRAVITY.index(s.gravity), s.p_d, p.M, p.L, p.l)
 
     probes = (("tau_f", 0, float), ("kp", 0, float), ("kf", 0, float))

@@ -18,36 +18,31 @@ and the ankle-roll torque is the paper's tau in that sense; a still sole gives P
 eq. (24)'s kf is negative.
 
 Each phase's law is one compiled function (`control.walk.phases`) on the pose MuJoCo's
-kinematics leaves and the settings as tuples of floats; the class keeps the gait's state and the
-phase machine, as Python, and hands each step to the phase's function.
+kinematics leaves and the settings as tuples of floats; the gait's state, the phase machine
+(`gait`) and the glue between them are compiled too (`step`, on a `WalkState`), so that a run's
+control period never returns to Python (`sim.periods`). `WalkBalance` names the state.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import astuple
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from biped_sim.control.kinematics import (
-    LEFT,
-    RIGHT,
-    SIDES,
-    Kinematics,
-)
-from biped_sim.control.walk.gait import Phase, PhaseMachine
+from biped_sim.control.kinematics import LEFT, RIGHT, Kinematics, Native, forward
+from biped_sim.control.walk import gait
+from biped_sim.control.walk.gait import DOUBLE, FALLEN, LEFT_SUPPORT, Machine, PhaseMachine
 from biped_sim.control.walk.keeping import kept_kf, window_table
-from biped_sim.control.walk.params import (
-    Record,
-    laws_of,
-    plain,
-)
+from biped_sim.control.walk.params import Record, laws_of, plain
 from biped_sim.control.walk.phases import U_ROLL, U_SWING, double_support, single_support, switching
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import PHASES, WalkPhase
+from biped_sim.jit import njit
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS, G
+from biped_sim.sim.periods import compiled_step
 from biped_sim.sim.sensing import Observation, first_order
 
 PROBES = (
@@ -63,6 +58,51 @@ PROBES = (
 `p_d` is lateral, in the frame of sole `p_d_sole` (0 left, 1 right): the judge compares the true
 CoP with it there (`metrics.walk_metrics`)."""
 NO_START = (math.nan, math.nan, math.nan)
+# The gait's state, `WalkState.f` and `.i`, by these indices (NaN: no sample yet):
+(
+    INTEGRAL,  # of P_CoP - P_d, eq. (24); reset at every phase change
+    SAG_INTEGRAL,  # of P_CoP,x - P_d,x, eq. (24) on the ankle pitches (reset at phase changes
+    # only with sagittal.reset_integral)
+    SWITCH_COP,  # [m] low-passed lateral CoP for the switching rule
+    SUPPORT_COP,  # [m] low-passed CoP of the support sole (NaN before one)
+    SWING_START,  # [rad] hip_swing at the start of single support
+    LOAD_SUM,  # [N] low-passed, for the tuning
+    P_D_X,  # [m] the sagittal P_d (NaN with the soles held square)
+) = range(7)
+START = slice(7, 10)  # P_d's start, the CoM and its rate (`double_support`'s `start`)
+RECORD = slice(10, 16)  # the last law's `Record`
+FRAME, STARTED = range(2)  # double support's frame (the sole the CoP leaves); START is taken
+
+
+class Gait(NamedTuple):
+    """The glue's settings: the period [s], the weight [N] and mass [kg] of the robot, the
+    switching and start CoPs' cut-offs [Hz], the gain keeping's, and the sagittal reset."""
+
+    dt: float
+    weight: float
+    total_mass: float
+    switch_cutoff_hz: float
+    start_cutoff_hz: float
+    tuning: bool
+    tuning_cutoff_hz: float
+    margin: float
+    reset_integral: bool
+
+
+class WalkState(NamedTuple):
+    """The walk as compiled code takes it: the kinematics (`Native`, `pose`, `tree`), the laws
+    (`plain`), each phase's kf windows by side (`keeping`; double left, right, single left,
+    right), the glue's settings, the phase machine, and the gait's state arrays."""
+
+    kinematics: Native
+    pose: tuple[Any, ...]
+    tree: tuple[Any, ...]
+    laws: tuple[Any, ...]
+    windows: tuple[Any, ...]
+    gait: Gait
+    machine: Machine
+    f: np.ndarray  # (16,) float, by the indices above
+    i: np.ndarray  # (2,) int
 
 
 class WalkBalance:
@@ -80,29 +120,32 @@ class WalkBalance:
         self.machine = PhaseMachine(s, self.weight)
         self.dt = 1.0 / s.rate_hz
         self.laws = laws_of(s)
-        self.plain_laws = plain(self.laws)
-        # Online gain keeping: each phase's kf window by side, tabulated from the own model.
-        self.windows = (
-            {
-                (phase, side): astuple(window_table(robot.model, s, phase, side))
-                for phase in PHASES
-                for side in (LEFT, RIGHT)
-            }
-            if s.tuning.enabled
-            else None
+        f = np.full(RECORD.stop, math.nan)
+        f[[INTEGRAL, SAG_INTEGRAL, SWING_START]] = 0.0
+        f[P_D_X] = sg.p_d_m if sg.mode == "cop" else math.nan
+        f[RECORD] = Record(math.nan, math.nan, math.nan, 1, 0.0, 0.0)
+        self.state = WalkState(
+            self.kin.native,
+            self.kin.pose,
+            self.kin.tree,
+            plain(self.laws),
+            windows(robot, s),
+            Gait(
+                self.dt,
+                self.weight,
+                self.kin.total_mass,
+                s.double_support.switch_cutoff_hz,
+                s.double_support.start_cutoff_hz,
+                s.tuning.enabled,
+                s.tuning.cutoff_hz,
+                s.tuning.margin,
+                sg.reset_integral,
+            ),
+            self.machine.state,
+            f,
+            np.array([RIGHT, 0], dtype=np.int64),
         )
-        self.load_sum: float | None = None  # [N] low-passed, for the tuning
-        self.sag_integral = 0.0  # of P_CoP,x - P_d,x, eq. (24) on the ankle pitches
-        # (reset at phase changes only with sagittal.reset_integral)
-        self.integral = 0.0  # of P_CoP - P_d, eq. (24); reset at every phase change
-        self.frame = "right"  # double support's frame: the sole the CoP leaves
-        self.switch_cop: float | None = None  # low-passed lateral CoP for the switching rule
-        self.support_cop = math.nan  # low-passed CoP of the support sole (NaN before one)
-        self.ds_start: tuple[float, float, float] | None = None  # P_d's start, CoM and its rate
-        self.swing_start = 0.0  # [rad] hip_swing at the start of single support
-        # PROBES after the phase, but p_d_x:
-        self.record = Record(math.nan, math.nan, math.nan, 1, 0.0, 0.0)
-        self.p_d_x = sg.p_d_m if sg.mode == "cop" else math.nan
+        self.row = np.zeros(len(PROBES) + 1)  # the probes' last row (`cop` is two wide)
 
     probes = PROBES
 
@@ -110,101 +153,216 @@ class WalkBalance:
         """What the controller believes, for recording (`PROBES`): the phase, the CoP (x, y),
         P_d [m] and its sole, the sagittal P_d (NaN with the soles held square) [m], the balance
         torque and its gravity term [N m]."""
-        return (self.machine.phase, *self.record[:4], self.p_d_x, *self.record[4:])
+        return tuple(self.row.tolist())
+
+    def compiled_state(self) -> WalkState:
+        """The state the compiled `step` takes: `sim.periods` runs whole periods on it."""
+        return self.state
 
     def step(self, obs: Observation) -> np.ndarray:
-        kin, s, machine = self.kin, self.settings, self.machine
-        q, load = obs.q, obs.load  # the motors'
-        kin.update(q)
-        before = machine.phase
-        target_y = 0.0
-        if before is Phase.DOUBLE_SUPPORT:  # the switching CoP counts in double support only
-            target_y, cop_y = switching(
-                kin.pose, kin.tree, SIDES.index(self.frame), SIDES.index(machine.target), load
-            )
-            self.switch_cop = first_order(
-                self.switch_cop, cop_y, s.double_support.switch_cutoff_hz, self.dt
-            )
-        loads = load.tolist()
-        left, right = sum(loads[:4]), sum(loads[4:])
-        if self.windows is not None:
-            self.load_sum = first_order(self.load_sum, left + right, s.tuning.cutoff_hz, self.dt)
-        cop_y = self.switch_cop or 0.0  # read in double support only
-        if machine.update(obs.time, left, right, cop_y, target_y):
-            self.integral = 0.0
-            if s.sagittal.reset_integral:
-                self.sag_integral = 0.0
-            if machine.phase is Phase.DOUBLE_SUPPORT:
-                self.frame = "left" if before is Phase.LEFT_SUPPORT else "right"
-                self.switch_cop, self.ds_start = None, None
-            else:
-                self.swing_start = float(q[U_SWING])
-        phase = machine.phase
-        if phase is Phase.FALLEN:
-            return np.zeros(len(MOTORS))
-        if phase is Phase.DOUBLE_SUPPORT:
-            if self.ds_start is None:
-                if sum(loads) < 0.5 * self.weight:  # no valid CoP yet: the run's first instant
-                    return np.zeros(len(MOTORS))
-                machine.entered_s = obs.time
-            side, target = SIDES.index(self.frame), SIDES.index(machine.target)
-            elapsed = obs.time - machine.entered_s
-            return self.double(obs, side, target, elapsed, self.ds_start or NO_START)
-        elapsed = obs.time - machine.entered_s
-        u = self.single(obs, SIDES.index(machine.support), elapsed)
-        p_cop = self.record.p_cop
-        self.support_cop = (
-            p_cop
-            if elapsed < self.dt
-            else first_order(self.support_cop, p_cop, s.double_support.start_cutoff_hz, self.dt)
-        )
+        u = np.empty(len(MOTORS))
+        step(self.state, obs.time, obs.q, obs.qd, obs.load, u, self.row)
         return u
+
+    @property
+    def integral(self) -> float:
+        return float(self.state.f[INTEGRAL])
+
+    @property
+    def sag_integral(self) -> float:
+        return float(self.state.f[SAG_INTEGRAL])
 
     def double(
         self, obs: Observation, side: int, target: int, elapsed: float, start: Any
     ) -> np.ndarray:
         """Double support's law (`phases.double_support`) in the `side` sole's frame toward
         `target`, `elapsed` [s] into the phase, from `start` (`NO_START`: the phase's own)."""
-        u, self.ds_start, self.integral, self.sag_integral, self.record = double_support(
-            (self.kin.pose, self.kin.tree, obs.q, obs.qd, obs.load),
-            side,
-            target,
-            elapsed,
-            start,
-            self.support_cop,
-            self.integral,
-            self.sag_integral,
-            self.kept("double", side, obs.q),
-        )
-        return u
+        laws = self.kept("double", side, obs.q)
+        return double(self.state, obs.q, obs.qd, obs.load, side, target, elapsed, start, laws)
 
     def single(self, obs: Observation, support: int, elapsed: float) -> np.ndarray:
         """Single support's law (`phases.single_support`) on the `support` foot, `elapsed` [s]
         into the phase."""
-        u, self.integral, self.sag_integral, self.record = single_support(
-            (self.kin.pose, self.kin.tree, obs.q, obs.qd, obs.load),
-            support,
-            elapsed,
-            self.swing_start,
-            self.integral,
-            self.sag_integral,
-            self.kept("single", support, obs.q),
-        )
-        return u
+        laws = self.kept("single", support, obs.q)
+        return single(self.state, obs.q, obs.qd, obs.load, support, elapsed, laws)
 
     def kept(self, phase: WalkPhase, side: int, q: np.ndarray) -> tuple[Any, ...]:
-        """The laws (`phases.plain`), with tuning the phase's kf kept inside its window at the
-        extra mass the load sum gives and the posture: phi the mean ankle roll (double support),
-        or the support's ankle roll."""
-        if self.windows is None:
-            return self.plain_laws
-        double = phase == "double"
-        kp, kd, kf = (self.laws.double if double else self.laws.single).gains
-        rolls = q[U_ROLL[LEFT]], q[U_ROLL[RIGHT]]
-        posture = (rolls[0] + rolls[1]) / 2 if double else rolls[side]
-        payload = (self.load_sum or self.weight) / G - self.kin.total_mass
-        table = self.windows[(phase, side)]
-        gains = (kp, kd, kept_kf(kf, table, posture, payload, self.settings.tuning.margin))
-        if double:
-            return plain(self.laws._replace(double=self.laws.double._replace(gains=gains)))
-        return plain(self.laws._replace(single=self.laws.single._replace(gains=gains)))
+        """The laws (`phases.plain`), with tuning the phase's kf kept inside its window
+        (`kept`)."""
+        return kept(self.state, phase == "double", side, q)
+
+
+def windows(robot: Robot, s: WalkController) -> tuple[Any, ...]:
+    """Each phase's kf window by side (`keeping.window_table`) with tuning; without, an empty
+    table in each place (never read)."""
+    if not s.tuning.enabled:
+        empty = (np.zeros(2), np.zeros(2), np.zeros((2, 2)), np.zeros((2, 2)))
+        return (empty,) * (len(PHASES) * 2)
+    return tuple(
+        astuple(window_table(robot.model, s, phase, side))
+        for phase in PHASES
+        for side in (LEFT, RIGHT)
+    )
+
+
+@compiled_step(WalkState)
+@njit
+def step(
+    c: WalkState,
+    time: float,
+    q: np.ndarray,
+    qd: np.ndarray,
+    load: np.ndarray,
+    u: np.ndarray,
+    probe: np.ndarray,
+) -> None:
+    """One control period of the walk from an observation: the pose from the encoders, the
+    switching CoP, the phase machine, then the phase's law; the torques into `u` and the
+    probes' row (`PROBES`) into `probe`."""
+    f, i, m, g = c.f, c.i, c.machine, c.gait
+    forward(c.kinematics, q)
+    switch(c, time, q, load)
+    phase = m.i[gait.PHASE]
+    out = np.zeros(len(MOTORS))  # fallen, or no valid CoP yet
+    if phase == DOUBLE:
+        total = 0.0
+        for k in range(len(load)):
+            total += load[k]
+        if i[STARTED] or not total < 0.5 * g.weight:
+            if not i[STARTED]:
+                m.f[gait.ENTERED_S] = time
+            side, target = i[FRAME], m.i[gait.TARGET]
+            elapsed = time - m.f[gait.ENTERED_S]
+            start = (f[7], f[8], f[9]) if i[STARTED] else NO_START
+            laws = kept(c, True, side, q)
+            out = double(c, q, qd, load, side, target, elapsed, start, laws)
+    elif phase != FALLEN:
+        elapsed = time - m.f[gait.ENTERED_S]
+        foot = gait.support(m)
+        out = single(c, q, qd, load, foot, elapsed, kept(c, False, foot, q))
+        p_cop = f[RECORD.start + 1]
+        f[SUPPORT_COP] = (
+            p_cop if elapsed < g.dt else first_order(f[SUPPORT_COP], p_cop, g.start_cutoff_hz, g.dt)
+        )
+    for k in range(len(out)):
+        u[k] = out[k]
+    r = RECORD.start  # the probes: the record around p_d_x
+    probe[0] = m.i[gait.PHASE]
+    probe[1], probe[2], probe[3], probe[4] = f[r], f[r + 1], f[r + 2], f[r + 3]
+    probe[5], probe[6], probe[7] = f[P_D_X], f[r + 4], f[r + 5]
+
+
+@njit
+def switch(c: WalkState, time: float, q: np.ndarray, load: np.ndarray) -> None:
+    """The switching CoP (double support), the load sum (tuning) and the phase machine's
+    transition, and what a new phase resets."""
+    f, i, m, g = c.f, c.i, c.machine, c.gait
+    before = m.i[gait.PHASE]
+    target_y = 0.0
+    if before == DOUBLE:  # the switching CoP counts in double support only
+        target_y, cop_y = switching(c.pose, c.tree, i[FRAME], m.i[gait.TARGET], load)
+        f[SWITCH_COP] = first_order(f[SWITCH_COP], cop_y, g.switch_cutoff_hz, g.dt)
+    left = right = 0.0
+    for k in range(4):
+        left += load[k]
+        right += load[4 + k]
+    if g.tuning:
+        f[LOAD_SUM] = first_order(f[LOAD_SUM], left + right, g.tuning_cutoff_hz, g.dt)
+    cop_y = 0.0 if math.isnan(f[SWITCH_COP]) else f[SWITCH_COP]  # read in double support only
+    if gait.update(m, time, left, right, cop_y, target_y):
+        f[INTEGRAL] = 0.0
+        if g.reset_integral:
+            f[SAG_INTEGRAL] = 0.0
+        if m.i[gait.PHASE] == DOUBLE:
+            i[FRAME] = LEFT if before == LEFT_SUPPORT else RIGHT
+            f[SWITCH_COP], i[STARTED] = math.nan, 0
+        else:
+            f[SWING_START] = q[U_SWING]
+
+
+@njit
+def double(
+    c: WalkState,
+    q: np.ndarray,
+    qd: np.ndarray,
+    load: np.ndarray,
+    side: int,
+    target: int,
+    elapsed: float,
+    start: tuple[float, float, float],
+    laws: Any,
+) -> np.ndarray:
+    """Double support's law (`phases.double_support`) on `laws` (`kept`), its state kept."""
+    f = c.f
+    u, start, f[INTEGRAL], f[SAG_INTEGRAL], record = double_support(
+        (c.pose, c.tree, q, qd, load),
+        side,
+        target,
+        elapsed,
+        start,
+        f[SUPPORT_COP],
+        f[INTEGRAL],
+        f[SAG_INTEGRAL],
+        laws,
+    )
+    f[7], f[8], f[9] = start
+    c.i[STARTED] = 1
+    keep_record(f, record)
+    return u
+
+
+@njit
+def single(
+    c: WalkState,
+    q: np.ndarray,
+    qd: np.ndarray,
+    load: np.ndarray,
+    support: int,
+    elapsed: float,
+    laws: Any,
+) -> np.ndarray:
+    """Single support's law (`phases.single_support`) on `laws` (`kept`), its state kept."""
+    f = c.f
+    u, f[INTEGRAL], f[SAG_INTEGRAL], record = single_support(
+        (c.pose, c.tree, q, qd, load),
+        support,
+        elapsed,
+        f[SWING_START],
+        f[INTEGRAL],
+        f[SAG_INTEGRAL],
+        laws,
+    )
+    keep_record(f, record)
+    return u
+
+
+@njit
+def keep_record(f: np.ndarray, record: Record) -> None:
+    r = RECORD.start
+    f[r], f[r + 1], f[r + 2] = record.cop_x, record.p_cop, record.p_d
+    f[r + 3], f[r + 4], f[r + 5] = record.side, record.tau_phi, record.g
+
+
+@njit
+def kept(c: WalkState, is_double: bool, side: int, q: np.ndarray) -> Any:
+    """The laws, with tuning the phase's kf kept inside its window at the extra mass the load
+    sum gives and the posture: phi the mean ankle roll (double support), or the support's ankle
+    roll."""
+    laws, g = c.laws, c.gait
+    if not g.tuning:
+        return laws
+    double_law, single_law, hips, swing_ankle, sagittal, gravity, dt = laws
+    kp, kd, kf = double_law[0] if is_double else single_law[0]
+    rolls = q[U_ROLL[LEFT]], q[U_ROLL[RIGHT]]
+    posture = (rolls[0] + rolls[1]) / 2 if is_double else rolls[side]
+    load_sum = c.f[LOAD_SUM]
+    payload = (g.weight if math.isnan(load_sum) or load_sum == 0.0 else load_sum) / G
+    payload -= g.total_mass
+    table = c.windows[(0 if is_double else 2) + side]
+    gains = (kp, kd, kept_kf(kf, table, posture, payload, g.margin))
+    if is_double:
+        double_law = (gains, double_law[1], double_law[2], double_law[3])
+    else:
+        s = single_law
+        single_law = (gains, s[1], s[2], s[3], s[4], s[5])
+    return (double_law, single_law, hips, swing_ankle, sagittal, gravity, dt)

@@ -5,14 +5,20 @@
     any --(total load < fallen W for fallen_s)--> FALLEN
 
 Never by joint angles; the dwell times only keep landing transients from switching straight back.
+The transitions are one compiled function (`update`) on the machine's state arrays, which the
+walk's compiled step calls each period; `PhaseMachine` names them in Python.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
 from enum import IntEnum
+from typing import NamedTuple
+
+import numpy as np
 
 from biped_sim.control.walk.settings import WalkController
+from biped_sim.jit import njit
 
 
 class Phase(IntEnum):
@@ -24,60 +30,125 @@ class Phase(IntEnum):
     FALLEN = 3
 
 
-SUPPORT = {"left": Phase.LEFT_SUPPORT, "right": Phase.RIGHT_SUPPORT}
-OTHER = {"left": "right", "right": "left"}
+DOUBLE, LEFT_SUPPORT, RIGHT_SUPPORT, FALLEN = (int(p) for p in Phase)
+SIDES = ("left", "right")  # `Machine.target`'s values, by index
+# The machine's state, `Machine.f` [s] and `Machine.i`, by these indices:
+ENTERED_S, LIGHT_SINCE = range(2)  # when the phase began; since when the load is light (NaN: not)
+PHASE, TARGET, ARMED = range(
+    3
+)  # a `Phase`; double support's new foot (0 left); the swing seen unloaded
 
 
-@dataclass
+class Thresholds(NamedTuple):
+    """The switching settings the transitions read (`settings.Switching` and the phases')."""
+
+    weight: float  # [N] W
+    touchdown: float  # fractions of W
+    unloaded: float
+    fallen: float
+    fallen_s: float  # [s]
+    switch_m: float  # [m]
+    double_dwell_s: float  # [s]
+    single_dwell_s: float  # [s]
+
+
+class Machine(NamedTuple):
+    """The phase machine as compiled code takes it: its thresholds and its state arrays."""
+
+    limits: Thresholds
+    f: np.ndarray  # (2,) float: ENTERED_S, LIGHT_SINCE
+    i: np.ndarray  # (3,) int: PHASE, TARGET, ARMED
+
+
+def machine(settings: WalkController, weight: float) -> Machine:
+    """A fresh machine: double support toward the left foot, entered at 0 s."""
+    sw, ds, ss = settings.switching, settings.double_support, settings.single_support
+    limits = Thresholds(
+        weight,
+        sw.touchdown,
+        sw.unloaded,
+        sw.fallen,
+        sw.fallen_s,
+        ds.switch_m,
+        ds.min_dwell_s,
+        ss.min_dwell_s,
+    )
+    return Machine(limits, np.array([0.0, math.nan]), np.array([DOUBLE, 0, 0], dtype=np.int64))
+
+
+@njit
+def update(
+    m: Machine, t: float, load_left: float, load_right: float, cop_y: float, target_y: float
+) -> bool:
+    """One transition step from the measured loads [N] and the lateral CoP and new foot's
+    centre [m] in double support's frame; returns True when the phase changed."""
+    s, f, i, w = m.limits, m.f, m.i, m.limits.weight
+    if i[PHASE] != FALLEN:
+        if load_left + load_right < s.fallen * w:
+            if math.isnan(f[LIGHT_SINCE]):
+                f[LIGHT_SINCE] = t
+            if t - f[LIGHT_SINCE] > s.fallen_s:
+                return enter(m, FALLEN, t)
+        else:
+            f[LIGHT_SINCE] = math.nan
+    dwell = t - f[ENTERED_S]
+    if i[PHASE] == DOUBLE:
+        if abs(cop_y - target_y) < s.switch_m and dwell >= s.double_dwell_s:
+            i[ARMED] = 0
+            return enter(m, LEFT_SUPPORT if i[TARGET] == 0 else RIGHT_SUPPORT, t)
+    elif i[PHASE] == LEFT_SUPPORT or i[PHASE] == RIGHT_SUPPORT:
+        swing = load_right if i[PHASE] == LEFT_SUPPORT else load_left
+        if swing < s.unloaded * w:
+            i[ARMED] = 1
+        if i[ARMED] and swing > s.touchdown * w and dwell >= s.single_dwell_s:
+            i[TARGET] = 1 if i[PHASE] == LEFT_SUPPORT else 0  # the other foot
+            return enter(m, DOUBLE, t)
+    return False
+
+
+@njit
+def enter(m: Machine, phase: int, t: float) -> bool:
+    m.i[PHASE], m.f[ENTERED_S] = phase, t
+    return True
+
+
+@njit
+def support(m: Machine) -> int:
+    """The support foot in single support (0 left, 1 right)."""
+    return 0 if m.i[PHASE] == LEFT_SUPPORT else 1
+
+
 class PhaseMachine:
-    """The phase, the side double support is shifting toward, and when the phase began."""
+    """The phase, the side double support is shifting toward, and when the phase began: a
+    `Machine`'s arrays by name."""
 
-    settings: WalkController
-    weight: float  # [N]
-    phase: Phase = Phase.DOUBLE_SUPPORT
-    target: str = "left"  # double support: the new support foot
-    entered_s: float = 0.0
-    armed: bool = False  # single support: the swing foot has been seen unloaded
-    light_since: float | None = None
+    def __init__(self, settings: WalkController, weight: float) -> None:
+        self.state = machine(settings, weight)
 
     def update(
         self, t: float, load_left: float, load_right: float, cop_y: float, target_y: float
     ) -> bool:
-        """One transition step from the measured loads [N] and the lateral CoP and new foot's
-        centre [m] in double support's frame; returns True when the phase changed."""
-        s, w = self.settings, self.weight
-        if self.phase is not Phase.FALLEN:
-            if load_left + load_right < s.switching.fallen * w:
-                self.light_since = t if self.light_since is None else self.light_since
-                if t - self.light_since > s.switching.fallen_s:
-                    return self._enter(Phase.FALLEN, t)
-            else:
-                self.light_since = None
-        dwell = t - self.entered_s
-        if self.phase is Phase.DOUBLE_SUPPORT:
-            if (
-                abs(cop_y - target_y) < s.double_support.switch_m
-                and dwell >= s.double_support.min_dwell_s
-            ):
-                self.armed = False
-                return self._enter(SUPPORT[self.target], t)
-        elif self.phase in (Phase.LEFT_SUPPORT, Phase.RIGHT_SUPPORT):
-            swing = load_right if self.phase is Phase.LEFT_SUPPORT else load_left
-            self.armed |= swing < s.switching.unloaded * w
-            if (
-                self.armed
-                and swing > s.switching.touchdown * w
-                and dwell >= s.single_support.min_dwell_s
-            ):
-                self.target = OTHER[self.support]
-                return self._enter(Phase.DOUBLE_SUPPORT, t)
-        return False
+        """`update` on this machine."""
+        return bool(update(self.state, t, load_left, load_right, cop_y, target_y))
+
+    @property
+    def phase(self) -> Phase:
+        return Phase(int(self.state.i[PHASE]))
+
+    @property
+    def target(self) -> str:
+        """Double support's new support foot ('left' or 'right')."""
+        return SIDES[int(self.state.i[TARGET])]
 
     @property
     def support(self) -> str:
         """The support foot in single support ('left' or 'right')."""
         return "left" if self.phase is Phase.LEFT_SUPPORT else "right"
 
-    def _enter(self, phase: Phase, t: float) -> bool:
-        self.phase, self.entered_s = phase, t
-        return True
+    @property
+    def entered_s(self) -> float:
+        return float(self.state.f[ENTERED_S])
+
+    @entered_s.setter
+    def entered_s(self, t: float) -> None:
+        self.state.f[ENTERED_S] = t

@@ -5,15 +5,40 @@ the torso in the floor's frame, each sole's clearance, the true CoP in each sole
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
 from biped_sim.arith import arccos, arctan2, rotated, rows_times, times
+from biped_sim.jit import njit
 from biped_sim.robots.biped.metrics import frame_sole, on_floor, support
 from biped_sim.scenario import Scenario
 from biped_sim.sim.model import CELLS, MOTORS, G, slope_quat
+from biped_sim.sim.periods import compiled_fall
 from biped_sim.sim.plant import FALLEN_RAD, Plant
+
+LOW_M = 0.12  # [m] the torso's origin this close to the floor plane: fallen
+
+
+class FallTest(NamedTuple):
+    """What the fall test reads: the torso's position and frame (views of `MjData`) and the
+    floor's normal."""
+
+    torso_pos: np.ndarray
+    torso_xmat: np.ndarray
+    floor_normal: tuple[float, float, float]
+
+
+@compiled_fall(FallTest)
+@njit
+def fallen(test: FallTest) -> bool:
+    """The torso tilted past `FALLEN_RAD` from the world vertical, or its origin within
+    `LOW_M` of the floor plane."""
+    x, y, z = test.torso_pos[0], test.torso_pos[1], test.torso_pos[2]
+    nx, ny, nz = test.floor_normal
+    tilt = math.acos(min(1.0, test.torso_xmat[8]))
+    return tilt > FALLEN_RAD or x * nx + y * ny + z * nz < LOW_M
 
 
 class BipedPlant(Plant):
@@ -66,11 +91,8 @@ class BipedPlant(Plant):
         self.sole_rot = np.empty((2, 9))
         for rot, site in zip(self.sole_rot, soles, strict=True):
             mujoco.mju_quat2Mat(rot, site.quat)
-        self.floor_normal = self.floor_axes[:, 2].tolist()
-        self._torso_pos, self._torso_xmat = (
-            self.data.xpos[self.body_id],
-            self.data.xmat[self.body_id],
-        )
+        normal = self.floor_axes[:, 2].tolist()
+        self.test = FallTest(self.data.xpos[self.body_id], self.data.xmat[self.body_id], (*normal,))
 
     @staticmethod
     def home(model: mujoco.MjModel, data: mujoco.MjData, slope_deg: float, cross: float) -> None:
@@ -90,14 +112,11 @@ class BipedPlant(Plant):
         sc = self.scenario
         self.home(self.model, self.data, sc.slope_deg, sc.cross_slope_deg)
 
-    def tilt(self) -> float:
-        """[rad] the torso's z axis from the world vertical."""
-        return math.acos(min(1.0, float(self._torso_xmat[8])))
-
     def fallen(self) -> bool:
-        x, y, z = self._torso_pos.tolist()
-        nx, ny, nz = self.floor_normal
-        return self.tilt() > FALLEN_RAD or x * nx + y * ny + z * nz < 0.12
+        return bool(fallen(self.test))
+
+    def fall_test(self) -> FallTest:
+        return self.test
 
     def truth(self, n: int) -> dict[str, np.ndarray]:
         """The torso in the floor frame, its tilt and pitch, the raw load cells, each sole's
