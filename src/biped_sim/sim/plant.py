@@ -8,13 +8,15 @@ sensors) into preallocated rows, and `truth` derives the series from them after 
 
 from __future__ import annotations
 
+import copy
+from functools import lru_cache
 from typing import Any
 
 import mujoco
 import numpy as np
 
 from biped_sim.robots import ROBOTS, load_robot, plant_class
-from biped_sim.scenario import Scenario, load_cell_hold
+from biped_sim.scenario import Hardware, Physics, Scenario, load_cell_hold
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import load_scene, set_physics
 from biped_sim.sim.sensing import (
@@ -40,17 +42,35 @@ def push_window(scenario: Scenario, rate_hz: float) -> tuple[int, int, np.ndarra
 
 
 def scene_model(scenario: Scenario) -> mujoco.MjModel:
-    """The compiled scene of a scenario: its model on its floor, with its payload and physics."""
-    model = load_scene(
+    """The compiled scene of a scenario: its model on its floor, with its payload and physics
+    (a copy of the one compiled first for the same scene in this process: `compiled_scene`)."""
+    scene = (
         scenario.model,
         scenario.slope_deg,
         scenario.payload_kg,
         scenario.cross_slope_deg,
         scenario.friction,
-        scenario.hardware,
-        scenario.physics.timestep_s,
+        scenario.hardware.model_dump_json(),
+        scenario.physics.model_dump_json(),
     )
-    set_physics(model, scenario.physics)
+    return copy.copy(compiled_scene(scene))
+
+
+@lru_cache(maxsize=32)
+def compiled_scene(scene: tuple[Any, ...]) -> mujoco.MjModel:
+    """`scene_model`'s model compiled (never handed out: a run takes a copy)."""
+    kind, slope_deg, payload_kg, cross_slope_deg, friction, hardware, physics = scene
+    settings = Physics.model_validate_json(physics)
+    model = load_scene(
+        kind,
+        slope_deg,
+        payload_kg,
+        cross_slope_deg,
+        friction,
+        Hardware.model_validate_json(hardware),
+        settings.timestep_s,
+    )
+    set_physics(model, settings)
     return model
 
 
