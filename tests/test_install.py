@@ -30,9 +30,9 @@ DATA = ("robots", "scenarios", "controllers", "sweeps", "examples")
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The wheel, built from a copy of the project's sources (so no stale `build/` leaks in)."""
     tree = tmp_path_factory.mktemp("project")
-    for name in ("pyproject.toml", "README.md"):
+    for name in ("pyproject.toml", "setup.py", "README.md"):
         shutil.copy(PROJECT / name, tree)
-    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
+    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info", "_compiled")
     shutil.copytree(PROJECT / "src", tree / "src", ignore=ignore)
     out = tmp_path_factory.mktemp("dist")
     pip = [sys.executable, "-m", "pip", "-q", "--disable-pip-version-check"]

@@ -1,7 +1,7 @@
 """The same numbers on every machine (docs/reproducibility.md): the runs of `fingerprints.py`,
 which reach every code path of a run, give bit-identical summaries and recorded series whatever
-kernel OpenBLAS picks, with numpy's SIMD dispatch cut, and with numba compiling for a generic
-x86-64 CPU. Each setting runs in a subprocess of its own; this process's environment (an
+kernel OpenBLAS picks, with numpy's SIMD dispatch cut, and with numba compiling for this
+machine's CPU instead of the package's generic x86-64 one (`biped_sim.jit`). Each setting runs in a subprocess of its own; this process's environment (an
 `OPENBLAS_CORETYPE` the machine pins, say) is never changed, and the first process inherits it."""
 
 from __future__ import annotations
@@ -53,7 +53,7 @@ def settings() -> dict[str, dict[str, str]]:
         if need <= flags
     }
     out["numpy_dispatch_cut"] = {"NPY_DISABLE_CPU_FEATURES": numpy_dispatch()}
-    out["numba_generic_cpu"] = {"NUMBA_CPU_NAME": "generic"}
+    out["numba_host_cpu"] = {"NUMBA_CPU_NAME": "host"}
     return out
 
 
@@ -68,7 +68,7 @@ def fingerprint(name: str, change: dict[str, str], tmp: Path) -> dict[str, Any]:
     out = tmp / f"{name}.json"
     env = os.environ | change
     if "NUMBA_CPU_NAME" in change:  # numba caches per CPU name; a scratch cache keeps ours clean
-        env["NUMBA_CACHE_DIR"] = str(tmp / "numba")
+        env["BIPED_SIM_NUMBA_CACHE"] = str(tmp / "numba")
     command = [sys.executable, str(SCRIPT), str(out)]
     done = subprocess.run(command, check=False, env=env, capture_output=True, text=True)
     assert done.returncode == 0, f"{name}: {done.stderr[-2000:]}"

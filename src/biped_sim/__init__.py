@@ -8,6 +8,12 @@ that `biped-sim` can check MUJOCO_GL before anything imports MuJoCo.
 
 from __future__ import annotations
 
+import os
+
+# numba compiles for any x86-64 CPU, so that the compiled functions a wheel ships load on every
+# machine (`biped_sim.jit`); before anything imports numba, which reads it then.
+os.environ.setdefault("NUMBA_CPU_NAME", "generic")
+
 import importlib
 import importlib.util
 from typing import TYPE_CHECKING, Any

@@ -1,25 +1,35 @@
-"""The compiled arithmetic (numba): `njit` with an on-disk cache that knows its sources, and
-`power`, Python's power.
+"""The compiled arithmetic (numba): `njit` with an on-disk cache that knows its sources and
+ships in the wheel, and `power`, Python's power.
 
-`njit` is numba's `njit(cache=True)`: each compiled function is written beside its module
-(`__pycache__/*.nbi`, `*.nbc`) and loaded by the next process instead of compiled again. numba
-notices a change of the function's own file only, not of the functions it calls from other
-modules, which it compiles into it (numba issue #1833), nor of the globals it froze in (the
-motor order read from the model, say). So this module drops every cached function of `SOURCES`'
-modules when any of `SOURCES` changed since they were written.
+`njit` is numba's `njit(cache=True)`, each compiled function loaded by the next process
+instead of compiled again, from a cache of this package's own (`Locator`): one folder per
+digest of `SOURCES` and numba's version (`cache_key`), since numba notices a change of the
+function's own file only, not of the functions it calls from other modules, which it compiles
+into it (numba issue #1833), nor of the globals it froze in (the motor order read from the
+model, say). The folder is `BIPED_SIM_NUMBA_CACHE` if set, else `_compiled/` in the package
+where that is writable, else the user's cache folder, first filled from the package's own
+`_compiled/` (a wheel ships the functions a run needs compiled, `python -m biped_sim.jit`:
+then a read-only install does not compile either). The code is compiled for numba's `generic`
+CPU unless `NUMBA_CPU_NAME` says otherwise (`biped_sim/__init__.py`), so that it loads on any
+x86-64 machine; the numbers are the same either way (tests/test_same_numbers.py).
 """
 
 from __future__ import annotations
 
 import hashlib
+import os
+import shutil
+import sys
 from collections.abc import Callable
+from functools import cache
 from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import numba
 from llvmlite import ir
-from numba.core import cgutils
+from numba.core import caching, cgutils
 from numba.extending import intrinsic
+from numba.misc.appdirs import AppDirs
 
 PACKAGE = Path(__file__).parent
 SOURCES = (
@@ -47,29 +57,72 @@ SOURCES = (
     "control/pendulum/controller.py",
 )
 """What the compiled functions are made of: the modules that define them, and what they read."""
-STAMP = PACKAGE / "__pycache__" / "numba-sources.sha256"
+SHIPPED = PACKAGE / "_compiled"
+"""The package's own cache folders, one per `cache_key`."""
+CACHE_ENV = "BIPED_SIM_NUMBA_CACHE"
 
 
-def drop_stale_caches() -> None:
-    """Delete the cached compiled functions of `SOURCES` unless `STAMP` holds their digest."""
+@cache
+def cache_key() -> str:
+    """The digest of `SOURCES` with numba's version and Python's: a cache folder's name."""
     digest = hashlib.sha256(b"".join((PACKAGE / s).read_bytes() for s in SOURCES)).hexdigest()
+    python = f"py{sys.version_info[0]}{sys.version_info[1]}"
+    return f"{digest[:16]}-numba{numba.__version__}-{python}"
+
+
+@cache
+def cache_root() -> Path:
+    """Where the compiled functions are cached (the module docstring's order)."""
+    if os.environ.get(CACHE_ENV):
+        return Path(os.environ[CACHE_ENV])
+    if writable(SHIPPED):
+        return fresh(SHIPPED / cache_key())
+    root = Path(AppDirs(appname="biped_sim", appauthor=False).user_cache_dir) / cache_key()
+    shipped = SHIPPED / cache_key()
+    if shipped.is_dir() and not root.exists():
+        shutil.copytree(shipped, root, dirs_exist_ok=True)
+    return fresh(root)
+
+
+def fresh(root: Path) -> Path:
+    """`root`, its stale siblings deleted: the folders of other sources under the same numba
+    and Python (a changed source leaves them unused)."""
+    suffix = root.name.partition("-")[2]
+    for old in root.parent.glob(f"*-{suffix}"):
+        if old != root and old.is_dir():
+            shutil.rmtree(old, ignore_errors=True)
+    return root
+
+
+def writable(folder: Path) -> bool:
     try:
-        if STAMP.read_text() == digest:
-            return
-        for source in SOURCES:
-            path = PACKAGE / source
-            for cached in (path.parent / "__pycache__").glob(f"{path.stem}.*.nb[ic]"):
-                cached.unlink(missing_ok=True)
+        folder.mkdir(exist_ok=True)
+        return os.access(folder, os.W_OK)
     except OSError:
-        pass
-    try:
-        STAMP.parent.mkdir(exist_ok=True)
-        STAMP.write_text(digest)
-    except OSError:  # a read-only install: numba then caches elsewhere, and nothing is edited
-        pass
+        return False
 
 
-drop_stale_caches()
+class Locator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):  # type: ignore[misc,name-defined]
+    """numba's cache locator for this package's functions: `cache_root()`, then the module's
+    folder in the package (source stamps are numba's, the file's content)."""
+
+    def __init__(self, py_func: Any, py_file: str) -> None:
+        self._py_file = py_file
+        self._lineno = py_func.__code__.co_firstlineno
+        folder = Path(py_file).resolve().parent.relative_to(PACKAGE.resolve())
+        self._cache_path = str(cache_root() / folder)
+
+    def get_cache_path(self) -> str:
+        return self._cache_path
+
+    @classmethod
+    def from_function(cls, py_func: Any, py_file: str) -> Locator | None:
+        if not Path(py_file).resolve().is_relative_to(PACKAGE.resolve()):
+            return None
+        return cast("Locator | None", super().from_function(py_func, py_file))
+
+
+caching.CacheImpl._locator_classes.insert(0, Locator)
 Function = TypeVar("Function", bound=Callable[..., Any])
 
 
@@ -97,3 +150,38 @@ power = cast(Callable[[float, float], float], _pow)
 """x ** y as Python computes it, C's `pow`, in compiled functions: numba multiplies integer
 exponents out, and LLVM rewrites pow(x, 2.0) as x * x, which rounds differently (glibc's pow is
 within 0.52 ulp)."""
+
+
+WARM_UP = (
+    ("flat", {"seconds": 0.05}),  # the walk's compiled period
+    ("flat", {"seconds": 0.05, "tuning.enabled": True, "noise_n": 1.0}),  # its gain keeping
+    ("flat", {"seconds": 0.05, "faults": [{"cell": 0, "kind": "dead"}]}),  # the Python loop
+    ("stand", {"seconds": 0.05}),
+    ("pendulum", {"seconds": 0.05}),
+    ("pendulum", {"seconds": 0.05, "tuning.enabled": True}),
+)
+"""Short runs that compile what the shipped scenarios' runs use (`main`)."""
+
+
+def main(argv: list[str] | None = None) -> int:
+    """`python -m biped_sim.jit FOLDER`: compile `WARM_UP`'s functions into FOLDER/`cache_key()`
+    (a wheel's `_compiled/`, setup.py); a run then loads them instead of compiling."""
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) != 1:
+        print("usage: python -m biped_sim.jit FOLDER", file=sys.stderr)
+        return 2
+    os.environ[CACHE_ENV] = str(Path(args[0]) / cache_key())
+    cache_root.cache_clear()
+    from biped_sim.settings import load_settings
+    from biped_sim.sim.run import simulate
+
+    for scenario, overrides in WARM_UP:
+        simulate(*load_settings(scenario, overrides)[:2])
+    print(f"biped_sim.jit: compiled into {cache_root()}")
+    return 0
+
+
+if __name__ == "__main__":  # the package's module, not this copy, holds the cache's state
+    import importlib
+
+    raise SystemExit(importlib.import_module("biped_sim.jit").main())
