@@ -155,9 +155,11 @@ class WalkBalance:
         torque and its gravity term [N m]."""
         return tuple(self.row.tolist())
 
-    def compiled_state(self) -> WalkState:
-        """The state the compiled `step` takes: `sim.periods` runs whole periods on it."""
-        return self.state
+    def compiled_state(self) -> WalkState | None:
+        """The state the compiled `step` takes: `sim.periods` runs whole periods on it. None
+        for a subclass that changes `step` or `kept` (it runs the Python loop)."""
+        own = type(self).step is WalkBalance.step and type(self).kept is WalkBalance.kept
+        return self.state if own else None
 
     def step(self, obs: Observation) -> np.ndarray:
         u = np.empty(len(MOTORS))

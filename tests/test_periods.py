@@ -1,0 +1,96 @@
+"""The control periods compiled (sim.periods): the same numbers as the Python loop, which a
+controller without a compiled step, faulty cells and a live viewer still take."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from biped_sim.control.walk.controller import WalkBalance
+from biped_sim.settings import load_settings
+from biped_sim.control.walk.settings import WalkController
+from biped_sim.sim.periods import Recording
+from biped_sim.sim.run import simulate
+from biped_sim.sim.sensing import Observation
+from biped_sim.sim.stepper import Stepper, build
+
+
+class PythonLoop(WalkBalance):
+    """The walk with a `step` of its own (the same): it runs the Python loop."""
+
+    def __init__(self, settings: WalkController) -> None:
+        super().__init__(settings)
+        self.rate_hz, self.filter_cutoff_hz = settings.rate_hz, settings.filter.cutoff_hz
+
+    def step(self, obs: Observation) -> np.ndarray:
+        return super().step(obs)
+
+
+def runs(scenario: str, overrides: dict[str, Any]) -> tuple[Any, Any]:
+    settings, controller = load_settings(scenario, overrides)[:2]
+    return simulate(settings, controller), simulate(settings, PythonLoop(controller))
+
+
+@pytest.mark.parametrize(
+    "scenario, overrides",
+    [
+        (  # noise and its replica stream, a push, a constant force, gain keeping, the filters
+            "flat",
+            {
+                "seconds": 3.0,
+                "noise_n": 1.0,
+                "replica": 1,
+                "push.impulse_ns": [0.0, 0.3, 0.0],
+                "push.start_s": 1.5,
+                "force_n": [0.3, 0.0, 0.0],
+                "force_start_s": 1.0,
+                "tuning.enabled": True,
+                "filter.cutoff_hz": 100.0,
+            },
+        ),
+        (  # the [hardware] keys: geared drives, latency, encoders, sampled cells through an ADC
+            "uphill_5deg",
+            {
+                "seconds": 2.0,
+                "hardware.actuators": "geared",
+                "hardware.latency_s": 0.002,
+                "hardware.encoder_counts": 4096,
+                "hardware.load_cell_rate_hz": 500.0,
+                "hardware.adc_bits": 12,
+                "sagittal.mode": "cop",
+                "gravity": "cop",
+                "gravity_cop_cutoff_hz": 20.0,
+            },
+        ),
+        ("flat", {"seconds": 3.0, "slope_deg": 25.0}),  # a fall
+        ("flat", {"seconds": 2.0, "force_n": [1e12, 0.0, 0.0], "force_start_s": 1.0}),  # diverged
+    ],
+)
+def test_the_compiled_periods_give_the_python_loops_numbers(
+    scenario: str, overrides: dict[str, Any]
+) -> None:
+    compiled, python = runs(scenario, overrides)
+    assert compiled.series.keys() == python.series.keys()
+    for name, values in compiled.series.items():
+        assert np.array_equal(values, python.series[name], equal_nan=True), name
+    assert (compiled.outcome, compiled.fell_at_s) == (python.outcome, python.fell_at_s)
+    assert compiled.summary.warning == python.summary.warning
+
+
+def test_only_the_walks_own_step_runs_compiled() -> None:
+    """A controller that changes `step` (or `kept`) runs the Python loop; faulty cells too."""
+    settings, controller = load_settings("flat", {"seconds": 0.1})[:2]
+    faulty = load_settings("flat", {"seconds": 0.1, "faults": [{"cell": 0, "kind": "dead"}]})[0]
+
+    def compiled(scenario: Any, ctrl: Any) -> bool:
+        plant, ctrl, _ = build(scenario, ctrl)
+        stepper = Stepper(plant, 1000.0)
+        plant.start_recording(1)
+        empty = (np.empty(1), np.empty((1, 6)), np.empty((1, 8)), plant.flat, np.empty((1, 8)))
+        return stepper.compile(ctrl, Recording(*empty)) is not None
+
+    assert compiled(settings, controller)
+    assert not compiled(settings, PythonLoop(controller))
+    assert not compiled(faulty, controller)
