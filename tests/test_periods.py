@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from biped_sim.control.walk.controller import WalkBalance
-from biped_sim.settings import load_settings
 from biped_sim.control.walk.settings import WalkController
+from biped_sim.settings import load_settings
 from biped_sim.sim.periods import Recording
 from biped_sim.sim.run import simulate
 from biped_sim.sim.sensing import Observation
