@@ -28,3 +28,16 @@ def test_the_period_profile_times_every_part() -> None:
     assert 0.0 < p["mujoco_per_period_us"]["step"] < p["per_period_us"]["mj_step"]
     assert p["iterations"]["double"]["steps"] == 400  # 0.2 s: double support only
     assert "us a period" in bench.report(p, markdown=True)  # type: ignore[attr-defined]
+
+
+def test_the_environment_benchmark_measures_its_physics() -> None:
+    bench = _load("env_steps")
+    m = bench.measure(0.3, "flat")  # type: ignore[attr-defined]
+    assert m.keys() == {
+        "steps_per_s",
+        "physics_steps_per_s",
+        "over_physics",
+        "own_steps_per_s",
+        "own_over_physics",
+    }
+    assert 1.0 < m["own_over_physics"] and 1.0 < m["over_physics"]

@@ -53,3 +53,21 @@ def test_a_fall_terminates_with_the_penalty() -> None:
         _, reward, terminated, truncated, info = env.step(np.zeros(6))
         done = terminated or truncated
     assert terminated and info["outcome"] == "fell" and reward < -0.9
+
+
+def test_the_torque_box_samples_what_gymnasiums_box_samples() -> None:
+    env = gymnasium.make("biped_sim/Walk-v0").unwrapped
+    box = gymnasium.spaces.Box(env.action_space.low, env.action_space.high, dtype=np.float32)
+    env.action_space.seed(3)
+    box.seed(3)
+    for _ in range(100):
+        a, b = env.action_space.sample(), box.sample()
+        assert a.dtype == b.dtype and np.array_equal(a, b)
+
+
+def test_a_truncated_episode_is_reset_before_it_steps_again() -> None:
+    env = gymnasium.make("biped_sim/Walk-v0", overrides={"seconds": 0.002}).unwrapped
+    env.reset()
+    assert env.step(np.zeros(6))[3] is False and env.step(np.zeros(6))[3] is True
+    with pytest.raises(RuntimeError, match="truncated"):
+        env.step(np.zeros(6))

@@ -23,10 +23,22 @@ from biped_sim.arith import dot
 from biped_sim.robots import ROBOTS
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.sim.controller import Robot
+from biped_sim.sim.periods import Boxed, Recording, observed
 from biped_sim.sim.plant import describe
 from biped_sim.sim.stepper import Stepper
 
 FALL_PENALTY = -1.0  # [m-equivalent] added to the reward of the step that falls
+
+
+class TorqueBox(gymnasium.spaces.Box):
+    """The motors' torques as a `Box` whose every coordinate is bounded: `sample` draws what
+    `Box.sample` draws (one uniform draw of the same stream), without its masks per interval
+    kind, which cost more than a control period of physics."""
+
+    def sample(self, mask: None = None, probability: None = None) -> np.ndarray:
+        if mask is not None or probability is not None:
+            return super().sample(mask, probability)
+        return self.np_random.uniform(self.low, self.high, self.shape).astype(self.dtype)
 
 
 class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
@@ -50,7 +62,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self.robot: Robot = describe(self.scenario.model, self.rate_hz)
         n = len(self.robot.motors)
         limits = self.robot.torque_limits.astype(np.float32)
-        self.action_space = gymnasium.spaces.Box(-limits, limits, dtype=np.float32)
+        self.action_space = TorqueBox(-limits, limits, dtype=np.float32)
         self.observation_space = gymnasium.spaces.Box(
             -np.inf, np.inf, (2 * n + len(self.robot.cells),), dtype=np.float64
         )
@@ -68,22 +80,55 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self.plant = BipedPlant(scenario, self.cutoff_hz, self.rate_hz)
         self.stepper = Stepper(self.plant, self.rate_hz)
         self.x = self._forward()
-        return self._observe()
+        self.boxed = self.compiled()
+        if self.boxed is None:
+            return self._observe()
+        self.time = observed(self.boxed, 0)
+        return self._observation(), {"time": self.time}
+
+    def compiled(self) -> Boxed | None:
+        """The compiled periods (`Stepper.periods`, a period a step; None with faulty cells),
+        their noise drawn for the episode's observations: one a step and the reset's."""
+        plant, rows = self.plant, self.nsteps + 1
+        plant.start_recording(0)
+        recording = Recording(
+            np.empty(rows),
+            np.empty((0, plant.model.nu)),
+            np.empty((0, len(plant.cells))),
+            plant.flat,
+            np.empty((0, 0)),
+        )
+        periods = self.stepper.periods(recording)
+        if periods is None:
+            return None
+        self.sensed = (periods.q, periods.qd, periods.load)  # rewritten by each period
+        return Boxed(periods)
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        limits = self.robot.torque_limits
-        self.stepper.act(np.clip(np.asarray(action, dtype=float), -limits, limits))
-        outcome = self.stepper.advance()  # the judge's, as in `simulate`
+        limits, stepper = self.robot.torque_limits, self.stepper
+        if self.boxed is None:
+            stepper.act(np.clip(np.asarray(action, dtype=float), -limits, limits))
+            outcome = stepper.advance()  # the judge's, as in `simulate`
+            obs, info = self._observe()
+        else:
+            if stepper.k >= self.nsteps:
+                raise RuntimeError("biped_sim/Walk-v0: the episode was truncated; reset() it")
+            self.time = stepper.drive(self.boxed, np.asarray(action), limits, self.time)
+            outcome = stepper.outcome
+            obs, info = self._observation(), {"time": self.time}
         x, self.x = self.x, self._forward()
         reward = self.x - x + (FALL_PENALTY if outcome == "fell" else 0.0)
-        obs, info = self._observe()
         info["outcome"] = outcome
-        return obs, reward, outcome != "ok", self.stepper.k >= self.nsteps, info
+        return obs, reward, outcome != "ok", stepper.k >= self.nsteps, info
 
     def _observe(self) -> tuple[np.ndarray, dict[str, Any]]:
         """The sensors now, after the external force of this control step is set."""
         obs = self.stepper.observe()
         return np.concatenate([obs.q, obs.qd, obs.load]), {"time": obs.time}
+
+    def _observation(self) -> np.ndarray:
+        """The compiled period's observation (`Stepper.drive`)."""
+        return np.concatenate(self.sensed)
 
     def _forward(self) -> float:
         """[m] the torso along the floor."""

@@ -17,6 +17,8 @@ from typing import Any, NamedTuple
 
 import mujoco
 import numpy as np
+from numba.core import types
+from numba.experimental import structref
 from numba.extending import overload
 
 from biped_sim.jit import njit
@@ -218,27 +220,83 @@ def record(r: Recording, k: int, time: float, applied: np.ndarray, load: np.ndar
 
 
 @njit
+def observe(p: Periods, k: int) -> float:
+    """`Stepper.observe` of period `k` into `p.q`, `p.qd` and `p.load`; returns the time."""
+    time = native.read_float(p.time_at)
+    apply_forces(p.forces, k, time)
+    sense(p.sensing, k, p.q, p.qd, p.load)
+    return time
+
+
+@njit
+def advance(p: Periods) -> int:
+    """`Stepper.advance`: a period of physics, then `OK`, `DIVERGED` or `FELL`."""
+    mj_step = p.functions[native.MJ_STEP]
+    for _ in range(p.substeps):
+        native.call(mj_step, p.model, p.data)
+    for n in p.warnings:
+        if n:
+            return DIVERGED
+    return FELL if plant_fallen(p.fall) else OK
+
+
+@njit
 def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
     """Control periods `start` to `stop` (exclusive); returns the last one run and `OK`, or
     `DIVERGED` (MuJoCo warned) or `FELL` (the plant's fall test) where the run ends."""
-    mj_step = p.functions[native.MJ_STEP]
     r = p.recording
     for k in range(start, stop):
-        time = native.read_float(p.time_at)
-        apply_forces(p.forces, k, time)
-        sense(p.sensing, k, p.q, p.qd, p.load)
+        time = observe(p, k)
         controller_step(control, time, p.q, p.qd, p.load, p.u, r.probes[k])
         for i in range(len(p.u)):
             p.ctrl[i] = p.u[i]
         record(r, k, time, p.actuator_force if k else p.u, p.load)
-        for _ in range(p.substeps):
-            native.call(mj_step, p.model, p.data)
-        for n in p.warnings:
-            if n:
-                return k, DIVERGED
-        if plant_fallen(p.fall):
-            return k, FELL
+        status = advance(p)
+        if status != OK:
+            return k, status
     return stop - 1, OK
+
+
+@njit
+def driven(boxed: Boxed, k: int, torques: np.ndarray, limits: np.ndarray) -> tuple[int, float]:
+    """Period `k` driven by `torques` clipped to +-`limits` (as `np.clip`): the command, the
+    physics, and period k + 1's observation; returns the outcome and its time. `boxed` holds
+    the `Periods`."""
+    p = boxed.value
+    for i in range(len(torques)):
+        u = torques[i]
+        p.ctrl[i] = -limits[i] if u < -limits[i] else (min(u, limits[i]))
+    status = advance(p)
+    return status, observe(p, k + 1)
+
+
+@njit
+def observed(boxed: Boxed, k: int) -> float:
+    """`observe` of period `k` on the `Periods` `boxed` holds."""
+    return observe(boxed.value, k)
+
+
+@structref.register
+class BoxedType(types.StructRef):
+    def preprocess_fields(self, fields: Any) -> Any:
+        return tuple((name, types.unliteral(kind)) for name, kind in fields)
+
+
+class Boxed(structref.StructRefProxy):  # type: ignore[misc]
+    """One value held for compiled code by reference: a call passes a pointer, where a tuple of
+    arrays is unboxed array by array (some 35 us for `Periods` and a walk's state)."""
+
+    @property
+    def value(self) -> Any:
+        return boxed_value(self)
+
+
+@njit
+def boxed_value(boxed: Boxed) -> Any:
+    return boxed.value
+
+
+structref.define_proxy(Boxed, BoxedType, ["value"])
 
 
 def sensing_of(sensors: Sensors, data: mujoco.MjData, steps: int) -> Sensing | None:

@@ -22,9 +22,11 @@ from biped_sim.sim.periods import (
     FALLS,
     FELL,
     STEPS,
+    Boxed,
     Forces,
     Periods,
     Recording,
+    driven,
     periods,
     sensing_of,
 )
@@ -71,14 +73,23 @@ class Stepper:
         return self.outcome
 
     def compile(self, controller: Controller, recording: Recording) -> tuple[Periods, Any] | None:
-        """The compiled periods' arrays and the controller's state for `run`, filling
-        `recording`; None where the controller's state or the plant's fall test has no
-        compiled form (`sim.periods`) or a cell is faulty: the Python loop runs those."""
+        """The compiled periods' arrays (`periods`) and the controller's state for `run`; None
+        where the controller's state has no compiled step (`sim.periods`): the Python loop."""
         state_of = getattr(controller, "compiled_state", None)
-        state, test = state_of() if state_of else None, self.plant.fall_test()
-        if type(state) not in STEPS or type(test) not in FALLS:
+        state = state_of() if state_of else None
+        if type(state) not in STEPS:
             return None
+        p = self.periods(recording)
+        return None if p is None else (p, state)
+
+    def periods(self, recording: Recording) -> Periods | None:
+        """The arrays of compiled periods, filling `recording` (one row a period, for as many
+        periods as it has rows); None where the plant's fall test has no compiled form
+        (`sim.periods.compiled_fall`) or a cell is faulty."""
         plant, data = self.plant, self.data
+        test = plant.fall_test()
+        if type(test) not in FALLS:
+            return None
         sensing = sensing_of(plant.sensors, data, len(recording.times))
         if sensing is None:
             return None
@@ -92,7 +103,7 @@ class Stepper:
             push,
         )
         at = native.address(data)
-        p = Periods(
+        return Periods(
             native.functions(),
             native.address(plant.model),
             at,
@@ -110,7 +121,6 @@ class Stepper:
             np.empty(len(sensing.cell_adr)),
             np.empty(plant.model.nu),
         )
-        return p, state
 
     def run(self, compiled: tuple[Periods, Any], start: int, stop: int) -> int:
         """Control periods `start` to `stop` (exclusive) in compiled code (`compile`), each as
@@ -119,13 +129,25 @@ class Stepper:
         p, state = compiled
         k, status = periods(p, state, start, stop)
         self.k = k + 1
+        self.judged(status, float(p.recording.times[k]))
+        return int(k)
+
+    def drive(self, boxed: Boxed, torques: np.ndarray, limits: np.ndarray, start: float) -> float:
+        """`act` (`torques` clipped to +-`limits`), `advance` and the next `observe`, compiled
+        (`sim.periods.driven`, on the `periods` `boxed` holds), the period having begun at
+        `start` [s]; returns the next observation's time."""
+        status, time = driven(boxed, self.k, torques, limits)
+        self.k += 1
+        self.judged(status, start)
+        return float(time)
+
+    def judged(self, status: int, start: float) -> None:
+        """The outcome of a compiled period (`sim.periods`' status) begun at `start` [s]."""
         if status == DIVERGED:
-            at = float(p.recording.times[k])
-            self.outcome, self.fell_at = "diverged", at
-            self.warning = mujoco_warning(self.data, at)
+            self.outcome, self.fell_at = "diverged", start
+            self.warning = mujoco_warning(self.data, start)
         elif status == FELL:
             self.outcome, self.fell_at = "fell", self.data.time
-        return int(k)
 
 
 def build(scenario: Scenario, controller: Any) -> tuple[Plant, Controller, Robot]:
