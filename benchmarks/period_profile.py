@@ -11,7 +11,10 @@ checks after it (divergence, the fall test). Inside `mj_step`, MuJoCo's own time
 `use_c_clock`): position
 (kinematics, inertia, collision, constraint making and projection), velocity, actuation, the
 constraint solver and its iterations per physics step, in double and single support apart. It
-prints microseconds per control period and each part's share.
+prints microseconds per control period and each part's share: of that Python loop (what a
+controller without a compiled step runs), then of the compiled periods `simulate` runs for the
+walk (`compiled_profile`: the set-up, the periods with MuJoCo's timers inside them, the truth's
+series after them; the physics is the same, so are its iterations).
 """
 
 from __future__ import annotations
@@ -118,6 +121,67 @@ def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> di
     }
 
 
+def compiled_profile(
+    scenario_name: str, seconds: float, overrides: dict[str, Any]
+) -> dict[str, Any]:
+    """One run of the scenario as `simulate` runs it in compiled periods (`sim.periods`): the
+    set-up, the periods (MuJoCo's timers inside them) and the truth's series, timed."""
+    from biped_sim.settings import load_settings
+    from biped_sim.sim.periods import Recording
+    from biped_sim.sim.run import run_compiled
+    from biped_sim.sim.stepper import Stepper, build
+
+    scenario, controller, _, _ = load_settings(scenario_name, {"seconds": seconds} | overrides)
+    clock = time.perf_counter
+    t0 = clock()
+    plant, ctrl, robot = build(scenario, controller)
+    stepper = Stepper(plant, robot.rate_hz)
+    nsteps = round(seconds * robot.rate_hz)
+    plant.start_recording(nsteps)
+    width = sum(max(1, w) for _, w, _ in getattr(ctrl, "probes", ()))
+    shape = (nsteps, plant.model.nu), (nsteps, len(plant.cells)), (nsteps, width)
+    rows = (np.empty(nsteps), *(np.empty(s) for s in shape))
+    fast = stepper.compile(ctrl, Recording(*rows[:3], plant.flat, rows[3]))
+    if fast is None:
+        raise SystemExit(f"{scenario_name}: its controller has no compiled step")
+    t1 = clock()
+    n = run_compiled(stepper, fast, nsteps, None, None) + 1
+    t2 = clock()
+    plant.truth(n)
+    t3 = clock()
+    data = plant.data
+    timers = {name: float(data.timer[getattr(mujoco.mjtTimer, t)].duration) for name, t in TIMERS}
+    per = {"set-up": t1 - t0, "compiled periods": t2 - t1, "the truth's series": t3 - t2}
+    return {
+        "scenario": scenario_name + "".join(f" {k}={v}" for k, v in overrides.items()),
+        "periods": n,
+        "substeps": stepper.nsub,
+        "per_period_us": {name: 1e6 * v / n for name, v in per.items()},
+        "mujoco_per_period_us": {name: 1e6 * v / n for name, v in timers.items()},
+    }
+
+
+def compiled_report(p: dict[str, Any], markdown: bool) -> str:
+    per, mj = p["per_period_us"], p["mujoco_per_period_us"]
+    total = sum(per.values())
+    rest = per["compiled periods"] - mj["step"]
+    rows = [("set-up", per["set-up"]), ("compiled periods", per["compiled periods"])]
+    rows += [(f"  mj_step: {name.strip()}", us) for name, us in mj.items()]
+    rows += [("  the rest (sensing, control, recorded row, checks)", rest)]
+    rows += [("the truth's series", per["the truth's series"])]
+    head = (
+        f"{p['scenario']}, compiled periods: {p['periods']} control periods of "
+        f"{p['substeps']} physics steps; {total:.1f} us a period"
+    )
+    lines = [head]
+    if markdown:
+        lines += ["", "| part | us a period | share |", "|---|---|---|"]
+        lines += [f"| {name.strip()} | {us:.1f} | {100 * us / total:.0f} % |" for name, us in rows]
+    else:
+        lines += [f"  {name:<52} {us:8.1f} us  {100 * us / total:5.1f} %" for name, us in rows]
+    return "\n".join(lines)
+
+
 def report(p: dict[str, Any], markdown: bool) -> str:
     total = sum(p["per_period_us"].values())
     rows = [(name, us) for name, us in p["per_period_us"].items()]
@@ -155,11 +219,14 @@ def main() -> None:
         overrides[key] = json.loads(value)
     use_c_clock()
     profile(args.scenario, 0.1, overrides)  # compiled code loaded (or compiled) first
+    compiled_profile(args.scenario, 0.1, overrides)
     result = profile(args.scenario, args.seconds, overrides)
+    compiled = compiled_profile(args.scenario, args.seconds, overrides)
     if args.json:
         with open(args.json, "w") as f:
-            json.dump(result, f, indent=2)
-    text = report(result, args.markdown or args.page is not None)
+            json.dump({"python_loop": result, "compiled": compiled}, f, indent=2)
+    markdown = args.markdown or args.page is not None
+    text = report(result, markdown) + "\n\n" + compiled_report(compiled, markdown)
     if args.page:
         from pathlib import Path
 

@@ -41,3 +41,12 @@ def test_the_environment_benchmark_measures_its_physics() -> None:
         "own_over_physics",
     }
     assert 1.0 < m["own_over_physics"] and 1.0 < m["over_physics"]
+
+
+def test_the_compiled_periods_profile_splits_the_run() -> None:
+    bench = _load("period_profile")
+    p = bench.compiled_profile("flat", 0.2, {})  # type: ignore[attr-defined]
+    per, mj = p["per_period_us"], p["mujoco_per_period_us"]
+    assert p["periods"] == 200 and set(per) == {"set-up", "compiled periods", "the truth's series"}
+    assert 0.0 < mj["step"] < per["compiled periods"]
+    assert "the rest" in bench.compiled_report(p, markdown=True)  # type: ignore[attr-defined]
