@@ -11,14 +11,17 @@ between them the fixed reference of `biped-sim bench` (raw `mj_step` on the stan
 measurements of that code are interleaved with this one's, in the same benchmark run. It prints,
 the median of `--repeats`: runs per minute, per minute and core, the sweep's simulated seconds per
 wall second and core against the reference's (`over_raw`: 1.0 would be a sweep as cheap as raw
-physics), the share of the workers' wall time inside runs, and the parallel efficiency (the
+physics) and against the runs' own physics (`over_physics`: the workers' wall time over the
+time inside their runs' `mj_step`), the share of the workers' wall time inside runs, and the parallel efficiency (the
 throughput of `--workers` over one's; the ideal is the number of workers on idle cores).
 """
 
 from __future__ import annotations
 
 import argparse
+import functools
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -32,12 +35,18 @@ def measure(runs: int, seconds: float, workers: int) -> dict[str, float]:
 
     jobs = [("flat", {"seconds": seconds, "seed": k, "noise_n": 1.0}, None) for k in range(runs)]
     start = time.perf_counter()
-    results = [r for _, r in run_each(run_figures, jobs, workers)]
+    run = functools.partial(run_figures, more=("physics_s",))
+    results = [r for _, r in run_each(run, jobs, workers)]
     wall = time.perf_counter() - start
     if any(isinstance(r, Failed) for r in results):
         raise RuntimeError("a benchmark run failed")
     inside = sum(r["wall_s"] for r in results)
-    return {"runs_per_min": 60.0 * runs / wall, "busy": inside / (workers * wall)}
+    physics = sum(r["physics_s"] for r in results)
+    return {
+        "runs_per_min": 60.0 * runs / wall,
+        "busy": inside / (workers * wall),
+        "over_physics": workers * wall / physics,
+    }
 
 
 def measure_in(src: str | None, args: argparse.Namespace, workers: int) -> dict[str, float]:
@@ -87,12 +96,14 @@ def main() -> None:
         for w in counts:
             rate = statistics.median(s["runs_per_min"] for s in samples[name, w])
             busy = statistics.median(s["busy"] for s in samples[name, w])
+            over = statistics.median(s.get("over_physics", math.nan) for s in samples[name, w])
             per_core = rate / w * args.seconds / 60.0  # simulated s per wall s and core
             rates[w] = rate
             print(
                 f"{name}, {w} worker(s): {rate:.1f} runs/min ({rate / w:.1f} per core) of "
                 f"{args.seconds:g} s, {per_core:.2f} x real time per core, over_raw "
-                f"{raw / per_core:.2f}, {100 * busy:.0f} % of the workers' time inside runs"
+                f"{raw / per_core:.2f}, over_physics {over:.2f} (the runs' own mj_step), "
+                f"{100 * busy:.0f} % of the workers' time inside runs"
             )
         print(f"{name}: parallel efficiency {rates[counts[1]] / rates[1]:.2f} x one worker's")
 

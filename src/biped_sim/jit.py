@@ -132,6 +132,12 @@ def njit(function: Function) -> Function:
     return cast(Function, numba.njit(cache=True)(function))
 
 
+def njit_nogil(function: Function) -> Function:
+    """`njit` releasing the GIL while it runs: a run's compiled periods, so that runs in threads
+    of one process (a Dask worker's) step their physics side by side."""
+    return cast(Function, numba.njit(cache=True, nogil=True)(function))
+
+
 @intrinsic
 def _pow(typingctx: Any, x: Any, y: Any) -> Any:
 

@@ -21,7 +21,7 @@ from numba.core import types
 from numba.experimental import structref
 from numba.extending import overload
 
-from biped_sim.jit import njit
+from biped_sim.jit import njit, njit_nogil
 from biped_sim.sim import native
 from biped_sim.sim.sensing import REPLICA_N, Sensors, lowpass
 
@@ -240,7 +240,7 @@ def advance(p: Periods) -> int:
     return FELL if plant_fallen(p.fall) else OK
 
 
-@njit
+@njit_nogil
 def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
     """Control periods `start` to `stop` (exclusive); returns the last one run and `OK`, or
     `DIVERGED` (MuJoCo warned) or `FELL` (the plant's fall test) where the run ends."""
@@ -257,7 +257,7 @@ def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
     return stop - 1, OK
 
 
-@njit
+@njit_nogil
 def driven(boxed: Boxed, k: int, torques: np.ndarray, limits: np.ndarray) -> tuple[int, float]:
     """Period `k` driven by `torques` clipped to +-`limits` (as `np.clip`): the command, the
     physics, and period k + 1's observation; returns the outcome and its time. `boxed` holds
