@@ -24,7 +24,7 @@ import ctypes
 import json
 import statistics
 import time
-from typing import Any
+from typing import Any, NamedTuple
 
 import mujoco
 import numpy as np
@@ -121,20 +121,81 @@ def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> di
     }
 
 
+class Replay(NamedTuple):
+    """A controller state that replays torques, one row a period (`replay_step`)."""
+
+    torques: np.ndarray
+    period: np.ndarray  # (1,) the next row
+
+
+def replay_step() -> None:
+    """Register `Replay`'s compiled step (numba compiles it into the periods on first use)."""
+    from biped_sim.jit import njit
+    from biped_sim.sim.periods import STEPS, compiled_step
+
+    if Replay in STEPS:
+        return
+
+    @compiled_step(Replay)
+    @njit
+    def replayed(c: Replay, time: float, q: Any, qd: Any, load: Any, u: Any, probe: Any) -> None:
+        k = c.period[0]
+        for i in range(len(u)):
+            u[i] = c.torques[k, i]
+        c.period[0] = k + 1
+
+
+class Replayer:
+    """The walk's own torques replayed: its run without its controller (the same physics)."""
+
+    rate_hz = 1000.0
+
+    def __init__(self, torques: np.ndarray) -> None:
+        self.torques = torques
+
+    def reset(self, robot: Any) -> None:
+        self.state = Replay(self.torques, np.zeros(1, dtype=np.int64))
+
+    def step(self, obs: Any) -> np.ndarray:
+        raise NotImplementedError("compiled only")
+
+    def compiled_state(self) -> Replay:
+        return self.state
+
+
 def compiled_profile(
     scenario_name: str, seconds: float, overrides: dict[str, Any]
 ) -> dict[str, Any]:
     """One run of the scenario as `simulate` runs it in compiled periods (`sim.periods`): the
-    set-up, the periods (MuJoCo's timers inside them) and the truth's series, timed."""
+    set-up, the periods (MuJoCo's timers inside them) and the truth's series, timed; then the
+    same periods with the run's torques replayed (`Replayer`), whose rest is the period's but
+    the controller's (where the replay ends in the same state: the same physics)."""
+    first = compiled_run(scenario_name, seconds, overrides, None)
+    applied = first.pop("applied")
+    torques = np.vstack([applied[1:], applied[-1:]])  # row k: period k's command (the last's
+    # is not recorded: the replay's last period differs, its recorded rows do not)
+    replay_step()
+    second = compiled_run(scenario_name, seconds, overrides, Replayer(torques))
+    same = bool(np.array_equal(first.pop("qpos"), second.pop("qpos")))
+    second.pop("applied")
+    rest = second["per_period_us"]["compiled periods"] - second["mujoco_per_period_us"]["step"]
+    first["replayed"] = {"same_physics": same, "rest_us": rest}
+    return first
+
+
+def compiled_run(
+    scenario_name: str, seconds: float, overrides: dict[str, Any], controller: Any
+) -> dict[str, Any]:
+    """`compiled_profile`'s run, of the scenario's controller or `controller`."""
     from biped_sim.settings import load_settings
     from biped_sim.sim.periods import Recording
     from biped_sim.sim.run import run_compiled
     from biped_sim.sim.stepper import Stepper, build
 
-    scenario, controller, _, _ = load_settings(scenario_name, {"seconds": seconds} | overrides)
+    scenario, settings, _, _ = load_settings(scenario_name, {"seconds": seconds} | overrides)
     clock = time.perf_counter
     t0 = clock()
-    plant, ctrl, robot = build(scenario, controller)
+    plant, ctrl, robot = build(scenario, settings if controller is None else controller)
     stepper = Stepper(plant, robot.rate_hz)
     nsteps = round(seconds * robot.rate_hz)
     plant.start_recording(nsteps)
@@ -158,6 +219,8 @@ def compiled_profile(
         "substeps": stepper.nsub,
         "per_period_us": {name: 1e6 * v / n for name, v in per.items()},
         "mujoco_per_period_us": {name: 1e6 * v / n for name, v in timers.items()},
+        "applied": rows[1][:n].copy(),
+        "qpos": plant.rows["qpos"][:n].copy(),  # at each period's start
     }
 
 
@@ -167,7 +230,13 @@ def compiled_report(p: dict[str, Any], markdown: bool) -> str:
     rest = per["compiled periods"] - mj["step"]
     rows = [("set-up", per["set-up"]), ("compiled periods", per["compiled periods"])]
     rows += [(f"  mj_step: {name.strip()}", us) for name, us in mj.items()]
-    rows += [("  the rest (sensing, control, recorded row, checks)", rest)]
+    replayed = p.get("replayed")
+    if replayed and replayed["same_physics"]:
+        control = rest - replayed["rest_us"]
+        rows += [("  the controller's step (the rest less a replay's)", control)]
+        rows += [("  sensing, recorded row, checks (a replay's rest)", replayed["rest_us"])]
+    else:
+        rows += [("  the rest (sensing, control, recorded row, checks)", rest)]
     rows += [("the truth's series", per["the truth's series"])]
     head = (
         f"{p['scenario']}, compiled periods: {p['periods']} control periods of "

@@ -49,4 +49,5 @@ def test_the_compiled_periods_profile_splits_the_run() -> None:
     per, mj = p["per_period_us"], p["mujoco_per_period_us"]
     assert p["periods"] == 200 and set(per) == {"set-up", "compiled periods", "the truth's series"}
     assert 0.0 < mj["step"] < per["compiled periods"]
-    assert "the rest" in bench.compiled_report(p, markdown=True)  # type: ignore[attr-defined]
+    assert p["replayed"]["same_physics"]  # the walk's torques replayed: the same physics
+    assert "the controller's step" in bench.compiled_report(p, markdown=True)  # type: ignore[attr-defined]

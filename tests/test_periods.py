@@ -3,15 +3,18 @@ controller without a compiled step, faulty cells and a live viewer still take.""
 
 from __future__ import annotations
 
-from typing import Any
+import subprocess
+import sys
+from typing import Any, NamedTuple
 
 import numpy as np
 import pytest
 
 from biped_sim.control.walk.controller import WalkBalance
 from biped_sim.control.walk.settings import WalkController
+from biped_sim.jit import njit
 from biped_sim.settings import load_settings
-from biped_sim.sim.periods import Recording
+from biped_sim.sim.periods import Recording, compiled_step
 from biped_sim.sim.run import simulate
 from biped_sim.sim.sensing import Observation
 from biped_sim.sim.stepper import Stepper, build
@@ -94,3 +97,42 @@ def test_only_the_walks_own_step_runs_compiled() -> None:
     assert compiled(settings, controller)
     assert not compiled(settings, PythonLoop(controller))
     assert not compiled(faulty, controller)
+
+
+class Hold(NamedTuple):
+    """A controller state of a type from outside the package: no torque, ever."""
+
+    period: np.ndarray
+
+
+@compiled_step(Hold)
+@njit
+def held(c: Hold, time: float, q: Any, qd: Any, load: Any, u: Any, probe: Any) -> None:
+    for i in range(len(u)):
+        u[i] = 0.0
+    c.period[0] += 1
+
+
+class Holding:
+    def reset(self, robot: Any) -> None:
+        self.state = Hold(np.zeros(1, dtype=np.int64))
+
+    def step(self, obs: Observation) -> np.ndarray:
+        raise NotImplementedError
+
+    def compiled_state(self) -> Hold:
+        return self.state
+
+
+def test_a_compiled_step_of_ones_own_runs_and_leaves_the_packages_cache_readable() -> None:
+    """A state type from outside the package runs compiled but uncached: the package's cache
+    index never names it, so the next process reads the index without importing this module."""
+    ctrl = Holding()
+    result = simulate(load_settings("flat", {"seconds": 0.3})[0], ctrl)
+    assert result.outcome in ("ok", "fell") and ctrl.state.period[0] == len(result.series["time"])
+    code = (
+        "import biped_sim; print(biped_sim.simulate(biped_sim.load_scenario('flat', "
+        "seconds=0.01), biped_sim.load_controller('walk')).outcome)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-2000:]

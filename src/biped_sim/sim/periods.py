@@ -16,6 +16,7 @@ from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import mujoco
+import numba
 import numpy as np
 from numba.core import types
 from numba.experimental import structref
@@ -255,6 +256,18 @@ def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
         if status != OK:
             return k, status
     return stop - 1, OK
+
+
+periods_uncached = numba.njit(nogil=True)(periods.py_func)
+"""`periods` compiled without the cache, for a controller state of a type from outside this
+package: the cache's index would then name that type, and every later process reading the
+index would have to import its module."""
+
+
+def periods_for(state: Any) -> Any:
+    """`periods`, or `periods_uncached` for a state type of another package's."""
+    own = type(state).__module__.partition(".")[0] == __name__.partition(".")[0]
+    return periods if own else periods_uncached
 
 
 @njit_nogil

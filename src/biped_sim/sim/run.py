@@ -81,7 +81,7 @@ def simulate(
     forces_out = data.actuator_force  # a view, read in place
     watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
     wall0 = time.perf_counter()
-    bar = progress_bar(scenario.seconds, names) if progress else None
+    bar = progress_bar(nsteps, rate_hz, names) if progress else None
     notice = compiling_notice(bar)
     recording = Recording(times, applied, loads, plant.flat, probes)
     fast = stepper.compile(ctrl, recording) if watch is None else None
@@ -103,7 +103,7 @@ def simulate(
         if bar is not None and k % CHUNK == 0:
             if k == 0:
                 compiled(bar, notice)
-            bar.update(round(min(CHUNK, nsteps - k) / rate_hz, 3))
+            bar.update(min(CHUNK, nsteps - k))
     if bar is not None:
         compiled(bar, notice)  # also where the run ended in its first step
         bar.close()
@@ -127,17 +127,19 @@ def run_compiled(stepper: Stepper, fast: Any, nsteps: int, bar: Any, notice: Any
         if bar is not None:
             if not start:
                 compiled(bar, notice)
-            bar.update(round((stop - start) / stepper.rate_hz, 3))
+            bar.update(stop - start)
         start = stop
     return k
 
 
-def progress_bar(seconds: float, names: tuple[str, str]) -> Any:
-    """A progress bar in simulated seconds."""
+def progress_bar(periods: int, rate_hz: float, names: tuple[str, str]) -> Any:
+    """A progress bar in simulated seconds, counting control periods (whole numbers: its count
+    ends at its total exactly)."""
     from tqdm import tqdm
 
     return tqdm(
-        total=round(seconds, 1),
+        total=periods,
+        unit_scale=1.0 / rate_hz,
         desc=scenario_label(names),
         unit="sim s",
         bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}{postfix}]",

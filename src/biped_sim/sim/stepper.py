@@ -27,7 +27,7 @@ from biped_sim.sim.periods import (
     Periods,
     Recording,
     driven,
-    periods,
+    periods_for,
     sensing_of,
 )
 from biped_sim.sim.plant import Plant
@@ -127,7 +127,7 @@ class Stepper:
         `observe`, `act`, `advance` and the recorded row; returns the last one run (where the
         outcome left "ok", the run ends)."""
         p, state = compiled
-        k, status = periods(p, state, start, stop)
+        k, status = periods_for(state)(p, state, start, stop)
         self.k = k + 1
         self.judged(status, float(p.recording.times[k]))
         return int(k)
