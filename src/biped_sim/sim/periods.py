@@ -258,7 +258,7 @@ def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
     return stop - 1, OK
 
 
-periods_uncached = numba.njit(nogil=True)(periods.py_func)
+periods_uncached = numba.njit(nogil=True)(periods.py_func)  # type: ignore[attr-defined]
 """`periods` compiled without the cache, for a controller state of a type from outside this
 package: the cache's index would then name that type, and every later process reading the
 index would have to import its module."""
