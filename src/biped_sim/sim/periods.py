@@ -24,7 +24,7 @@ from numba.extending import overload
 
 from biped_sim.jit import njit, njit_nogil
 from biped_sim.sim import native
-from biped_sim.sim.sensing import REPLICA_N, Sensors, lowpass
+from biped_sim.sim.sensing import REPLICA_N, Sensors, encoded, lowpass, sampled
 
 STEPS: dict[type, Callable[..., None]] = {}
 """The compiled controller steps by state type: `step(state, time, q, qd, load, u, probe)`
@@ -113,12 +113,12 @@ class Sensing(NamedTuple):
     cell_adr: np.ndarray
     noise: np.ndarray  # [N] (periods, cells), `LoadCellNoise`'s draws
     replica: np.ndarray  # [N] (periods, cells), its replica's
-    adc: np.ndarray  # (hold, bits) of `LoadCellADC`, and its period count
+    adc: np.ndarray  # `LoadCellADC.state`: (hold, bits, control steps seen)
     adc_level: float  # [N]
-    adc_held: np.ndarray  # [N] (cells,)
+    adc_held: np.ndarray  # [N] (cells,) `LoadCellADC.held`
     encoder_count: float  # [rad] an encoder count, 0 off
     rate_hz: float
-    encoders: np.ndarray  # (2, joints): the previous angles and (row 1, entry 0) whether any
+    encoders: np.ndarray  # `Encoders.previous`
     filter: tuple[Any, Any, Any, Any]  # `LowPass`'s (on, step, steady, state)
 
 
@@ -178,19 +178,7 @@ def sense(s: Sensing, k: int, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -
     if len(s.replica):
         for i in range(len(load)):
             load[i] = load[i] + s.replica[k, i]
-    hold, bits = s.adc[0], s.adc[1]
-    if not (hold == 1 and not bits):
-        if s.adc[2] % hold == 0:
-            top = 2.0 ** (bits - 1)
-            for i in range(len(load)):
-                if bits:
-                    level = np.round(load[i] / s.adc_level)
-                    s.adc_held[i] = min(max(level, -top), top - 1) * s.adc_level
-                else:
-                    s.adc_held[i] = load[i]
-        s.adc[2] += 1
-        for i in range(len(load)):
-            load[i] = s.adc_held[i]
+    sampled(s.adc, s.adc_level, s.adc_held, load)
     on, step, steady, state = s.filter
     if on:
         out = lowpass(step, steady, state, load)
@@ -198,13 +186,7 @@ def sense(s: Sensing, k: int, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -
             load[i] = out[i]
     for i in range(len(q)):
         q[i], qd[i] = data[s.q_adr[i]], data[s.qd_adr[i]]
-    if s.encoder_count:
-        previous, seen = s.encoders[0], s.encoders[1, 0]
-        for i in range(len(q)):
-            q[i] = np.round(q[i] / s.encoder_count) * s.encoder_count
-            qd[i] = (q[i] - previous[i]) * s.rate_hz if seen else 0.0
-            previous[i] = q[i]
-        s.encoders[1, 0] = 1.0
+    encoded(s.encoder_count, s.rate_hz, s.encoders, q, qd)
 
 
 @njit
@@ -313,8 +295,9 @@ structref.define_proxy(Boxed, BoxedType, ["value"])
 
 
 def sensing_of(sensors: Sensors, data: mujoco.MjData, steps: int) -> Sensing | None:
-    """The arrays of `Sensors` on `data` for `steps` periods, its noise drawn ahead from its own streams (the
-    same draws, in the same order); None with faulty cells (the Python loop runs those)."""
+    """The arrays of `Sensors` on `data` for `steps` periods (the ADC's and the encoders' state
+    shared with theirs), its noise drawn ahead from its own streams (the same draws, in the same
+    order); None with faulty cells (the Python loop runs those)."""
     if sensors.faults.faults:
         return None
     noise, adc, enc, lp = sensors.noise, sensors.adc, sensors.encoders, sensors.lowpass
@@ -330,11 +313,11 @@ def sensing_of(sensors: Sensors, data: mujoco.MjData, steps: int) -> Sensing | N
         sensors.cell_adr,
         drawn(noise.rng, noise.std_n, noise.std_n != 0.0),
         drawn(noise.replica, REPLICA_N, noise.replica is not None),
-        np.array([adc.hold, adc.bits, 0], dtype=np.int64),
+        adc.state,
         adc.level,
-        np.zeros(n),
+        adc.held,
         enc.count,
         enc.rate_hz,
-        np.zeros((2, len(sensors.q_adr))),
+        enc.previous,
         (lp.on, lp.step, lp.steady, lp.state),
     )

@@ -103,11 +103,12 @@ class Plant:
             LoadCellNoise(scenario.noise_n, len(self.cells), scenario.seed, scenario.replica),
             LowPass(cutoff_hz, rate_hz, len(self.cells)),
             LoadCellFaults(scenario.faults, self.cells, rate_hz, scenario.seed),
-            Encoders(hardware.encoder_counts, rate_hz),
+            Encoders(hardware.encoder_counts, rate_hz, len(self.joints)),
             LoadCellADC(
                 load_cell_hold(hardware, rate_hz, "scenario"),
                 hardware.adc_bits,
                 hardware.adc_full_scale_n,
+                len(self.cells),
             ),
         )
         self.body_id = self.model.body(ROBOTS[self.kind].body).id

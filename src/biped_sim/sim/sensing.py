@@ -165,47 +165,73 @@ def lowpass(
 class Encoders:
     """Encoders of `counts` per joint turn: each angle rounded to the nearest count, each velocity
     the difference quotient of two such angles one control period apart (0 at the first sample).
-    0 counts passes the simulator's angles and velocities through."""
+    0 counts passes the simulator's angles and velocities through (`encoded`)."""
 
-    def __init__(self, counts: int, rate_hz: float) -> None:
+    def __init__(self, counts: int, rate_hz: float, n: int = 0) -> None:
         self.count = 2.0 * math.pi / counts if counts else 0.0  # [rad]
         self.rate_hz = rate_hz
-        self.previous: np.ndarray | None = None
+        self.previous = np.zeros((2, n))  # the last angles; [1, 0]: whether there are any
 
     def __call__(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if not self.count:
             return q, qd
-        q = np.round(q / self.count) * self.count
-        qd = np.zeros_like(q) if self.previous is None else (q - self.previous) * self.rate_hz
-        self.previous = q
+        q, qd = q.copy(), qd.copy()
+        encoded(self.count, self.rate_hz, self.previous, q, qd)
         return q, qd
+
+
+@njit
+def encoded(
+    count: float, rate_hz: float, previous: np.ndarray, q: np.ndarray, qd: np.ndarray
+) -> None:
+    """`Encoders` in place on `q` and `qd` (a count of `count` rad; `previous` its state)."""
+    if not count:
+        return
+    seen = previous[1, 0]
+    for i in range(len(q)):
+        q[i] = np.round(q[i] / count) * count
+        qd[i] = (q[i] - previous[0, i]) * rate_hz if seen else 0.0
+        previous[0, i] = q[i]
+    previous[1, 0] = 1.0
 
 
 class LoadCellADC:
     """The load cells' sampling: a sample every `hold` control steps (the first at the first
     step), held between samples, converted by an ADC of `bits` over -`full_scale_n` to
     +`full_scale_n` (the nearest of its 2^bits levels, spaced 2 full_scale_n / 2^bits, clipped at
-    the ends). A hold of 1 and 0 bits pass the forces through."""
+    the ends). A hold of 1 and 0 bits pass the forces through (`sampled`)."""
 
-    def __init__(self, hold: int, bits: int, full_scale_n: float) -> None:
+    def __init__(self, hold: int, bits: int, full_scale_n: float, n: int = 0) -> None:
         self.hold, self.bits = hold, bits
         self.level = 2.0 * full_scale_n / 2**bits  # [N]
-        self.k = 0
-        self.held = np.empty(0)
+        self.state = np.array([hold, bits, 0], dtype=np.int64)  # and the control steps seen
+        self.held = np.zeros(n)
 
     def __call__(self, forces: np.ndarray) -> np.ndarray:
         if self.hold == 1 and not self.bits:
             return forces
-        if self.k % self.hold == 0:
-            self.held = self.convert(forces)
-        self.k += 1
-        return self.held
+        forces = forces.copy()
+        sampled(self.state, self.level, self.held, forces)
+        return forces
 
-    def convert(self, forces: np.ndarray) -> np.ndarray:
-        if not self.bits:
-            return forces.copy()
-        top = 2 ** (self.bits - 1)
-        return np.clip(np.round(forces / self.level), -top, top - 1) * self.level
+
+@njit
+def sampled(adc: np.ndarray, level: float, held: np.ndarray, load: np.ndarray) -> None:
+    """`LoadCellADC` in place on `load`: `adc` its (hold, bits, control steps seen), `level`
+    [N] its spacing, `held` the sample it holds."""
+    hold, bits = adc[0], adc[1]
+    if hold == 1 and not bits:
+        return
+    if adc[2] % hold == 0:
+        top = 2.0 ** (bits - 1)
+        for i in range(len(load)):
+            if bits:
+                held[i] = min(max(np.round(load[i] / level), -top), top - 1) * level
+            else:
+                held[i] = load[i]
+    adc[2] += 1
+    for i in range(len(load)):
+        load[i] = held[i]
 
 
 class Sensors:
@@ -230,8 +256,8 @@ class Sensors:
         self.cell_adr = np.array([adr(c) for c in cells])
         self.noise, self.lowpass = noise, lowpass
         self.faults = faults or LoadCellFaults((), cells, 1.0, 0)
-        self.encoders = encoders or Encoders(0, 1.0)
-        self.adc = adc or LoadCellADC(1, 0, 1.0)
+        self.encoders = encoders or Encoders(0, 1.0, len(joints))
+        self.adc = adc or LoadCellADC(1, 0, 1.0, len(cells))
 
     def raw_load(self, data: mujoco.MjData) -> np.ndarray:
         """[N] the cells as the simulator measures them, before noise and filter (a copy)."""
