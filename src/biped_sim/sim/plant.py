@@ -17,6 +17,7 @@ import numpy as np
 
 from biped_sim.robots import ROBOTS, load_robot, plant_class
 from biped_sim.scenario import Hardware, Physics, Scenario, load_cell_hold
+from biped_sim.sim import periods
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import load_scene, set_physics
 from biped_sim.sim.sensing import (
@@ -29,7 +30,6 @@ from biped_sim.sim.sensing import (
 )
 
 FALLEN_RAD = 0.6  # [rad] body (pendulum) or torso (biped) tilt from the floor's normal: fallen
-NO_FORCE = np.zeros(3)
 
 
 def push_window(scenario: Scenario, rate_hz: float) -> tuple[int, int, np.ndarray]:
@@ -114,14 +114,18 @@ class Plant:
         self.body_id = self.model.body(ROBOTS[self.kind].body).id
         self.force = np.array(scenario.force_n, dtype=float)
         self.push = push_window(scenario, rate_hz)
+        self.forces = periods.Forces(
+            self.data.xfrc_applied[self.body_id],
+            self.force,
+            float(scenario.force_start_s),
+            *self.push,
+        )
         self.dt = 1.0 / rate_hz  # [s] between recorded rows
 
     def apply_forces(self, k: int) -> None:
         """Set the external force at the body's CoM for control step `k`: the constant force
-        from its start time, plus the push's force in its window."""
-        start, stop, push = self.push
-        force = self.force if self.data.time >= self.scenario.force_start_s else NO_FORCE
-        self.data.xfrc_applied[self.body_id, :3] = force + push if start <= k < stop else force
+        from its start time, plus the push's force in its window (`periods.apply_forces`)."""
+        periods.apply_forces(self.forces, k, self.data.time)
 
     def robot(self, rate_hz: float) -> Robot:
         """What the robot's programmer knows (`describe`)."""

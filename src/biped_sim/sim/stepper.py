@@ -23,7 +23,6 @@ from biped_sim.sim.periods import (
     FELL,
     STEPS,
     Boxed,
-    Forces,
     Periods,
     Recording,
     driven,
@@ -93,15 +92,6 @@ class Stepper:
         sensing = sensing_of(plant.sensors, data, len(recording.times))
         if sensing is None:
             return None
-        start, stop, push = plant.push
-        forces = Forces(
-            data.xfrc_applied[plant.body_id],
-            plant.force,
-            float(plant.scenario.force_start_s),
-            start,
-            stop,
-            push,
-        )
         at = native.address(data)
         return Periods(
             native.functions(),
@@ -109,7 +99,7 @@ class Stepper:
             at,
             at + native.time_offset(),
             self.nsub,
-            forces,
+            plant.forces,
             sensing,
             data.ctrl,
             data.actuator_force,
