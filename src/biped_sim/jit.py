@@ -183,8 +183,31 @@ def main(argv: list[str] | None = None) -> int:
 
     for scenario, overrides in WARM_UP:
         simulate(*load_settings(scenario, overrides)[:2])
+    drive()
     print(f"biped_sim.jit: compiled into {cache_root()}")
     return 0
+
+
+def drive() -> None:
+    """A few periods driven by torques (the Gymnasium environment's step), float32 (its
+    action space's) and float64."""
+    import numpy as np
+
+    from biped_sim.settings import load_settings
+    from biped_sim.sim.periods import Boxed, Recording, observed
+    from biped_sim.sim.stepper import Stepper, build
+
+    plant, _, robot = build(*load_settings("flat", {"seconds": 0.01})[:2])
+    stepper = Stepper(plant, robot.rate_hz)
+    plant.start_recording(0)
+    empty = np.empty((0, 0))
+    periods = stepper.periods(Recording(np.empty(4), empty, empty, plant.flat, empty))
+    if periods is None:
+        return
+    boxed = Boxed(periods)
+    time = observed(boxed, 0)
+    for dtype in (np.float32, np.float64):
+        time = stepper.drive(boxed, np.zeros(plant.model.nu, dtype), robot.torque_limits, time)
 
 
 if __name__ == "__main__":  # the package's module, not this copy, holds the cache's state
