@@ -7,6 +7,8 @@ import importlib.util
 import sys
 from pathlib import Path
 
+import pytest
+
 BENCHMARKS = Path(__file__).resolve().parents[1] / "benchmarks"
 
 
@@ -31,6 +33,7 @@ def test_the_period_profile_times_every_part() -> None:
 
 
 def test_the_environment_benchmark_measures_its_physics() -> None:
+    pytest.importorskip("gymnasium", reason="the environment needs the gym extra")
     bench = _load("env_steps")
     m = bench.measure(0.3, "flat")  # type: ignore[attr-defined]
     assert m.keys() == {
