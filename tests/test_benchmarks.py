@@ -33,7 +33,7 @@ def test_the_period_profile_times_every_part() -> None:
 
 
 def test_the_environment_benchmark_measures_its_physics() -> None:
-    pytest.importorskip("gymnasium", reason="the environment needs the gym extra")
+    pytest.importorskip("gymnasium", reason="the gym extra: pip install -e '.[gym]'")
     bench = _load("env_steps")
     m = bench.measure(0.3, "flat")  # type: ignore[attr-defined]
     assert m.keys() == {
