@@ -169,7 +169,7 @@ def test_encoders_count_and_difference_their_counts() -> None:
     counts, rate = 1024, 1000.0
     count = 2.0 * math.pi / counts
     q_true = 0.3 * np.sin(np.linspace(0.0, 3.0, 200))[:, None] * np.array([1.0, -0.5])
-    enc = Encoders(counts, rate)
+    enc = Encoders(counts, rate, 2)
     q, qd = zip(*(enc(x, np.full(2, np.nan)) for x in q_true), strict=True)
     q_out = np.array(q)
     assert np.abs(q_out - q_true).max() <= count / 2 + 1e-15
@@ -179,7 +179,7 @@ def test_encoders_count_and_difference_their_counts() -> None:
 
 
 def test_the_load_cells_are_held_between_samples_and_read_in_adc_levels() -> None:
-    adc = LoadCellADC(hold=4, bits=8, full_scale_n=50.0)
+    adc = LoadCellADC(hold=4, bits=8, full_scale_n=50.0, n=2)
     level = 100.0 / 256
     forces = np.linspace(-60.0, 60.0, 41)
     out = np.array([adc(np.array([f, 10.0 + 0.01 * k])) for k, f in enumerate(forces)])

@@ -167,14 +167,16 @@ class Encoders:
     the difference quotient of two such angles one control period apart (0 at the first sample).
     0 counts passes the simulator's angles and velocities through (`encoded`)."""
 
-    def __init__(self, counts: int, rate_hz: float, n: int = 0) -> None:
+    def __init__(self, counts: int, rate_hz: float, n: int) -> None:
         self.count = 2.0 * math.pi / counts if counts else 0.0  # [rad]
         self.rate_hz = rate_hz
-        self.previous = np.zeros((2, n))  # the last angles; [1, 0]: whether there are any
+        self.previous = np.zeros((2, n))  # the last n angles; [1, 0]: whether there are any
 
     def __call__(self, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         if not self.count:
             return q, qd
+        if len(q) != self.previous.shape[1]:  # compiled code checks no index
+            raise ValueError(f"Encoders: {len(q)} angles for {self.previous.shape[1]} joints")
         q, qd = q.copy(), qd.copy()
         encoded(self.count, self.rate_hz, self.previous, q, qd)
         return q, qd
@@ -201,7 +203,7 @@ class LoadCellADC:
     +`full_scale_n` (the nearest of its 2^bits levels, spaced 2 full_scale_n / 2^bits, clipped at
     the ends). A hold of 1 and 0 bits pass the forces through (`sampled`)."""
 
-    def __init__(self, hold: int, bits: int, full_scale_n: float, n: int = 0) -> None:
+    def __init__(self, hold: int, bits: int, full_scale_n: float, n: int) -> None:
         self.hold, self.bits = hold, bits
         self.level = 2.0 * full_scale_n / 2**bits  # [N]
         self.state = np.array([hold, bits, 0], dtype=np.int64)  # and the control steps seen
@@ -210,6 +212,8 @@ class LoadCellADC:
     def __call__(self, forces: np.ndarray) -> np.ndarray:
         if self.hold == 1 and not self.bits:
             return forces
+        if len(forces) != len(self.held):  # compiled code checks no index
+            raise ValueError(f"LoadCellADC: {len(forces)} cells for {len(self.held)}")
         forces = forces.copy()
         sampled(self.state, self.level, self.held, forces)
         return forces
