@@ -242,13 +242,7 @@ def compiled_report(p: dict[str, Any], markdown: bool) -> str:
         f"{p['scenario']}, compiled periods: {p['periods']} control periods of "
         f"{p['substeps']} physics steps; {total:.1f} us a period"
     )
-    lines = [head]
-    if markdown:
-        lines += ["", "| part | us a period | share |", "|---|---|---|"]
-        lines += [f"| {name.strip()} | {us:.1f} | {100 * us / total:.0f} % |" for name, us in rows]
-    else:
-        lines += [f"  {name:<52} {us:8.1f} us  {100 * us / total:5.1f} %" for name, us in rows]
-    return "\n".join(lines)
+    return table(head, rows, total, markdown, 52)
 
 
 def report(p: dict[str, Any], markdown: bool) -> str:
@@ -262,12 +256,20 @@ def report(p: dict[str, Any], markdown: bool) -> str:
         f"{its['double']['mean']:.2f} (p95 {its['double']['p95']:g}), single support "
         f"{its['single']['mean']:.2f} (p95 {its['single']['p95']:g})"
     )
+    return table(head, rows, total, markdown, 40)
+
+
+def table(
+    head: str, rows: list[tuple[str, float]], total: float, markdown: bool, width: int
+) -> str:
+    """`head`, then each part's microseconds a period and share of `total`: a Markdown table,
+    or aligned text with the names `width` wide (their indent kept)."""
     lines = [head]
     if markdown:
         lines += ["", "| part | us a period | share |", "|---|---|---|"]
-        lines += [f"| {name} | {us:.1f} | {100 * us / total:.0f} % |" for name, us in rows]
+        lines += [f"| {name.strip()} | {us:.1f} | {100 * us / total:.0f} % |" for name, us in rows]
     else:
-        lines += [f"  {name:<40} {us:8.1f} us  {100 * us / total:5.1f} %" for name, us in rows]
+        lines += [f"  {name:<{width}} {us:8.1f} us  {100 * us / total:5.1f} %" for name, us in rows]
     return "\n".join(lines)
 
 
