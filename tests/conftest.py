@@ -1,4 +1,4 @@
-"""Shared helpers: load a scenario with overrides and run it."""
+"""Shared helpers: load a scenario with overrides and run it; a command's one-line error."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ from typing import Any
 
 import pytest
 
+from biped_sim.cli import main
 from biped_sim.experiments.pool import run_job
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult
@@ -19,3 +20,15 @@ def run_scenario(name: str, controller: str | None = None, **overrides: Any) -> 
 @pytest.fixture(scope="session")
 def pendulum_params() -> PendulumParams:
     return PendulumParams.from_model(load_scene("pendulum"))
+
+
+class Started(Exception):
+    """Long work began (a test's stand-in for it raised this)."""
+
+
+def error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
+    """The one line `biped-sim argv` prints on stderr, asserting exit 2 and nothing on stdout."""
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and err.count("\n") == 1, err
+    return err.removeprefix("biped-sim: error: ").removesuffix("\n")

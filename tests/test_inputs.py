@@ -15,16 +15,13 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+from conftest import Started, error
 
 from biped_sim.cli import main
 from biped_sim.experiments.pool import PARENT_POLL_S
 from biped_sim.outputs import plot_suffixes
 
 PLOT_TYPES = ", ".join(plot_suffixes()[:-1]) + f" or {plot_suffixes()[-1]}"
-
-
-class Started(Exception):
-    """A run, sweep, benchmark or report started: the error came too late."""
 
 
 @pytest.fixture
@@ -52,14 +49,6 @@ def here(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
     (tmp_path / "R.md").write_text("<!-- walks:start -->\n<!-- walks:end -->\n")
     (tmp_path / "latin1.md").write_bytes("caf\xe9\n".encode("latin-1"))
     yield tmp_path
-
-
-def error(capsys: pytest.CaptureFixture[str], argv: list[str]) -> str:
-    """The one line `biped-sim argv` prints on stderr, asserting exit 2 and nothing on stdout."""
-    assert main(argv) == 2
-    out, err = capsys.readouterr()
-    assert out == "" and err.count("\n") == 1, err
-    return err.removeprefix("biped-sim: error: ").removesuffix("\n")
 
 
 RUN = ["run", "pendulum", "--seconds", "0.05", "--quiet"]

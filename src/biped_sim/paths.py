@@ -1,4 +1,4 @@
-"""Where the shipped files are: robots, scenarios, controllers and sweep specs, package data.
+"""Where the shipped files are: robots, scenarios, controllers, sweep and tune specs, package data.
 
 They are read where the package is: the same folders in a checkout (`scenarios/` and the rest at
 the top of the repository link to them), an editable install and a wheel. MuJoCo reads a model by
@@ -17,3 +17,4 @@ SCENARIO_DIR = ROOT / "scenarios"
 CONTROLLER_DIR = ROOT / "controllers"
 ROBOT_DIR = ROOT / "robots"  # a folder per robot: its MJCF, scene, README, plant and judge
 SWEEP_DIR = ROOT / "sweeps"
+TUNE_DIR = ROOT / "tunes"  # tune specs (`biped-sim tune`)

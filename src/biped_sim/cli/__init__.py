@@ -1,4 +1,4 @@
-"""The `biped-sim` command line: run a scenario, analyse stability, sweep parameters.
+"""The `biped-sim` command line: run a scenario, analyse stability, sweep parameters, tune.
 
 Exit codes: 0 the run met its scenario's success criterion, 1 it did not (fell, diverged,
 unsettled, or a walking criterion missed),
@@ -22,6 +22,7 @@ from biped_sim.cli.studies import (
     add_report,
     add_sweep,
 )
+from biped_sim.cli.tune import add_tune
 from biped_sim.errors import AnalysisError, BipedSimError, Interrupted
 from biped_sim.show.display import check_gl, skip_gl
 
@@ -45,6 +46,7 @@ def parser() -> argparse.ArgumentParser:
         add_bench,
         add_frontier,
         add_report,
+        add_tune,
     ):
         add(sub)
     return ap

@@ -63,7 +63,7 @@ def say(args: argparse.Namespace, text: str) -> None:
     print(text, file=sys.stderr if getattr(args, "json", None) == STDOUT else sys.stdout)
 
 
-LEAST = {"workers": 1, "repeats": 1, "samples": 0}
+LEAST = {"workers": 1, "repeats": 1, "samples": 0, "trials": 1}
 """The least value of each whole-number flag, whichever command takes it."""
 
 

@@ -18,6 +18,7 @@ from typing import Any
 
 from tqdm import tqdm
 
+from biped_sim.errors import ConfigError
 from biped_sim.experiments.results import FIGURES, KEPT
 from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult, simulate
@@ -172,6 +173,34 @@ def run_each(
         _abandon(pool)
         raise
     pool.shutdown(wait=True)
+
+
+CONNECT_TIMEOUT = "10s"  # to reach a Dask scheduler
+
+
+@contextlib.contextmanager
+def cluster(
+    scheduler: str | None, workers: int | None
+) -> Iterator[tuple[Callable[[], Executor] | None, int | None]]:
+    """(the executor maker `run_each` takes, the workers) on the Dask scheduler at `scheduler`
+    (`workers` default: its threads), or (None: a process pool, `workers`) without one; a
+    scheduler that cannot be reached is a `ConfigError` on --scheduler."""
+    if scheduler is None:
+        yield None, workers
+        return
+    from dask.distributed import Client
+
+    try:
+        client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except (OSError, ValueError) as e:
+        message = str(e).replace("\n", " ")
+        raise ConfigError(
+            "--scheduler", scheduler, f"expected a Dask scheduler ({message})"
+        ) from None
+    try:
+        yield (lambda: client.get_executor(pure=False)), workers or sum(client.nthreads().values())
+    finally:
+        client.close()
 
 
 def run_many(jobs: list[Job], workers: int | None = None) -> list[RunResult]:

@@ -15,15 +15,20 @@ from tqdm import tqdm
 
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.control.stability import kf_window
-from biped_sim.errors import ConfigError, Interrupted
+from biped_sim.errors import Interrupted
 from biped_sim.experiments.analyses import Analysed, Analysis, analysis_of, in_order
 from biped_sim.experiments.edges import at_edges
-from biped_sim.experiments.pool import Failed, pool_size, run_each, run_figures, sigint_held
+from biped_sim.experiments.pool import (
+    Failed,
+    cluster,
+    pool_size,
+    run_each,
+    run_figures,
+    sigint_held,
+)
 from biped_sim.experiments.results import ResultsFile, read_rows
 from biped_sim.experiments.sweep_spec import Run, SweepSpec
 from biped_sim.sim.model import PendulumParams, load_scene
-
-CONNECT_TIMEOUT = "10s"  # to reach a Dask scheduler
 
 
 def run_sweep(
@@ -40,34 +45,18 @@ def run_sweep(
     analysis = analysis_of(spec)
     asks, kept = (analysis.figures, analysis.keep is not None) if analysis else ((), False)
     results = ResultsFile(out / f"{spec.path.stem}.csv", spec.axes, asks, kept)
-    client, executor = None, None
-    if scheduler is not None:
-        from dask.distributed import Client
-
-        try:
-            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
-        except (OSError, ValueError) as e:
-            message = str(e).replace("\n", " ")
-            raise ConfigError(
-                "--scheduler", scheduler, f"expected a Dask scheduler ({message})"
-            ) from None
-        workers = workers or sum(client.nthreads().values())
-        executor = lambda: client.get_executor(pure=False)
-    try:
+    with cluster(scheduler, workers) as (executor, at_once):
         made, of, stopped = _run_rows(
-            spec, results, spec.runs(), spec.path.stem, workers, executor, progress
+            spec, results, spec.runs(), spec.path.stem, at_once, executor, progress
         )
         while spec.edge_replicas and not stopped:  # until the replicas move no edge
             edges = at_edges(spec, read_rows(results.path))
             more, extra, stopped = _run_rows(
-                spec, results, edges, "edges", workers, executor, progress
+                spec, results, edges, "edges", at_once, executor, progress
             )
             made, of = made + more, of + extra
             if not extra:
                 break
-    finally:
-        if client is not None:
-            client.close()
     if stopped:
         raise Interrupted(
             f"{made} of {of} runs written to {results.path} (the same command resumes)"
