@@ -1,5 +1,5 @@
-"""The benchmarks run: the control period's profile on a short walk (its numbers are timings, read
-by a person, not held)."""
+"""The benchmarks run: the control period's profile on a short walk, the environment's steps, the
+samplers' search of a tune spec (their numbers are read by a person, not held)."""
 
 from __future__ import annotations
 
@@ -54,3 +54,14 @@ def test_the_compiled_periods_profile_splits_the_run() -> None:
     assert 0.0 < mj["step"] < per["compiled periods"]
     assert p["replayed"]["same_physics"]  # the walk's torques replayed: the same physics
     assert "the controller's step" in bench.compiled_report(p, markdown=True)  # type: ignore[attr-defined]
+
+
+def test_the_sampler_benchmark_searches_the_quick_spec() -> None:
+    bench = _load("tune_samplers")
+    from biped_sim.paths import TUNE_DIR
+    from biped_sim.tune.spec import load_tune_spec
+
+    spec = load_tune_spec(TUNE_DIR / "quick.toml")
+    found = bench.search(spec, bench.SAMPLERS["random"](seed=0), 2)  # type: ignore[attr-defined]
+    assert len(found["best"]) == 2 and found["best"][1] >= found["best"][0]
+    assert found["runs"] >= 4  # the base's four runs at least
