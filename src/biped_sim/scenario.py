@@ -52,8 +52,9 @@ class Fault(_Settings):
 
 
 class Physics(_Settings):
-    """MuJoCo's solver options for the scene (its `<option>`) and the floor contacts' torsion: a
-    key left out keeps the model's (the MJCF's). The timestep must divide the control period."""
+    """MuJoCo's solver options for the scene (its `<option>`) and the floor contacts' torsion and
+    impedance: a key left out keeps the model's (the MJCF's). The timestep must divide the
+    control period."""
 
     timestep_s: float | None = Field(None, gt=0.0, le=0.01)  # [s]
     cone: Literal["pyramidal", "elliptic"] | None = None  # friction cone
@@ -64,6 +65,11 @@ class Physics(_Settings):
     # contact normal it resists per newton of normal force, a contact patch's; None: the MJCF's
     # point contacts, which resist none (a sole on one cell pivots freely)
     torsion_m: float | None = Field(None, ge=0.0, le=0.02)
+    # the floor contacts' impedance (docs: the contacts' chatter), MuJoCo's solimp (dmin, dmax,
+    # width [m], midpoint, power); None: the MJCF's near-rigid cells, "0.95 0.99 0.001"
+    contact_solimp: list[float] | None = Field(None, min_length=3, max_length=5)
+    # the floor contacts' solref (time constant [s], damping ratio); None: the MJCF's "0.004 1"
+    contact_solref: list[float] | None = Field(None, min_length=2, max_length=2)
 
 
 class Hardware(_Settings):

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 from biped_sim.errors import ConfigError
 from biped_sim.experiments import (
     ablation,
+    contacts,
     convergence,
     convergence_table,
     departures,
@@ -51,6 +52,7 @@ class Analysis:
 
 ANALYSES = {
     "ablation": Analysis(ablation.tabulate),
+    "contacts": Analysis(contacts.tabulate, figures=contacts.FIGURES, keep=contacts.keep),
     "walks": Analysis(walks.tabulate, figures=walks.MORE_FIGURES),
     "invariance": Analysis(invariance.tabulate, keep=invariance.keep, figure=invariance.figure),
     "departures": Analysis(departures.tabulate),

@@ -76,8 +76,9 @@ CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCon
 
 
 def set_physics(model: mujoco.MjModel, physics: Any) -> None:
-    """Set the solver options and the floor contacts' torsion a scenario's `physics` table gives
-    (`settings.Physics`); the others keep the MJCF's."""
+    """Set the solver options and the floor contacts' torsion and impedance a scenario's
+    `physics` table gives (`settings.Physics`); the others keep the MJCF's. Where the floor's
+    are set, its priority makes them (and its friction, the MJCF's sole's) each contact's."""
     opt = model.opt
     if physics.timestep_s is not None:
         opt.timestep = physics.timestep_s
@@ -87,10 +88,16 @@ def set_physics(model: mujoco.MjModel, physics: Any) -> None:
         value = getattr(physics, name)
         if value is not None:
             setattr(opt, name, value)
+    floor = model.geom("floor").id
     if physics.torsion_m is not None:  # the floor's condim and torsion rule each of its contacts
-        floor = model.geom("floor").id
         model.geom_condim[floor] = 4
         model.geom_friction[floor, 1] = physics.torsion_m
+        model.geom_priority[floor] = 1
+    if physics.contact_solimp is not None:  # the floor's impedance rules each of its contacts
+        model.geom_solimp[floor, : len(physics.contact_solimp)] = physics.contact_solimp
+        model.geom_priority[floor] = 1
+    if physics.contact_solref is not None:
+        model.geom_solref[floor] = physics.contact_solref
         model.geom_priority[floor] = 1
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 
 END_WINDOW_S = 2.0  # [s] the torso's final position: its mean over this window
 CONTACT_N = 0.1  # [N] a sole is on the floor when its four cells (before noise) carry more
@@ -110,6 +111,35 @@ def tracking(
         if len(times) == 2:
             lags.append(times[0] - times[1])
     return rms, float(np.median(lags)) if lags else float("nan")
+
+
+CHATTER_MEAN_S = 0.02
+"""[s] the moving mean the CoP's chatter is measured about (50 Hz and above is chatter)."""
+
+
+def chatter(series: dict[str, np.ndarray]) -> dict[str, float]:
+    """The true lateral CoP's chatter in double support, in the frame `p_d` is judged in: the
+    95th percentile of its change from one row to the next [mm] and its RMS about its
+    CHATTER_MEAN_S moving mean [mm], over each stretch of double support in one frame."""
+    t, cop_y = series["time"], 1000.0 * at_reference(series, "cop_in_sole")
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+    keep = (series["support"] == DOUBLE) & np.isfinite(cop_y)
+    keep &= np.concatenate([[False], np.diff(series.get("p_d_sole", np.ones(len(t)))) == 0])
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], keep.astype(np.int8), [0]])))
+    n = max(1, round(CHATTER_MEAN_S / dt))
+    jumps, rests = [], []
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        y = cop_y[a:b]
+        if len(y) > n:
+            jumps.append(np.abs(np.diff(y)))
+            rests.append(y - uniform_filter1d(y, n, mode="nearest"))
+    if not jumps:
+        return {"cop_jump_p95_mm": float("nan"), "cop_chatter_rms_mm": float("nan")}
+    rest = np.concatenate(rests)
+    return {
+        "cop_jump_p95_mm": float(np.percentile(np.concatenate(jumps), 95)),
+        "cop_chatter_rms_mm": float(np.sqrt(np.mean(rest**2))),
+    }
 
 
 def slip(floor: np.ndarray, soles: np.ndarray) -> float:
