@@ -23,6 +23,7 @@ from biped_sim.paths import TUNE_DIR
 from biped_sim.scenario import Success
 from biped_sim.settings import load_settings
 from biped_sim.tune import study as tune_study
+from biped_sim.tune import tuner
 from biped_sim.tune.report import verdict
 from biped_sim.tune.score import run_score
 from biped_sim.tune.spec import Score, load_tune_spec
@@ -33,11 +34,10 @@ QUICK = (TUNE_DIR / "quick.toml").read_text()
 
 @pytest.fixture
 def no_search(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Any trial fails the test: the error must come before the study opens."""
+
     def started(*args: object, **kwargs: object) -> None:
         raise Started
-
-    monkeypatch.setattr(tune_study, "open_study", started)
-    from biped_sim.tune import tuner
 
     monkeypatch.setattr(tuner, "open_study", started)
 
@@ -198,6 +198,12 @@ def test_the_quick_study_runs_resumes_and_writes_its_best_file(
     assert first["base_params"] == {"hips.swing_rad": 0.1, "double_support.duration_s": 0.8}
     assert first["best_value"] >= first["base_value"]  # the base is trial 0
     assert set(first["held_out"]) == {"best", "base"}
+    assert first["targets"] == ["flat", "uphill 10", "downhill 10"]  # a cell its own target
+    front = [set(p["held"]) for p in first["pareto"]]
+    assert front and not any(a < b for a in front for b in front)
+    assert set(first["targets_held"]["best"]) in front or any(
+        set(first["targets_held"]["best"]) < f for f in front
+    )
     for name in ("best.toml", "report.md", "history.png", "slices.png", STORAGE):
         assert (out / name).is_file(), name
     report = (out / "report.md").read_text()
@@ -277,3 +283,21 @@ def test_ctrl_c_keeps_the_finished_trials(tmp_path: Path) -> None:
     assert kept["trials"] >= 2 and kept["held_out"] == {}
     study = optuna.load_study(study_name="tune", storage=tune_study.storage(out))
     assert all(t.state != TrialState.RUNNING for t in study.trials)
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_runs_the_same_trials(tmp_path: Path) -> None:
+    """One trial at a time on a Dask cluster (here threads in this process) draws and scores
+    what one local worker does."""
+    from dask.distributed import LocalCluster
+
+    spec = load_tune_spec(TUNE_DIR / "quick.toml")
+    local = tuner.tune(spec, tmp_path / "local", 2, workers=1, progress=False)
+    with LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        remote = tuner.tune(
+            spec, tmp_path / "dask", 2, scheduler=cluster.scheduler_address, progress=False
+        )
+    keys = ("trials", "best_value", "best_params", "training", "held_out")
+    assert {k: remote[k] for k in keys} == {k: local[k] for k in keys}

@@ -132,6 +132,25 @@ def cell_table(cells: tuple[Cell, ...], columns: dict[str, dict[str, CellResult]
     return lines
 
 
+def targets_held(cells: tuple[Cell, ...], results: dict[str, CellResult]) -> list[str]:
+    """The targets whose every cell passed, in the cells' order."""
+    targets = list(dict.fromkeys(c.target for c in cells))
+    return [t for t in targets if all(results[c.name].passed for c in cells if c.target == t)]
+
+
+def pareto(spec: TuneSpec, study: optuna.Study) -> list[dict[str, Any]]:
+    """The complete trials' Pareto front of targets held: for each set of targets held that no
+    other trial's holds with more, the best trial holding it (most targets first)."""
+    held: dict[tuple[str, ...], FrozenTrial] = {}
+    for t in study.get_trials(deepcopy=False, states=(TrialState.COMPLETE,)):
+        key = tuple(targets_held(spec.cells, trained(t, spec)))
+        if key not in held or t.value > held[key].value:  # type: ignore[operator]
+            held[key] = t
+    front = [k for k in held if not any(set(k) < set(other) for other in held)]
+    front.sort(key=lambda k: (-len(k), -float(held[k].value)))  # type: ignore[arg-type]
+    return [{"held": list(k), "trial": held[k].number, "value": held[k].value} for k in front]
+
+
 def verdict(training: dict[str, dict[str, Any]], held: dict[str, dict[str, Any]]) -> str:
     """What the held-out cells say of the best file against the base."""
     if not held:
@@ -231,7 +250,11 @@ def write_outputs(
         who = {"best": best.params} | ({} if base is None else {"base": base.params})
         held = held_out(spec, who, out, workers, executor)
     held_totals = {k: totals(v, spec.held_out) for k, v in held.items()}
+    all_targets = list(dict.fromkeys(c.target for c in spec.cells))
     summary |= {
+        "targets": all_targets,
+        "targets_held": {k: targets_held(spec.cells, v) for k, v in columns.items()},
+        "pareto": pareto(spec, study),
         "best_value": best.value,
         "best_trial": best.number,
         "best_params": best.params,
@@ -278,6 +301,20 @@ def report_text(
         *(
             f"| {k} | {_shown(spec.base[k])} | {_shown(v)} |"
             for k, v in summary["best_params"].items()
+        ),
+        "",
+        f"Targets held (every cell passed), of {len(summary['targets'])}: "
+        + "; ".join(
+            f"{k} {len(v)} ({', '.join(v) or 'none'})" for k, v in summary["targets_held"].items()
+        )
+        + ".",
+        "",
+        "Pareto front of targets held (complete trials):",
+        "",
+        *(
+            f"- trial {p['trial']} (value {p['value']:.4f}): {len(p['held'])}, "
+            f"{', '.join(p['held']) or 'none'}"
+            for p in summary["pareto"]
         ),
         "",
         "## Training cells (the objective)",

@@ -17,7 +17,9 @@ trial. At its simplest (`tunes/quick.toml`):
     set = { slope = 9.0 }
 
 Optional: `sampler` ("tpe", the default, or "random"), `seed` (0), a `[score]` table (`Score`),
-a `[pruning]` table (`Pruning`), and per cell `seconds`, `scenario` and `weight` (1).
+a `[pruning]` table (`Pruning`), and per cell `seconds`, `scenario`, `weight` (1) and `target`
+(the target it is a cell of, default its name: the report counts the targets each trial holds,
+all their cells passed, and their Pareto front).
 `base = "quick"` lays the spec on another, as sweep specs do.
 """
 
@@ -98,6 +100,7 @@ class Pruning(_Settings):
 
 class CellFile(_Settings):
     name: str = Field(min_length=1)
+    target: str | None = None  # the target it is a cell of (default: its own name)
     scenario: str | None = None  # default: the spec's
     seconds: float | None = Field(None, gt=0.0, le=600.0)  # default: the spec's
     set: dict[str, Any] = Field(default_factory=dict)
@@ -123,6 +126,7 @@ class Cell:
     """A cell as it runs: its jobs (one, or its replicas) and its scenario's criterion."""
 
     name: str
+    target: str  # the target it is a cell of: a target is held when all its cells pass
     keys: str  # its flags and keys as the spec sets them
     jobs: tuple[Job, ...]
     seconds: float  # [s] simulated per run
@@ -224,7 +228,8 @@ def _cell(
     if cell.scenario is not None:
         keys = f"{cell.scenario}; {keys}" if keys else cell.scenario
     success = scenario_settings.success
-    return Cell(cell.name, keys, jobs, scenario_settings.seconds, success, cell.weight)
+    target = cell.target or cell.name
+    return Cell(cell.name, target, keys, jobs, scenario_settings.seconds, success, cell.weight)
 
 
 def _check(source: str, key: str, job: Job) -> Any:
