@@ -60,7 +60,7 @@ def test_the_torque_box_samples_what_gymnasiums_box_samples() -> None:
     box = gymnasium.spaces.Box(env.action_space.low, env.action_space.high, dtype=np.float32)
     env.action_space.seed(3)
     box.seed(3)
-    for _ in range(100):
+    for _ in range(1000):
         a, b = env.action_space.sample(), box.sample()
         assert a.dtype == b.dtype and np.array_equal(a, b)
 
@@ -71,3 +71,32 @@ def test_a_truncated_episode_is_reset_before_it_steps_again() -> None:
     assert env.step(np.zeros(6))[3] is False and env.step(np.zeros(6))[3] is True
     with pytest.raises(RuntimeError, match="truncated"):
         env.step(np.zeros(6))
+
+
+def test_a_reset_reuses_the_scene_with_the_numbers_of_a_new_environment() -> None:
+    """Episodes after the first run on the first's model and data (reset): each gives what a
+    new environment's first episode gives, noise seed for noise seed."""
+
+    def episode(env: object, seed: int) -> list[np.ndarray]:
+        obs, _ = env.reset(seed=seed)  # type: ignore[attr-defined]
+        out, rng = [obs], np.random.default_rng(seed)
+        for _ in range(300):
+            obs, _, terminated, truncated, _ = env.step(rng.uniform(-1.0, 1.0, 6))  # type: ignore[attr-defined]
+            out.append(obs)
+            if terminated or truncated:
+                break
+        return out
+
+    def make() -> object:
+        return gymnasium.make("biped_sim/Walk-v0", overrides={"seconds": 1.0, "noise_n": 1.0})
+
+    reused = make()
+    models = set()
+    for seed in (1, 2, 3):
+        got = episode(reused, seed)
+        models.add(id(reused.unwrapped.plant.model))  # type: ignore[attr-defined]
+        fresh = episode(make(), seed)
+        assert len(got) == len(fresh)
+        for a, b in zip(got, fresh, strict=True):
+            np.testing.assert_array_equal(a, b)
+    assert len(models) == 1

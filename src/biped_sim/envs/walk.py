@@ -32,13 +32,22 @@ FALL_PENALTY = -1.0  # [m-equivalent] added to the reward of the step that falls
 
 class TorqueBox(gymnasium.spaces.Box):
     """The motors' torques as a `Box` whose every coordinate is bounded: `sample` draws what
-    `Box.sample` draws (one uniform draw of the same stream), without its masks per interval
-    kind, which cost more than a control period of physics."""
+    `Box.sample` draws (its uniform draw, `low + (high - low) x` a double of the same stream, as
+    numpy's `uniform` computes it), without its masks per interval kind and `uniform`'s
+    broadcasting, which cost more than a control period of physics."""
+
+    def __init__(self, low: np.ndarray, high: np.ndarray, dtype: Any = np.float32) -> None:
+        super().__init__(low, high, dtype=dtype)
+        self._low = self.low.astype(np.float64)
+        self._range = self.high.astype(np.float64) - self._low
 
     def sample(self, mask: None = None, probability: None = None) -> np.ndarray:
         if mask is not None or probability is not None:
             return super().sample(mask, probability)
-        return self.np_random.uniform(self.low, self.high, self.shape).astype(self.dtype)
+        x = self.np_random.random(self.shape)
+        x *= self._range
+        x += self._low
+        return x.astype(self.dtype)
 
 
 class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
@@ -72,13 +81,18 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
-        """A fresh plant (the scenario's noise seed, or `seed`) at the home pose."""
+        """A fresh plant (the scenario's noise seed, or `seed`) at the home pose, on the last
+        episode's model and data (reset: the same numbers as a new plant's)."""
         super().reset(seed=seed)
         scenario = (
             self.scenario if seed is None else self.scenario.model_copy(update={"seed": seed})
         )
-        self.plant = BipedPlant(scenario, self.cutoff_hz, self.rate_hz)
+        last = getattr(self, "plant", None)
+        scene = None if last is None else (last.model, last.data)
+        self.plant = BipedPlant(scenario, self.cutoff_hz, self.rate_hz, scene)
         self.stepper = Stepper(self.plant, self.rate_hz)
+        self._torso = self.plant.data.xpos[self.plant.body_id]  # a view: the torso's CoM now
+        self._along = self.plant.floor_axes[:, 0].copy()
         self.x = self._forward()
         self.boxed = self.compiled()
         if self.boxed is None:
@@ -132,8 +146,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
 
     def _forward(self) -> float:
         """[m] the torso along the floor."""
-        plant = self.plant
-        return dot(plant.data.xpos[plant.body_id], plant.floor_axes[:, 0])
+        return dot(self._torso, self._along)
 
     def render(self) -> np.ndarray | None:
         if self.render_mode != "rgb_array":

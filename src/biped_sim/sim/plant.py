@@ -91,10 +91,17 @@ class Plant:
     panels: tuple[Panel, ...] = ()
     """What `biped-sim run --plot` draws of a run's series, panel by panel."""
 
-    def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        cutoff_hz: float,
+        rate_hz: float,
+        scene: tuple[mujoco.MjModel, mujoco.MjData] | None = None,
+    ) -> None:
+        """The plant of `scenario`; `scene`, an earlier plant's model and data of the same
+        scene (floor, payload, hardware, physics), reused: its stepper resets the data."""
         self.scenario = scenario
-        self.model = scene_model(scenario)
-        self.data = mujoco.MjData(self.model)
+        self.model, self.data = scene or (model := scene_model(scenario), mujoco.MjData(model))
         hardware = scenario.hardware
         self.sensors = Sensors(
             self.model,

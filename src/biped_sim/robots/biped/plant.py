@@ -75,8 +75,14 @@ class BipedPlant(Plant):
         ("torso tilt [deg]", (("tilt", None, math.degrees(1.0), "tilt"),)),
     )
 
-    def __init__(self, scenario: Scenario, cutoff_hz: float, rate_hz: float) -> None:
-        super().__init__(scenario, cutoff_hz, rate_hz)
+    def __init__(
+        self,
+        scenario: Scenario,
+        cutoff_hz: float,
+        rate_hz: float,
+        scene: tuple[mujoco.MjModel, mujoco.MjData] | None = None,
+    ) -> None:
+        super().__init__(scenario, cutoff_hz, rate_hz, scene)
         rot = np.empty(9)
         mujoco.mju_quat2Mat(rot, slope_quat(scenario.slope_deg, scenario.cross_slope_deg))
         self.floor_axes = rot.reshape(3, 3)  # columns: along the slope, lateral, floor normal
