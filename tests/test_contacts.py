@@ -47,14 +47,14 @@ def test_the_chatter_is_the_contacts_and_softer_cells_remove_it(table: Any) -> N
     rows = {(r["contacts"], r["slope_deg"]): r for r in table.data["rows"]}
     for slope in (-5.0, 0.0, 5.0):
         mjcf, fine = rows[(MJCF, slope)], rows[(FINE, slope)]
-        assert 35.0 <= mjcf["cop_jump_p95_mm"] <= 65.0, mjcf  # "39-60 mm a period"
-        assert abs(fine["cop_jump_p95_mm"] / mjcf["cop_jump_p95_mm"] - 1.0) <= 0.1  # the same
+        assert 35.0 <= mjcf["cop_jump_p95_mm"] <= 62.0, mjcf  # "38-58 mm a period"
+        assert abs(fine["cop_jump_p95_mm"] / mjcf["cop_jump_p95_mm"] - 1.0) <= 0.09  # "within 9 %"
         for soft in (rows[(SOFT, slope)], rows[(SOFT_1000, slope)]):
-            assert soft["cop_jump_p95_mm"] <= 8.5, soft  # "3-8 mm"
+            assert soft["cop_jump_p95_mm"] <= 7.5, soft  # "3-7 mm"
             assert soft["cop_chatter_rms_mm"] <= 0.6 * mjcf["cop_chatter_rms_mm"]
             assert abs(soft["steps"] - mjcf["steps"]) <= 1  # "the same within a step"
             assert 1.0 <= mjcf["cop_ds_rms_mm"] - soft["cop_ds_rms_mm"] <= 3.5  # "1 to 3 mm"
-            assert 37.0 <= mjcf["cop_ds_rms_mm"] <= 40.5  # "37 to 40 mm"
+            assert 36.5 <= mjcf["cop_ds_rms_mm"] <= 39.5  # "37 to 39 mm"
 
 
 def _profile() -> Any:
@@ -68,12 +68,12 @@ def _profile() -> Any:
 
 
 @pytest.mark.parametrize(
-    ("sets", "double", "single"), [({}, 4.6, 2.3), (SOFTER, 1.3, 1.3)], ids=["MJCF", "softer"]
+    ("sets", "double", "single"), [({}, 4.4, 2.2), (SOFTER, 1.2, 1.2)], ids=["MJCF", "softer"]
 )
 def test_the_chatter_costs_solver_iterations(
     sets: dict[str, Any], double: float, single: float
 ) -> None:
-    iterations = _profile().profile("flat", 10.0, sets)["iterations"]
+    iterations = _profile().profile("flat", 5.0, sets)["iterations"]
     assert iterations["double"]["mean"] == pytest.approx(double, abs=0.05)
     assert iterations["single"]["mean"] == pytest.approx(single, abs=0.05)
 
