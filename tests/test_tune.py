@@ -301,3 +301,21 @@ def test_a_dask_cluster_runs_the_same_trials(tmp_path: Path) -> None:
         )
     keys = ("trials", "best_value", "best_params", "training", "held_out")
     assert {k: remote[k] for k in keys} == {k: local[k] for k in keys}
+
+
+def test_the_best_file_is_the_base_with_the_trials_keys_nested_tables_too(tmp_path: Path) -> None:
+    from optuna.distributions import FloatDistribution
+
+    from biped_sim.tune.report import best_toml
+
+    spec = load_tune_spec(TUNE_DIR / "frontier.toml")
+    params = {"sagittal.balance.kf": -20.5, "hips.swing_rad": 0.125, "filter.cutoff_hz": 12.0}
+    frozen = create_trial(
+        value=1.0,
+        params=params,
+        distributions={k: FloatDistribution(-100.0, 100.0) for k in params},
+    )
+    (tmp_path / "best.toml").write_text(best_toml(spec, frozen, tmp_path))
+    _, best, _, _ = load_settings("flat", {}, str(tmp_path / "best.toml"))
+    _, expected, _, _ = load_settings("flat", params, "walk_grip")
+    assert best == expected and best.sagittal.balance.kp == 50.0  # the base's, kept

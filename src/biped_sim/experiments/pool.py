@@ -85,7 +85,7 @@ def _watch_parent(parent: int) -> None:
     os._exit(1)
 
 
-def _worker_start() -> None:
+def worker_start() -> None:
     """A pool worker's start: Ctrl-C is the parent's to handle (it stops the workers), and the
     worker ends itself should the parent die without stopping it."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
@@ -110,7 +110,7 @@ def sigint_held(replay: bool = True) -> Iterator[None]:
             previous(*caught[0])
 
 
-def _abandon(pool: Executor) -> None:
+def abandon(pool: Executor) -> None:
     """Stop a pool at once, deaf to another Ctrl-C: cancel the jobs not started and end the
     worker processes running the others (a process pool's workers, which its shutdown would
     wait for; a Dask cluster's own workers drop the jobs cancelled, a running one at its end)."""
@@ -138,7 +138,7 @@ def run_each(
     dies takes down the jobs running beside it (a process pool breaks, and is made anew; Dask
     may give up on a job that shared the dying worker): those jobs are rerun one at a time, so
     the one that dies alone is the one recorded as failed."""
-    make = executor or (lambda: ProcessPoolExecutor(max_workers=workers, initializer=_worker_start))
+    make = executor or (lambda: ProcessPoolExecutor(max_workers=workers, initializer=worker_start))
     pool = make()
     queue, suspects = deque(range(len(items))), deque[int]()
     flight: dict[Future[Any], int] = {}
@@ -170,7 +170,7 @@ def run_each(
                 pool.shutdown(wait=False)
                 pool = make()
     except BaseException:  # Ctrl-C, or the caller stopped reading (GeneratorExit)
-        _abandon(pool)
+        abandon(pool)
         raise
     pool.shutdown(wait=True)
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import logging
+import os
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
@@ -36,7 +37,7 @@ from optuna.trial import FrozenTrial, TrialState
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.pool import Job, _abandon, _worker_start, pool_size, run_figures
+from biped_sim.experiments.pool import Job, abandon, run_figures, worker_start
 from biped_sim.tune.score import MORE, CellResult, cell_result, trial_value
 from biped_sim.tune.spec import Cell, Key, Score, TuneSpec
 
@@ -211,8 +212,8 @@ def search(
     """Ask and run `trials` more trials, `workers` at a time (default: the cores), telling each
     as it finishes; Ctrl-C fails the trials in flight and stops."""
     space = {k: distribution(v) for k, v in spec.space.items()}
-    n = pool_size([None] * trials, workers)  # type: ignore[list-item]
-    make = executor or (lambda: ProcessPoolExecutor(max_workers=n, initializer=_worker_start))
+    n = max(1, min(trials, workers or os.cpu_count() or 1))
+    make = executor or (lambda: ProcessPoolExecutor(max_workers=n, initializer=worker_start))
     pool, flight = make(), dict[Future[TrialOutcome], optuna.Trial]()
     asked = told = 0
     bar = tqdm(total=trials, desc="trials", unit="trial", disable=not progress)
@@ -244,14 +245,15 @@ def search(
                 with contextlib.suppress(ValueError):  # no complete trial yet
                     bar.set_postfix(best=f"{study.best_value:.3f}")
             if any(isinstance(f.exception(), BrokenProcessPool) for f in done):
-                for future, trial in flight.items():  # lost with the pool
+                for trial in flight.values():  # lost with the pool
                     study.tell(trial, state=TrialState.FAIL)
                     told += 1
+                    bar.update()
                 flight.clear()
                 pool.shutdown(wait=False)
                 pool = make()
     except KeyboardInterrupt:
-        _abandon(pool)
+        abandon(pool)
         for trial in flight.values():
             study.tell(trial, state=TrialState.FAIL)
         bar.close()
