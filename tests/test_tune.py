@@ -77,6 +77,16 @@ BAD = [
     ),
     ('sampler = "tpe"', 'sampler = "grid"', "sampler: "),
     ('controller = "walk"', 'controller = "nowhere"', ""),
+    (
+        "seed = 0",
+        'seed = 0\nstart = [{ "hips.swing_rad" = 0.5 }]',
+        "start.0.hips.swing_rad: expected a value in [0.08, 0.14] (got 0.5)",
+    ),
+    (
+        "seed = 0",
+        'seed = 0\nstart = [{ "hips.lift_rad" = 0.1 }]',
+        "start.0.hips.lift_rad: expected a key of the space",
+    ),
 ]
 
 
@@ -319,3 +329,15 @@ def test_the_best_file_is_the_base_with_the_trials_keys_nested_tables_too(tmp_pa
     _, best, _, _ = load_settings("flat", {}, str(tmp_path / "best.toml"))
     _, expected, _, _ = load_settings("flat", params, "walk_grip")
     assert best == expected and best.sagittal.balance.kp == 50.0  # the base's, kept
+
+
+def test_start_trials_run_after_the_base(tmp_path: Path) -> None:
+    spec_path = tmp_path / "started.toml"
+    spec_path.write_text(
+        QUICK.replace("seed = 0", 'seed = 0\nstart = [{ "hips.swing_rad" = 0.12 }]')
+    )
+    spec = load_tune_spec(spec_path)
+    assert spec.start == ({"hips.swing_rad": 0.12, "double_support.duration_s": 0.8},)
+    study = tune_study.open_study(spec, tmp_path / "study")
+    waiting = study.get_trials(states=(TrialState.WAITING,))
+    assert [t.system_attrs["fixed_params"] for t in waiting] == [spec.base, spec.start[0]]

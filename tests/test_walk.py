@@ -27,3 +27,28 @@ def test_same_scenario_and_seed_give_the_same_walk() -> None:
     b = run_scenario("uphill_5deg", seconds=4.0, noise_n=1.0, seed=3)
     assert np.array_equal(a.series["qpos"], b.series["qpos"])
     assert np.array_equal(a.series["phase"], b.series["phase"])
+
+
+def test_the_swing_takes_its_time_from_the_lean_the_posture_finds() -> None:
+    """`hips.swing_slope_s_per_rad`: the torso's lean on the support soles, from the motor
+    encoders, low-passed; the swing's duration moves by the key times it, within its range; off,
+    the laws are the file's."""
+    import biped_sim
+    from biped_sim.control.walk import controller as walk
+    from biped_sim.sim.plant import describe
+
+    settings = biped_sim.load_controller("walk_grip", {"hips.swing_slope_s_per_rad": -0.2})
+    balance = walk.WalkBalance(settings)
+    balance.reset(describe("biped", settings.rate_hz))
+    state = balance.state
+    q = np.zeros(6)
+    q[walk.U_SWING], q[walk.U_PITCH[0]], q[walk.U_PITCH[1]] = 0.1, -0.3, -0.1
+    walk.lean(state, q, walk.DOUBLE)  # the first sample: -(0.1 - 0.3 + -0.1 - 0.1) / 2
+    assert state.f[walk.LEAN] == pytest.approx(0.2)
+    nominal = settings.hips.swing_s
+    assert walk.swung(state, state.laws)[2][1] == pytest.approx(nominal - 0.2 * 0.2)
+    state.f[walk.LEAN] = 10.0  # far beyond any slope: held to the range
+    assert walk.swung(state, state.laws)[2][1] == pytest.approx(walk.SWING_S_RANGE[0] * nominal)
+    off = walk.WalkBalance(biped_sim.load_controller("walk_grip"))
+    off.reset(describe("biped", settings.rate_hz))
+    assert off.state.gait.swing_slope_s_per_rad == 0.0

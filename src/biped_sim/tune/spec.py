@@ -20,7 +20,9 @@ Optional: `sampler` ("tpe", the default, or "random"), `seed` (0), a `[score]` t
 a `[pruning]` table (`Pruning`), and per cell `seconds`, `scenario`, `weight` (1) and `target`
 (the target it is a cell of, default its name: the report counts the targets each trial holds,
 all their cells passed, and their Pareto front).
-`base = "quick"` lays the spec on another, as sweep specs do.
+`start`, a list of tables of the space's keys, is trials the study runs first, after the base's
+(the keys left out at the base's values): a known good file to search from. `base = "quick"`
+lays the spec on another, as sweep specs do.
 """
 
 from __future__ import annotations
@@ -33,7 +35,7 @@ from typing import Any, Literal
 
 from pydantic import Field
 
-from biped_sim.config import _Settings, read_layered, validate
+from biped_sim.config import _Settings, is_number, read_layered, validate
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.pool import Job
 from biped_sim.experiments.sweep_spec import REPLICA, controller_from, override_key
@@ -119,6 +121,7 @@ class SpecFile(_Settings):
     pruning: Pruning = Field(default_factory=Pruning)
     cells: list[CellFile] = Field(min_length=1)
     held_out: list[CellFile] = Field(default_factory=list)
+    start: list[dict[str, Any]] = Field(default_factory=list)  # trials after the base's
 
 
 @dataclass(frozen=True)
@@ -149,6 +152,7 @@ class TuneSpec:
     seed: int
     space: dict[str, Key]
     base: dict[str, Any]  # the base controller's value of each key
+    start: tuple[dict[str, Any], ...]  # the trials the study runs after the base's, in order
     score: Score
     pruning: Pruning
     cells: tuple[Cell, ...]
@@ -192,6 +196,7 @@ def load_tune_spec(path: Path) -> TuneSpec:
             _check(source, f"space.{key}", (first[0], first[1] | {key: value}, first[2]))
     _, settings, _, _ = load_settings(*first)
     base = {key: _value_of(settings, key) for key in data.space}
+    start = tuple(_start(source, data, base, i, point) for i, point in enumerate(data.start))
     return TuneSpec(
         path,
         controller,
@@ -199,6 +204,7 @@ def load_tune_spec(path: Path) -> TuneSpec:
         data.seed,
         dict(data.space),
         base,
+        start,
         data.score,
         data.pruning,
         cells,
@@ -230,6 +236,26 @@ def _cell(
     success = scenario_settings.success
     target = cell.target or cell.name
     return Cell(cell.name, target, keys, jobs, scenario_settings.seconds, success, cell.weight)
+
+
+def _start(
+    source: str, data: SpecFile, base: dict[str, Any], i: int, point: dict[str, Any]
+) -> dict[str, Any]:
+    """A `start` trial: its keys of the space, each in its range (or among its choices); the
+    base's values for the keys it leaves out."""
+    for key, value in point.items():
+        where = f"start.{i}.{key}"
+        if key not in data.space:
+            raise ConfigError(source, where, "expected a key of the space")
+        bounds = data.space[key]
+        inside = (
+            value in bounds.values
+            if bounds.kind == "choice"
+            else (is_number(value) and bounds.values[0] <= value <= bounds.values[1])
+        )
+        if not inside:
+            raise ConfigError(source, where, f"expected a value in {bounds.values} (got {value!r})")
+    return base | point
 
 
 def _check(source: str, key: str, job: Job) -> Any:

@@ -137,6 +137,8 @@ def open_study(spec: TuneSpec, out: Path) -> optuna.Study:
         study.set_user_attr("spec", spec.digest)
         if in_space(spec.space, spec.base):
             study.enqueue_trial(spec.base, user_attrs={"base": True})
+        for point in spec.start:
+            study.enqueue_trial(point)
     for t in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
         study.tell(t.number, state=TrialState.FAIL)
     seed = spec.seed + len(study.trials)

@@ -74,6 +74,12 @@ class Hips(_Settings):
     # [N] the swing's torque scaled by the support sole's second-most-loaded cell over this
     # (at most 1): a sole on one cell resists no turn, so the swing waits; 0: off
     swing_grip_n: float = Field(0.0, ge=0.0)
+    # [s/rad] the swing's duration (swing_s) plus this times the torso's lean toward +x on the
+    # support soles (-(hip pitch + ankle pitch), the encoders'), low-passed at slope_cutoff_hz:
+    # with sagittal.mode "cop" the posture finds the slope, so the swing quickens uphill and
+    # slows downhill (or the reverse); within SWING_S_RANGE of swing_s; 0: off (the paper's)
+    swing_slope_s_per_rad: float = Field(0.0, ge=-2.0, le=2.0)
+    slope_cutoff_hz: float = Field(0.2, gt=0.0, le=10.0)  # [Hz] the lean's low-pass
 
 
 class SwingAnkle(_Settings):
