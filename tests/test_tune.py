@@ -115,7 +115,7 @@ def test_bad_flags_are_one_line(
         "--trials: expected at least 1 (got 0)"
     )
     assert error(capsys, ["tune", "nospec", "--trials", "1", "--out", out]).startswith(
-        "nospec: no such tune spec file (expected a name in tunes/: frontier, quick; or a path)"
+        "nospec: no such tune spec file (expected a name in tunes/: frontier, frontier_slope, quick; or a path)"
     )
     (tmp_path / "f").write_text("")
     said = error(capsys, ["tune", "quick", "--trials", "1", "--out", str(tmp_path / "f")])
