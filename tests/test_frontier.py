@@ -21,7 +21,7 @@ import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
 from biped_sim.experiments.frontier import cell, label, layouts
-from biped_sim.experiments.pool import run_many
+from biped_sim.experiments.pool import figures, run_many
 from biped_sim.experiments.replicas import Spread, replicas
 from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
@@ -121,6 +121,15 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "default geared, down": ("frontier-slopes-geared", ("walk",), "-6", {}),
     "reach geared, down": ("frontier-slopes-geared", ("walk_reach",), "-7", {}),
     "reach geared, next down": ("frontier-slopes-geared", ("walk_reach",), "-8", {}),
+    "tuned, steepest down": ("frontier-slopes", ("walk_tuned",), "-12", {}),
+    "tuned, steepest up": ("frontier-slopes", ("walk_tuned",), "16", {}),
+    "tuned, cross-slope -6 up": ("frontier-cross", ("walk_tuned", "5"), "-6", {}),
+    # (+6 on +5 is no case: its run itself scuffs, 2.51 m, a verdict none of its 8 replicas show)
+    "tuned, 0.82 kg up": ("frontier-payload", ("walk_tuned", "5"), "0.82", {}),
+    "tuned, push right at 5 s": ("frontier-push", ("walk_tuned", "1.5 N s right"), "5", {}),
+    "tuned, friction 0.3": ("frontier-friction", ("walk_tuned",), "0.3", {}),
+    "tuned, 3 N noise": ("frontier-noise", ("walk_tuned", "3"), "2", {}),
+    "tuned geared, steepest up walked": ("frontier-slopes-geared", ("walk_tuned",), "10", {}),
     "default, 1.5 N s right at 5.5 s": ("robust-push", ("walk", "1.5 N s right"), "5.5", {}),
     "default, 2 N s forward at 5.25 s": ("robust-push", ("walk", "2 N s forward"), "5.25", {}),
     "default, 1 kg down": ("robust-payload", ("walk", "-5"), "1", {}),
@@ -302,3 +311,18 @@ def test_a_target_is_held_when_every_run_of_every_cell_meets_the_criterion() -> 
     assert held([row(-6.0, True), *replicated], ["slope"]) == (
         "no, 1 of 2; missed slope -7: fell 1/2 3.0 s; walks 1/2 3.10"  # a tie: by name
     )
+
+
+@pytest.mark.parametrize(
+    ("slope", "cross", "verdict"),
+    [(16.0, 0.0, "no fall (speed)"), (5.0, -6.0, "no fall (clearance)")],
+    ids=["+16", "-6 across +5"],
+)
+def test_the_tuned_walk_needs_its_swing_by_the_slope(
+    slope: float, cross: float, verdict: str
+) -> None:
+    """walk_tuned with `hips.swing_slope_s_per_rad = 0` (the departures' switch) misses the
+    steepest uphill cells that it walks (docs: the frontier)."""
+    overrides = {"slope_deg": slope, "cross_slope_deg": cross, "hips.swing_slope_s_per_rad": 0.0}
+    (result,) = run_many([("flat", overrides, "walk_tuned")])
+    assert cell(figures(result)).startswith(verdict), cell(figures(result))

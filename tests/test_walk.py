@@ -35,20 +35,23 @@ def test_the_swing_takes_its_time_from_the_lean_the_posture_finds() -> None:
     the laws are the file's."""
     import biped_sim
     from biped_sim.control.walk import controller as walk
+    from biped_sim.control.walk.phases import U_PITCH, U_SWING
+    from biped_sim.control.walk.slope import SWING_S_RANGE, lean_of, swung
     from biped_sim.sim.plant import describe
 
     settings = biped_sim.load_controller("walk_grip", {"hips.swing_slope_s_per_rad": -0.2})
     balance = walk.WalkBalance(settings)
     balance.reset(describe("biped", settings.rate_hz))
     state = balance.state
+    assert state.gait.swing_slope_s_per_rad == -0.2
     q = np.zeros(6)
-    q[walk.U_SWING], q[walk.U_PITCH[0]], q[walk.U_PITCH[1]] = 0.1, -0.3, -0.1
-    walk.lean(state, q, walk.DOUBLE)  # the first sample: -(0.1 - 0.3 + -0.1 - 0.1) / 2
-    assert state.f[walk.LEAN] == pytest.approx(0.2)
+    q[U_SWING], q[U_PITCH[0]], q[U_PITCH[1]] = 0.1, -0.3, -0.1
+    assert lean_of(q, True, 0) == pytest.approx(0.2)  # -(0.1 - 0.3 + -0.1 - 0.1) / 2
+    assert lean_of(q, False, 1) == pytest.approx(0.2)  # -(-0.1 - 0.1): the right sole's
     nominal = settings.hips.swing_s
-    assert walk.swung(state, state.laws)[2][1] == pytest.approx(nominal - 0.2 * 0.2)
-    state.f[walk.LEAN] = 10.0  # far beyond any slope: held to the range
-    assert walk.swung(state, state.laws)[2][1] == pytest.approx(walk.SWING_S_RANGE[0] * nominal)
+    assert swung(state.laws, 0.2, -0.2)[2][1] == pytest.approx(nominal - 0.2 * 0.2)
+    assert swung(state.laws, np.nan, -0.2)[2][1] == nominal  # no lean yet
+    assert swung(state.laws, 10.0, -0.2)[2][1] == pytest.approx(SWING_S_RANGE[0] * nominal)
     off = walk.WalkBalance(biped_sim.load_controller("walk_grip"))
     off.reset(describe("biped", settings.rate_hz))
     assert off.state.gait.swing_slope_s_per_rad == 0.0

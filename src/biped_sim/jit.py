@@ -52,6 +52,7 @@ SOURCES = (
     "control/walk/stability.py",
     "control/walk/keeping.py",
     "control/walk/gait.py",
+    "control/walk/slope.py",
     "control/walk/controller.py",
     "control/stand/controller.py",
     "control/pendulum/controller.py",

@@ -106,6 +106,17 @@ DEPARTURES = (
         "the paper gives no trajectory; built in",
     ),
     Departure(
+        "the swing's time by the slope",
+        "a fixed trajectory",
+        "off in the default (`hips.swing_slope_s_per_rad = 0`); on in controllers/walk_tuned.toml "
+        "at -0.15 s/rad: the swing's duration `hips.swing_s` plus that times the torso's lean "
+        "toward +x on the support soles (-(hip pitch + ankle pitch), the encoders'), low-passed at "
+        "0.2 Hz, within 0.5-2 x `hips.swing_s`",
+        "with the sagittal CoP law the posture finds the slope, and the steepest slopes ask "
+        "opposite swings: a short one to keep the speed uphill, a long one to keep the step "
+        "downhill (docs: the frontier). The switch turns it off in walk_tuned",
+    ),
+    Departure(
         "the lift bump",
         "a trajectory (its shape not given)",
         "0.15 rad of torso roll, sin^2 over 0.4 s",

@@ -36,15 +36,9 @@ from biped_sim.control.walk import gait
 from biped_sim.control.walk.gait import DOUBLE, FALLEN, LEFT_SUPPORT, Machine, PhaseMachine
 from biped_sim.control.walk.keeping import kept_kf, window_table
 from biped_sim.control.walk.params import Record, laws_of, plain
-from biped_sim.control.walk.phases import (
-    U_PITCH,
-    U_ROLL,
-    U_SWING,
-    double_support,
-    single_support,
-    switching,
-)
+from biped_sim.control.walk.phases import U_ROLL, U_SWING, double_support, single_support, switching
 from biped_sim.control.walk.settings import WalkController
+from biped_sim.control.walk.slope import lean_of, swung
 from biped_sim.control.walk.stability import PHASES, WalkPhase
 from biped_sim.jit import njit
 from biped_sim.sim.controller import Robot
@@ -78,10 +72,8 @@ NO_START = (math.nan, math.nan, math.nan)
 ) = range(7)
 START = slice(7, 10)  # P_d's start, the CoM and its rate (`double_support`'s `start`)
 RECORD = slice(10, 16)  # the last law's `Record`
-LEAN = 16  # [rad] the torso's lean toward +x on the support soles, low-passed (NaN: none yet)
+LEAN = 16  # [rad] the torso's lean toward +x on the support soles, low-passed (`slope`)
 SIZE = 17
-SWING_S_RANGE = (0.5, 2.0)
-"""The swing's duration a slope may give, as fractions of `hips.swing_s`."""
 FRAME, STARTED = range(2)  # double support's frame (the sole the CoP leaves); START is taken
 
 
@@ -241,8 +233,9 @@ def step(
     forward(c.kinematics, q)
     switch(c, time, q, load)
     phase = m.i[gait.PHASE]
-    if g.swing_slope_s_per_rad != 0.0 and phase != FALLEN:
-        lean(c, q, phase)
+    if g.swing_slope_s_per_rad != 0.0 and phase != FALLEN:  # the swing's time by the slope
+        lean = lean_of(q, phase == DOUBLE, gait.support(m))
+        f[LEAN] = first_order(f[LEAN], lean, g.slope_cutoff_hz, g.dt)
     out = np.zeros(len(MOTORS))  # fallen, or no valid CoP yet
     if phase == DOUBLE:
         total = 0.0
@@ -342,10 +335,10 @@ def single(
     laws: Any,
 ) -> np.ndarray:
     """Single support's law (`phases.single_support`) on `laws` (`kept`, with the swing's time
-    by the lean: `swung`), its state kept."""
+    by the slope: `slope.swung`), its state kept."""
     f = c.f
     if c.gait.swing_slope_s_per_rad != 0.0:
-        laws = swung(c, laws)
+        laws = swung(laws, f[LEAN], c.gait.swing_slope_s_per_rad)
     u, f[INTEGRAL], f[SAG_INTEGRAL], record = single_support(
         (c.pose, c.tree, q, qd, load),
         support,
@@ -357,35 +350,6 @@ def single(
     )
     keep_record(f, record)
     return u
-
-
-@njit
-def lean(c: WalkState, q: np.ndarray, phase: int) -> None:
-    """The torso's lean toward +x on the support soles, -(hip pitch + ankle pitch) from the
-    motors' encoders (both soles' mean in double support), low-passed into `f[LEAN]`."""
-    hip_pitch = (q[U_SWING], -q[U_SWING])  # the coupling: left hip pitch +, right -
-    both = phase == DOUBLE
-    total = 0.0
-    for foot in (LEFT, RIGHT):
-        if both or foot == gait.support(c.machine):
-            total -= hip_pitch[foot] + q[U_PITCH[foot]]
-    now = total / 2.0 if both else total
-    g = c.gait
-    c.f[LEAN] = first_order(c.f[LEAN], now, g.slope_cutoff_hz, g.dt)
-
-
-@njit
-def swung(c: WalkState, laws: Any) -> Any:
-    """`laws` with the swing's duration `hips.swing_s` plus `swing_slope_s_per_rad` times the
-    lean, within SWING_S_RANGE of it."""
-    double_law, single_law, hips, swing_ankle, sagittal, gravity, dt = laws
-    nominal = hips[1]
-    lean_now = 0.0 if math.isnan(c.f[LEAN]) else c.f[LEAN]
-    s = nominal + c.gait.swing_slope_s_per_rad * lean_now
-    s = min(max(s, SWING_S_RANGE[0] * nominal), SWING_S_RANGE[1] * nominal)
-    h = hips
-    hips = (h[0], s, h[2], h[3], h[4], h[5], h[6], h[7], h[8], h[9])
-    return (double_law, single_law, hips, swing_ankle, sagittal, gravity, dt)
 
 
 @njit
