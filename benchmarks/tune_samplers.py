@@ -4,8 +4,8 @@ thresholds; run it, read it).
     python benchmarks/tune_samplers.py [--spec quick] [--trials 30] [--seeds 3]
 
 Each sampler (TPE, CMA-ES where the `cmaes` package is installed, random) searches the spec from
-each seed, one trial at a time in this process, with the tuner's own ordering, pruning and
-scoring (`biped_sim.tune.study`), the base controller's values its first trial; it prints the
+each seed, one trial at a time (the tuner's own search, `biped_sim.tune.study.search`, one
+worker), the base controller's values its first trial; it prints the
 best value after 5, 10, 20 and the last trial, the runs made and the wall time, per seed and as
 the mean over the seeds.
 """
@@ -19,19 +19,12 @@ import time
 from typing import Any
 
 import optuna
+from optuna.trial import TrialState
 
 from biped_sim.config import resolve
 from biped_sim.paths import TUNE_DIR
 from biped_sim.tune.spec import TuneSpec, load_tune_spec
-from biped_sim.tune.study import (
-    FINISHED,
-    TrialJob,
-    cell_order,
-    distribution,
-    evaluate,
-    prune_set,
-    tell,
-)
+from biped_sim.tune.study import search
 
 SAMPLERS = {
     "tpe": optuna.samplers.TPESampler,
@@ -40,27 +33,26 @@ SAMPLERS = {
 }
 
 
-def search(spec: TuneSpec, sampler: optuna.samplers.BaseSampler, trials: int) -> dict[str, Any]:
-    """The best value after each trial, the runs made and the wall time of one search."""
+def searched(spec: TuneSpec, sampler: optuna.samplers.BaseSampler, trials: int) -> dict[str, Any]:
+    """The best value after each trial, the runs made and the wall time of one search (the
+    tuner's own, `study.search`, one worker)."""
     study = optuna.create_study(direction="maximize", sampler=sampler)
     study.enqueue_trial(spec.base, user_attrs={"base": True})
-    space = {k: distribution(v) for k, v in spec.space.items()}
-    best, runs, start = [], 0, time.perf_counter()
-    for _ in range(trials):
-        trial = study.ask(space)
-        history = study.get_trials(deepcopy=False, states=FINISHED)
-        job = TrialJob(
-            trial.number,
-            trial.params,
-            cell_order(spec, history),
-            prune_set(spec, history),
-            spec.score,
-        )
-        outcome = evaluate(job)
-        runs += sum(len(r.runs) for r in outcome.results)
-        tell(study, spec, trial, outcome)
-        best.append(study.best_value)
-    return {"best": best, "runs": runs, "wall_s": time.perf_counter() - start}
+    start = time.perf_counter()
+    search(spec, study, trials, 1, None, progress=False)
+    wall = time.perf_counter() - start
+    best: list[float | None] = []
+    top: float | None = None
+    for t in study.trials:  # in the order they were asked
+        if t.state == TrialState.COMPLETE and (top is None or float(t.value) > top):  # type: ignore[arg-type]
+            top = float(t.value)  # type: ignore[arg-type]
+        best.append(top)
+    runs = sum(len(r) for t in study.trials for r in t.user_attrs.get("runs", {}).values())
+    return {"best": best, "runs": runs, "wall_s": wall}
+
+
+def _shown(value: float | None) -> str:
+    return "" if value is None else f"{value:.3f}"
 
 
 def main() -> None:
@@ -78,11 +70,13 @@ def main() -> None:
         if name == "cmaes" and importlib.util.find_spec("cmaes") is None:
             print(f"| {name} | (the cmaes package is not installed) |")
             continue
-        found = [search(spec, make(seed=seed), args.trials) for seed in range(args.seeds)]
+        found = [searched(spec, make(seed=seed), args.trials) for seed in range(args.seeds)]
         for seed, f in enumerate(found):
-            values = " | ".join(f"{f['best'][k - 1]:.3f}" for k in marks)
+            values = " | ".join(_shown(f["best"][k - 1]) for k in marks)
             print(f"| {name} | {seed} | {values} | {f['runs']} | {f['wall_s']:.0f} |")
-        means = " | ".join(f"{statistics.mean(f['best'][k - 1] for f in found):.3f}" for k in marks)
+        means = " | ".join(
+            _shown(statistics.mean(f["best"][k - 1] or 0.0 for f in found)) for k in marks
+        )
         print(f"| {name} | mean | {means} | | |")
 
 

@@ -62,6 +62,6 @@ def test_the_sampler_benchmark_searches_the_quick_spec() -> None:
     from biped_sim.tune.spec import load_tune_spec
 
     spec = load_tune_spec(TUNE_DIR / "quick.toml")
-    found = bench.search(spec, bench.SAMPLERS["random"](seed=0), 2)  # type: ignore[attr-defined]
+    found = bench.searched(spec, bench.SAMPLERS["random"](seed=0), 2)  # type: ignore[attr-defined]
     assert len(found["best"]) == 2 and found["best"][1] >= found["best"][0]
     assert found["runs"] >= 4  # the base's four runs at least
