@@ -10,7 +10,7 @@ import signal
 import threading
 import time
 from collections import deque
-from collections.abc import Callable, Generator, Iterator, Sequence
+from collections.abc import Callable, Generator, Iterator, Sequence, Sized
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
@@ -34,7 +34,7 @@ def run_job(job: Job) -> RunResult:
     return simulate(scenario, settings, (spath.stem, cpath.stem))
 
 
-def pool_size(jobs: list[Job], workers: int | None) -> int:
+def pool_size(jobs: Sized, workers: int | None) -> int:
     """The jobs run at once: `workers`, or one per core; no more than the jobs, at least one."""
     return max(1, min(len(jobs), workers or os.cpu_count() or 1))
 
@@ -67,6 +67,11 @@ class Failed:
     """A job that raised, or whose worker process died."""
 
     error: str
+
+    @property
+    def figures(self) -> dict[str, Any]:
+        """What a results row holds of it in place of a run's figures."""
+        return {"outcome": "failed", "success": False, "error": self.error}
 
 
 def _worker_died(error: BaseException | None) -> bool:

@@ -213,6 +213,17 @@ def _range(source: str, key: str, value: Any) -> tuple[Any, Any]:
     return value[0], value[1]
 
 
+def checked(
+    source: str, key: str, job: tuple[str, dict[str, Any], str | None]
+) -> tuple[Any, Any, Path, Path]:
+    """`load_settings` of a spec's run (scenario, overrides, controller); a bad one is a
+    one-line `ConfigError` on the spec `source`'s `key`."""
+    try:
+        return load_settings(*job)
+    except ConfigError as e:
+        raise ConfigError(source, key, str(e)) from None
+
+
 def load_spec(
     path: Path, samples: int | None = None, sets: dict[str, Any] | None = None
 ) -> SweepSpec:
@@ -230,10 +241,7 @@ def load_spec(
     _check_controller(source, data, random)
 
     def check(key: str, overrides: dict[str, Any]) -> None:
-        try:
-            load_settings(*_job(path.parent, data.scenario, overrides, data.controller))
-        except ConfigError as e:
-            raise ConfigError(source, key, str(e)) from None
+        checked(source, key, _job(path.parent, data.scenario, overrides, data.controller))
 
     check("scenario", {})
     fixed = {}

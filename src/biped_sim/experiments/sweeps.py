@@ -87,7 +87,7 @@ def _run_rows(
     try:
         for i, figures in each:
             if isinstance(figures, Failed):
-                figures = {"outcome": "failed", "success": False, "error": figures.error}
+                figures = figures.figures
             with sigint_held():
                 results.append(spec_row(spec, todo[i], figures))
                 made += 1

@@ -23,11 +23,12 @@ import optuna.visualization.matplotlib as views
 import tomli_w
 from optuna.trial import FrozenTrial, TrialState
 
+from biped_sim.config import apply_overrides
 from biped_sim.experiments.frontier import cells as cell_text
 from biped_sim.experiments.pool import Failed, pool_size, run_each, run_figures
 from biped_sim.outputs import write_json
 from biped_sim.paths import CONTROLLER_DIR
-from biped_sim.tune.score import MORE, CellResult, cell_result
+from biped_sim.tune.score import MORE, CellResult, cell_result, trial_value
 from biped_sim.tune.spec import Cell, TuneSpec
 from biped_sim.tune.study import STORAGE, finished, with_params
 
@@ -42,13 +43,7 @@ def best_toml(spec: TuneSpec, trial: FrozenTrial, out: Path) -> str:
     base = spec.controller
     if Path(base).suffix == ".toml" or not (CONTROLLER_DIR / f"{base}.toml").is_file():
         base = os.path.relpath(base, out.resolve())
-    tables: dict[str, Any] = {"base": base}
-    for key, value in sorted(trial.params.items()):
-        *path, last = key.split(".")
-        node = tables
-        for part in path:
-            node = node.setdefault(part, {})
-        node[last] = value
+    tables = {"base": base} | apply_overrides({}, dict(sorted(trial.params.items())), "best.toml")
     head = (
         f"# The best trial (number {trial.number}, value {trial.value:.4f}) of the tune spec "
         f"{spec.path.name}: its base and the keys the search set.\n"
@@ -67,15 +62,10 @@ def run_cells(
     jobs = [(c, with_params(j, params)) for c in cells for j in c.jobs]
     figures: dict[str, list[dict[str, Any]]] = {c.name: [] for c in cells}
     runs = run_each(
-        partial(run_figures, more=MORE),
-        [j for _, j in jobs],
-        pool_size([j for _, j in jobs], workers),
-        executor,
+        partial(run_figures, more=MORE), [j for _, j in jobs], pool_size(jobs, workers), executor
     )
     for i, result in sorted(runs, key=lambda r: r[0]):
-        if isinstance(result, Failed):
-            result = {"outcome": "failed", "success": False, "error": result.error}
-        figures[jobs[i][0].name].append(result)
+        figures[jobs[i][0].name].append(result.figures if isinstance(result, Failed) else result)
     return {c.name: cell_result(c, figures[c.name], spec.score) for c in cells}
 
 
@@ -106,10 +96,9 @@ def trained(trial: FrozenTrial, spec: TuneSpec) -> dict[str, CellResult]:
 
 
 def totals(results: dict[str, CellResult], cells: tuple[Cell, ...]) -> dict[str, Any]:
-    """Cells passed, of how many, and the weighted mean score."""
-    weight = sum(c.weight for c in cells) or 1.0
-    score = sum(c.weight * results[c.name].score for c in cells) / weight
-    return {"passed": sum(results[c.name].passed for c in cells), "of": len(cells), "score": score}
+    """Cells passed, of how many, and the weighted mean score (`score.trial_value`)."""
+    passed = sum(results[c.name].passed for c in cells)
+    return {"passed": passed, "of": len(cells), "score": trial_value(cells, results)}
 
 
 def cell_table(cells: tuple[Cell, ...], columns: dict[str, dict[str, CellResult]]) -> list[str]:
@@ -132,10 +121,16 @@ def cell_table(cells: tuple[Cell, ...], columns: dict[str, dict[str, CellResult]
     return lines
 
 
+def targets(cells: tuple[Cell, ...]) -> list[str]:
+    """The cells' targets, in the cells' order."""
+    return list(dict.fromkeys(c.target for c in cells))
+
+
 def targets_held(cells: tuple[Cell, ...], results: dict[str, CellResult]) -> list[str]:
     """The targets whose every cell passed, in the cells' order."""
-    targets = list(dict.fromkeys(c.target for c in cells))
-    return [t for t in targets if all(results[c.name].passed for c in cells if c.target == t)]
+    return [
+        t for t in targets(cells) if all(results[c.name].passed for c in cells if c.target == t)
+    ]
 
 
 def pareto(spec: TuneSpec, study: optuna.Study) -> list[dict[str, Any]]:
@@ -250,9 +245,8 @@ def write_outputs(
         who = {"best": best.params} | ({} if base is None else {"base": base.params})
         held = held_out(spec, who, out, workers, executor)
     held_totals = {k: totals(v, spec.held_out) for k, v in held.items()}
-    all_targets = list(dict.fromkeys(c.target for c in spec.cells))
     summary |= {
-        "targets": all_targets,
+        "targets": targets(spec.cells),
         "targets_held": {k: targets_held(spec.cells, v) for k, v in columns.items()},
         "pareto": pareto(spec, study),
         "best_value": best.value,

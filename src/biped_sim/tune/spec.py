@@ -38,7 +38,7 @@ from pydantic import Field
 from biped_sim.config import _Settings, is_number, read_layered, validate
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.pool import Job
-from biped_sim.experiments.sweep_spec import REPLICA, controller_from, override_key
+from biped_sim.experiments.sweep_spec import REPLICA, checked, controller_from, override_key
 from biped_sim.paths import TUNE_DIR
 from biped_sim.scenario import Scenario, Success
 from biped_sim.settings import load_settings
@@ -73,6 +73,12 @@ class Key(_Settings):
     @property
     def kind(self) -> str:
         return next(k for k in KINDS if self._bounds(k) is not None)
+
+    def contains(self, value: Any) -> bool:
+        """Whether `value` lies in the key's range (or among its choices)."""
+        if self.kind == "choice":
+            return value in self.values
+        return is_number(value) and self.values[0] <= value <= self.values[1]
 
     @property
     def values(self) -> list[Any]:
@@ -193,7 +199,7 @@ def load_tune_spec(path: Path) -> TuneSpec:
         if key.split(".")[0] in Scenario.model_fields:
             raise ConfigError(source, f"space.{key}", "expected a controller key, not a scenario's")
         for value in spec_key.values:
-            _check(source, f"space.{key}", (first[0], first[1] | {key: value}, first[2]))
+            checked(source, f"space.{key}", (first[0], first[1] | {key: value}, first[2]))
     _, settings, _, _ = load_settings(*first)
     base = {key: _value_of(settings, key) for key in data.space}
     start = tuple(_start(source, data, base, i, point) for i, point in enumerate(data.start))
@@ -229,7 +235,7 @@ def _cell(
         overrides["seconds"] = seconds
     copies = [{REPLICA: k} for k in range(1, cell.replicas + 1)] or [{}]
     jobs = tuple((scenario, overrides | copy, controller) for copy in copies)
-    scenario_settings = _check(source, f"{table}.{cell.name}", jobs[0])
+    scenario_settings = checked(source, f"{table}.{cell.name}", jobs[0])[0]
     keys = ", ".join(f"{k} {v}" for k, v in cell.set.items())
     if cell.scenario is not None:
         keys = f"{cell.scenario}; {keys}" if keys else cell.scenario
@@ -248,22 +254,9 @@ def _start(
         if key not in data.space:
             raise ConfigError(source, where, "expected a key of the space")
         bounds = data.space[key]
-        inside = (
-            value in bounds.values
-            if bounds.kind == "choice"
-            else (is_number(value) and bounds.values[0] <= value <= bounds.values[1])
-        )
-        if not inside:
+        if not bounds.contains(value):
             raise ConfigError(source, where, f"expected a value in {bounds.values} (got {value!r})")
     return base | point
-
-
-def _check(source: str, key: str, job: Job) -> Any:
-    """The job's scenario settings; a bad job is a `ConfigError` on the spec's `key`."""
-    try:
-        return load_settings(*job)[0]
-    except ConfigError as e:
-        raise ConfigError(source, key, str(e)) from None
 
 
 def _value_of(settings: Any, key: str) -> Any:

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import contextlib
 import logging
-import os
 import time
 from collections.abc import Callable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
@@ -37,7 +36,7 @@ from optuna.trial import FrozenTrial, TrialState
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.pool import Job, abandon, run_figures, worker_start
+from biped_sim.experiments.pool import Job, abandon, pool_size, run_figures, worker_start
 from biped_sim.tune.score import MORE, CellResult, cell_result, trial_value
 from biped_sim.tune.spec import Cell, Key, Score, TuneSpec
 
@@ -100,14 +99,7 @@ def distribution(key: Key) -> BaseDistribution:
 
 def in_space(space: dict[str, Key], values: dict[str, Any]) -> bool:
     """Whether each value lies in its key's range (or among its choices)."""
-    for name, value in values.items():
-        key = space[name]
-        if key.kind == "choice":
-            if value not in key.values:
-                return False
-        elif not key.values[0] <= value <= key.values[1]:
-            return False
-    return True
+    return all(space[name].contains(value) for name, value in values.items())
 
 
 def storage(out: Path) -> JournalStorage:
@@ -214,7 +206,7 @@ def search(
     """Ask and run `trials` more trials, `workers` at a time (default: the cores), telling each
     as it finishes; Ctrl-C fails the trials in flight and stops."""
     space = {k: distribution(v) for k, v in spec.space.items()}
-    n = max(1, min(trials, workers or os.cpu_count() or 1))
+    n = pool_size(range(trials), workers)
     make = executor or (lambda: ProcessPoolExecutor(max_workers=n, initializer=worker_start))
     pool, flight = make(), dict[Future[TrialOutcome], optuna.Trial]()
     asked = told = 0
