@@ -5,9 +5,9 @@ as a table."""
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING, Any
 
+from biped_sim.experiments.walks import num
 from biped_sim.robots.biped.metrics import chatter
 from biped_sim.sim.run import RunResult
 
@@ -27,9 +27,6 @@ def keep(result: RunResult) -> dict[str, float]:
 def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     """The table: a line per contact model (variant) and slope."""
     from biped_sim.experiments.analyses import Analysed
-
-    def num(v: Any, fmt: str) -> str:
-        return "" if v is None or not math.isfinite(v) else format(v, fmt)
 
     lines = [
         (

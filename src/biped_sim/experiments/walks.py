@@ -59,12 +59,13 @@ MORE_FIGURES = tuple(k for k in WALK_KEYS if k not in FIGURES)
 """Those a results file does not hold already (`results.FIGURES`)."""
 
 
+def num(v: Any, fmt: str) -> str:
+    """A table cell's number, `fmt` formatted; empty for none or a non-finite one."""
+    return "" if v is None or not math.isfinite(v) else format(v, fmt)
+
+
 def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:
     """The walking outcomes as a Markdown table."""
-
-    def num(v: Any, fmt: str) -> str:
-        return "" if v is None or not math.isfinite(v) else format(v, fmt)
-
     lines = [
         (
             f"| slope [deg] | load cells | outcome ({seconds:g} s) | steps | distance [m] | lateral [% of distance] "

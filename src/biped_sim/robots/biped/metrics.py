@@ -25,6 +25,12 @@ DOUBLE, LEFT, RIGHT, NONE = 0, 1, 2, 3
 """Values of the `support` series: both soles, the left only, the right only, neither."""
 
 
+def stretches(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Each run of True rows in `mask` as (first row, the row after its last)."""
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], mask.astype(np.int8), [0]])))
+    return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2], strict=True)]
+
+
 def flights(on_floor: np.ndarray, dt: float) -> list[tuple[int, int, int]]:
     """The soles' flights: (foot 0 left / 1 right, first row off the floor, touchdown row), in
     order of lift-off, for every interval of at least MIN_FLIGHT_S off the floor. A flight that
@@ -32,11 +38,9 @@ def flights(on_floor: np.ndarray, dt: float) -> list[tuple[int, int, int]]:
     n = len(on_floor)
     out = []
     for foot in (0, 1):
-        off = np.concatenate([[False], ~on_floor[:, foot], [False]])
-        edges = np.flatnonzero(np.diff(off.astype(np.int8)))
-        for start, stop in zip(edges[::2], edges[1::2], strict=True):
+        for start, stop in stretches(~on_floor[:, foot]):
             if (stop - start) * dt >= MIN_FLIGHT_S or stop == n:
-                out.append((foot, int(start), int(stop)))
+                out.append((foot, start, stop))
     return sorted(out, key=lambda f: f[1])
 
 
@@ -97,9 +101,8 @@ def tracking(
     if ds.sum() < 10:
         return float("nan"), float("nan")
     rms = float(np.sqrt(np.mean((cop_y[ds] - p_d[ds]) ** 2)))
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], ds.astype(np.int8), [0]])))
     lags = []
-    for a, b in zip(edges[::2], edges[1::2], strict=True):
+    for a, b in stretches(ds):
         other = np.flatnonzero(sole[a:b] != sole[a])
         b = a + (other[0] if other.size else b - a)
         half = 0.5 * new_sole[a]
@@ -125,10 +128,9 @@ def chatter(series: dict[str, np.ndarray]) -> dict[str, float]:
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
     keep = (series["support"] == DOUBLE) & np.isfinite(cop_y)
     keep &= np.concatenate([[False], np.diff(series.get("p_d_sole", np.ones(len(t)))) == 0])
-    edges = np.flatnonzero(np.diff(np.concatenate([[0], keep.astype(np.int8), [0]])))
     n = max(1, round(CHATTER_MEAN_S / dt))
     jumps, rests = [], []
-    for a, b in zip(edges[::2], edges[1::2], strict=True):
+    for a, b in stretches(keep):
         y = cop_y[a:b]
         if len(y) > n:
             jumps.append(np.abs(np.diff(y)))
@@ -148,9 +150,7 @@ def slip(floor: np.ndarray, soles: np.ndarray) -> float:
     (`soles`, (n, 2, 3) in the floor frame) from where it was at the stance's first row."""
     out = 0.0
     for foot in (0, 1):
-        down = np.concatenate([[False], floor[:, foot], [False]])
-        edges = np.flatnonzero(np.diff(down.astype(np.int8)))
-        for a, b in zip(edges[::2], edges[1::2], strict=True):
+        for a, b in stretches(floor[:, foot]):
             moved = soles[a:b, foot, :2] - soles[a, foot, :2]
             out = max(out, float(np.sqrt((moved**2).sum(axis=1)).max()))
     return out
