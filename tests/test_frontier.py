@@ -228,6 +228,8 @@ EDGES = [  # docs, Frontier: (controller, slope, replicas that walk, the first a
     ("walk_reach", -12.0, 5, (3.2, 3.9)),
     ("walk_reach", 17.0, 8, None),
     ("walk_reach", 18.0, 0, (1.3, 1.3)),
+    ("walk_tuned", 16.0, 8, None),
+    ("walk_tuned", 18.0, 0, (1.9, 2.2)),
 ]
 
 
