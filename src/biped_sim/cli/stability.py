@@ -15,14 +15,20 @@ from biped_sim.settings import controller_file
 
 
 def stability_controller(
-    args: argparse.Namespace, gains_key: str, default: str, kind: type, expected: str
+    args: argparse.Namespace,
+    gains_key: str,
+    default: str,
+    kind: type,
+    expected: str,
+    gravity_key: str = "gravity",
 ) -> tuple[Any, Path]:
     """The controller file `biped-sim stability` analyses (`default` unless --controller), with
-    --kp, --kd, --kf (under `gains_key`) and --gravity applied; one line unless a `kind`."""
+    --kp, --kd, --kf (under `gains_key`) and --gravity (as `gravity_key`) applied; one line
+    unless a `kind`."""
     gains = {k: getattr(args, k) for k in ("kp", "kd", "kf") if getattr(args, k) is not None}
     overrides: dict[str, Any] = {f"{gains_key}.{k}": v for k, v in gains.items()}
     if args.gravity:
-        overrides["gravity"] = args.gravity
+        overrides[gravity_key] = args.gravity
     controller, path = controller_file(args.controller or default, overrides)
     if not isinstance(controller, kind):
         raise ConfigError(str(path), "type", f"expected {expected} (got {controller.type!r})")
@@ -93,19 +99,25 @@ def walk_stability(args: argparse.Namespace) -> int:
         raise ConfigError("--payload", None, f"expected a mass from 0 to 5 kg (got {payload:g})")
     key = "double_support" if args.phase == "double" else "single_support"
     controller, path = stability_controller(
-        args, f"{key}.balance", "walk", WalkController, "a 'walk' controller for --phase"
+        args,
+        f"{key}.balance",
+        "walk",
+        WalkController,
+        "a 'walk' controller for --phase",
+        f"{key}.gravity",
     )
     report = analyse(load_robot(), controller, args.phase, payload_kg=payload)
     if args.json:
         write_json(args.json, report.as_dict() | {"controller": path.stem, "payload_kg": payload})
     pt, g, (lo, hi) = report.point, report.gains, report.kf_window
     phase, coordinate = PHASE_NAMES[args.phase]
+    unit = "m/s" if report.feedback == "force" else "N/s"  # eq. (2)'s kf, or eq. (24)'s
     roots = ", ".join(
         f"{r.real:.4g}{r.imag:+.4g}j" if r.imag else f"{r.real:.4g}" for r in report.roots
     )
     say(
         args,
-        f"{path.stem}, {phase} ({controller.gravity}, payload {payload:g} kg): {coordinate} "
+        f"{path.stem}, {phase} ({report.gravity}, payload {payload:g} kg): {coordinate} "
         f"{math.degrees(pt.q):+.2f} deg at P_d {1000 * report.p_d:+.1f} mm; I {pt.inertia:.4g} "
         f"kg m^2, c {pt.damping:.3g} N m s/rad, a {pt.cop_rate:.4g} m/rad, b {pt.cop_accel:.4g} "
         f"m s^2/rad, K_g {pt.gravity_stiffness:.4g} N m/rad, k {pt.kp_scale:.4g}, W {pt.weight:.4g} N",
@@ -114,7 +126,7 @@ def walk_stability(args: argparse.Namespace) -> int:
         args,
         f"kp {g.kp:g}, kd {g.kd:g}, kf {g.kf:g}: p2 {report.p2:.4g}, p1 {report.p1:.4g}, "
         f"p0 {report.p0:.4g}, roots {roots}: {'stable' if report.stable else 'UNSTABLE'} "
-        f"(stable kf window {lo:.4g} .. {hi:.4g} N/s)",
+        f"(stable kf window {lo:.4g} .. {hi:.4g} {unit})",
     )
     return 0
 
@@ -136,9 +148,13 @@ def add_stability(sub: Any) -> None:
     )
     st.add_argument("--kp", type=float, help="[N m/rad] (with --phase: that phase's)")
     st.add_argument("--kd", type=float, help="[N m s/rad]")
-    st.add_argument("--kf", type=float, help="[m/s]; with --phase [N/s]")
     st.add_argument(
-        "--gravity", choices=["model", "cop", "none"], help="the gravity term (default: the file's)"
+        "--kf", type=float, help="[m/s]; with --phase [N/s] (eq. 2's single support: m/s)"
+    )
+    st.add_argument(
+        "--gravity",
+        choices=["model", "cop", "none"],
+        help="the gravity term (default: the file's; with --phase the phase's)",
     )
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--payload", type=float, help="[kg] on the torso, with --phase")

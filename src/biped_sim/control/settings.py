@@ -13,6 +13,8 @@ GravityTerm = Literal["model", "cop", "none"]
 """The gravity-compensation term: `model` is eq. (2)'s M g L sin(theta) from the encoders and the
 model's mass geometry; `cop` is the paper's slope form M g P_CoP from the load cells; `none` is
 eq. (1)."""
+Feedback = Literal["force", "cop"]
+"""The balance law's integrand: `force` is eqs. (1), (2)'s F_H - F_T, `cop` eq. (24)'s P_CoP - P_d."""
 
 
 class Gains(_Settings):

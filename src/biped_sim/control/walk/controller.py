@@ -6,16 +6,18 @@ depends on the floor's slope, which the robot never learns.
 
 - Double support: eq. (24) on the sway coordinate phi (eqs. 25-26), P_d(t) a quintic from the CoP
   at the phase's start to the centre of the new support foot; the kp, kd terms follow a CoM
-  quintic to the same point; the sagittal hip motor gives zero output.
+  quintic to the same point (or `double_support.theta_d`'s other reference); the sagittal hip
+  motor gives zero output.
 - Single support: eq. (24) on the support ankle roll with a constant P_d (more inward late in the
-  phase: the slant that promotes landing); the hip motors follow PD trajectories (the swing's,
+  phase: the slant that promotes landing), or eq. (2) (`single_support.feedback`); the hip motors follow PD trajectories (the swing's,
   with `hips.swing_grip_n`, held back while the support sole bears on one cell).
 - Ankle pitches (`sagittal.mode`): held square to the torso, or eq. (24) on the sagittal CoP in
   both phases, so the posture finds the slope.
 
 Lateral axes (derived for this model): a leg's lean toward +y on its flat sole is its ankle roll,
 and the ankle-roll torque is the paper's tau in that sense; a still sole gives P_y = -tau / W, so
-eq. (24)'s kf is negative.
+eq. (24)'s kf is negative, and eq. (8)'s F_H - F_T = tau / l is the load of the sole's cells
+toward -y less those toward +y, so eq. (2)'s kf is positive.
 
 Each phase's law is one compiled function (`control.walk.phases`) on the pose MuJoCo's
 kinematics leaves and the settings as tuples of floats; the gait's state, the phase machine
@@ -70,7 +72,7 @@ NO_START = (math.nan, math.nan, math.nan)
     LOAD_SUM,  # [N] low-passed, for the tuning
     P_D_X,  # [m] the sagittal P_d (NaN with the soles held square)
 ) = range(7)
-START = slice(7, 10)  # P_d's start, the CoM and its rate (`double_support`'s `start`)
+START = slice(7, 10)  # P_d's start, the posture reference's and its rate (`double_support`'s)
 RECORD = slice(10, 16)  # the last law's `Record`
 LEAN = 16  # [rad] the torso's lean toward +x on the support soles, low-passed (`slope`)
 SIZE = 17
@@ -377,8 +379,9 @@ def kept(c: WalkState, is_double: bool, side: int, q: np.ndarray) -> Any:
     table = c.windows[(0 if is_double else 2) + side]
     gains = (kp, kd, kept_kf(kf, table, posture, payload, g.margin))
     if is_double:
-        double_law = (gains, double_law[1], double_law[2], double_law[3])
+        d = double_law
+        double_law = (gains, d[1], d[2], d[3], d[4])
     else:
         s = single_law
-        single_law = (gains, s[1], s[2], s[3], s[4], s[5])
+        single_law = (gains, s[1], s[2], s[3], s[4], s[5], s[6])
     return (double_law, single_law, hips, swing_ankle, sagittal, gravity, dt)

@@ -19,6 +19,7 @@ from biped_sim.control.walk.stability import (
     motion,
     operating_point,
     phase_gains,
+    phase_law,
     with_payload,
 )
 from biped_sim.jit import njit
@@ -36,8 +37,8 @@ class WindowTable:
 
     q: np.ndarray  # [rad]
     payload: np.ndarray  # [kg]
-    lo: np.ndarray  # [N/s] (len(q), len(payload))
-    hi: np.ndarray  # [N/s]
+    lo: np.ndarray  # kf's units (`kf_window`) (len(q), len(payload))
+    hi: np.ndarray
 
 
 def window_table(
@@ -45,7 +46,7 @@ def window_table(
 ) -> WindowTable:
     """The window of the phase's kp, kd and gravity term at each tabulated posture (`motion`'s,
     its coordinate varied) and payload, from the robot's own model (`with_payload`)."""
-    gains = phase_gains(s, phase)
+    gains, (gravity, feedback) = phase_gains(s, phase), phase_law(s, phase)
     q = TABLE_Q[phase] * (-1.0 if phase == "single" and side == RIGHT else 1.0)
     lo, hi = np.empty((len(q), len(TABLE_PAYLOAD))), np.empty((len(q), len(TABLE_PAYLOAD)))
     for j, payload in enumerate(TABLE_PAYLOAD):
@@ -53,7 +54,7 @@ def window_table(
         m = motion(robot, s, phase, side)
         for i, qi in enumerate(q):
             point = operating_point(robot, m, float(qi))
-            lo[i, j], hi[i, j] = kf_window(point, gains.kp, gains.kd, s.gravity)
+            lo[i, j], hi[i, j] = kf_window(point, gains.kp, gains.kd, gravity, feedback)
     order = np.argsort(q)
     return WindowTable(q[order], TABLE_PAYLOAD.copy(), lo[order], hi[order])
 

@@ -4,12 +4,12 @@ plain tuples (`plain`), which numba dispatches on several times faster, and name
 
 from __future__ import annotations
 
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, get_args
 
 import numpy as np
 
 from biped_sim.control.laws import GRAVITY, gains_of
-from biped_sim.control.walk.settings import WalkController
+from biped_sim.control.walk.settings import THETA_D, GravityTable, WalkController
 from biped_sim.jit import njit
 from biped_sim.sim.sensing import LowPass
 
@@ -27,11 +27,17 @@ class Sensed(NamedTuple):
     load: np.ndarray
 
 
-class Gravity(NamedTuple):
-    """The gravity term (`laws.GRAVITY`'s index) and `cop`'s two low-pass filters of P_CoP
-    (lateral, sagittal), each `LowPass`'s (on, step, steady, state)."""
+GRAVITY_TABLES: tuple[GravityTable, ...] = get_args(GravityTable)
+"""`Gravity.modes`'s order: double support, single support, the sagittal law."""
+DOUBLE_G, SINGLE_G, SAGITTAL_G = range(len(GRAVITY_TABLES))
 
-    mode: int
+
+class Gravity(NamedTuple):
+    """Each table's gravity term (`laws.GRAVITY`'s index, in `GRAVITY_TABLES`' order) and `cop`'s
+    two low-pass filters of P_CoP (lateral, the two phases', and sagittal), each `LowPass`'s
+    (on, step, steady, state)."""
+
+    modes: tuple[int, ...]  # (3,)
     filters: tuple[Any, Any]
 
 
@@ -45,18 +51,20 @@ class SagittalLaw(NamedTuple):
 
 
 class DoubleLaw(NamedTuple):
-    """Double support (`settings.DoubleSupport`)."""
+    """Double support (`settings.DoubleSupport`; `theta_d` its index in `settings.THETA_D`)."""
 
     gains: Gains3
     duration_s: float
     pitch_kp: float
     pitch_kd: float
+    theta_d: int
 
 
 class SingleLaw(NamedTuple):
-    """Single support (`settings.SingleSupport`)."""
+    """Single support (`settings.SingleSupport`; `force`: eq. (2)'s integrand, not eq. (24)'s)."""
 
     gains: Gains3
+    force: bool
     p_d_m: float
     slant_m: float
     slant_start_s: float
@@ -106,10 +114,23 @@ def laws_of(s: WalkController) -> WalkLaws:
     ds, ss, sg, hips, sw = s.double_support, s.single_support, s.sagittal, s.hips, s.swing_ankle
     filters = [LowPass(s.gravity_cop_cutoff_hz, s.rate_hz, 1) for _ in range(2)]
     lowpassed = tuple((f.on, f.step, f.steady, f.state) for f in filters)
+    modes = tuple(GRAVITY.index(s.gravity_of(t)) for t in GRAVITY_TABLES)
     return WalkLaws(
-        double=DoubleLaw(gains_of(ds.balance), ds.duration_s, ds.pitch_kp, ds.pitch_kd),
+        double=DoubleLaw(
+            gains_of(ds.balance),
+            ds.duration_s,
+            ds.pitch_kp,
+            ds.pitch_kd,
+            THETA_D.index(ds.theta_d),
+        ),
         single=SingleLaw(
-            gains_of(ss.balance), ss.p_d_m, ss.slant_m, ss.slant_start_s, ss.pitch_kp, ss.pitch_kd
+            gains_of(ss.balance),
+            ss.feedback == "force",
+            ss.p_d_m,
+            ss.slant_m,
+            ss.slant_start_s,
+            ss.pitch_kp,
+            ss.pitch_kd,
         ),
         hips=HipsLaw(
             hips.swing_rad,
@@ -125,7 +146,7 @@ def laws_of(s: WalkController) -> WalkLaws:
         ),
         swing_ankle=SwingAnkleLaw(sw.kp, sw.kd, sw.soften_after_s, sw.soften),
         sagittal=SagittalLaw(sg.mode == "cop", gains_of(sg.balance), sg.balance.theta_d, sg.p_d_m),
-        gravity=Gravity(GRAVITY.index(s.gravity), (lowpassed[0], lowpassed[1])),
+        gravity=Gravity(modes, (lowpassed[0], lowpassed[1])),
         dt=1.0 / s.rate_hz,
     )
 

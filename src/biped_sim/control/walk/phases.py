@@ -1,8 +1,8 @@
 """The walk's compiled laws, one function a phase (`biped_sim.jit`), on the pose MuJoCo's
 kinematics leaves (`Kinematics.pose`, `Kinematics.tree`), the motors' encoders and the load
 cells: double support, eq. (24) on the sway coordinate phi (eqs. 25-26); single support, eq.
-(24) on the support ankle roll; the ankle pitches held square or on the sagittal CoP; the
-switching rule's inputs and the gravity terms.
+(24) or (2) on the support ankle roll; the ankle pitches held square or on the sagittal CoP; the
+switching rule's inputs and each table's gravity term.
 """
 
 from __future__ import annotations
@@ -30,11 +30,16 @@ from biped_sim.control.laws import (
     COP_GRAVITY,
     MODEL_GRAVITY,
     balance_torque,
+    cop_error,
+    force_error,
     gravity_cop,
     gravity_model,
 )
 from biped_sim.control.references import blend, lift_bump, quintic_from
 from biped_sim.control.walk.params import (
+    DOUBLE_G,
+    SAGITTAL_G,
+    SINGLE_G,
     Gravity,
     HipsLaw,
     Record,
@@ -44,6 +49,7 @@ from biped_sim.control.walk.params import (
     WalkLaws,
     named,
 )
+from biped_sim.control.walk.settings import THETA_D
 from biped_sim.control.walk.sway import (
     ROLL_HINGES,
     dot4,
@@ -64,6 +70,7 @@ ANKLE_ROLL = (3, 7)
 U_ROLL = (MOTORS.index("left_ankle_roll"), MOTORS.index("right_ankle_roll"))
 U_PITCH = (MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch"))
 U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
+FIXED, STATIC_COP = THETA_D.index("fixed"), THETA_D.index("static_cop")
 
 
 @njit
@@ -88,14 +95,29 @@ def switching(
 
 
 @njit
-def gravity_term(gravity: Any, model_term: float, p_cop: float, mass: float, filter: int) -> float:
-    """The selected gravity term: the model's, the paper's M g P_CoP (its CoP through low-pass
-    `filter` of `gravity`), or none (eq. 1)."""
-    mode = gravity.mode
+def force_across(frame: Any, forces: np.ndarray, points: np.ndarray) -> float:
+    """Eq. (2)'s integrand F_H - F_T across a sole (`laws.force_error`): the load of `forces`' cells
+    at `points` (torso frame) toward -y in the sole's `frame` less that of those toward +y. With
+    the roll's lean toward +y as eq. (8)'s theta toward the toe, a still sole has it tau / l. [N]"""
+    heel = toe = 0.0
+    for k in range(len(forces)):
+        if point_in(frame, points[k])[1] < 0.0:
+            heel += forces[k]
+        else:
+            toe += forces[k]
+    return force_error(heel, toe)
+
+
+@njit
+def gravity_term(gravity: Any, table: int, model_term: float, p_cop: float, mass: float) -> float:
+    """The gravity term of `table` (`params.GRAVITY_TABLES`' index): the model's, the paper's
+    M g P_CoP (its CoP through `gravity`'s low-pass of the sagittal law or of the two phases'
+    lateral CoP), or none (eq. 1)."""
+    mode = gravity.modes[table]
     if mode == MODEL_GRAVITY:
         return model_term
     if mode == COP_GRAVITY:
-        on, step, steady, state = gravity.filters[filter]
+        on, step, steady, state = gravity.filters[1 if table == SAGITTAL_G else 0]
         p = lowpass(step, steady, state, np.array([p_cop]))[0] if on else p_cop
         return gravity_cop(mass, p)
     return 0.0
@@ -137,7 +159,7 @@ def sagittal(
     mass = mass_without(tree, feet)
     x_offset = point_in(sole, com(pose, tree, feet))[0] - ankle_x
     integral += (p_x - law.p_d_m) * dt
-    g = gravity_term(gravity, gravity_model(mass, x_offset), p_x, mass, 1)
+    g = gravity_term(gravity, SAGITTAL_G, gravity_model(mass, x_offset), p_x, mass)
     return balance_torque(law.gains, law.theta_d - theta, theta_dot, integral, g), p_x, integral
 
 
@@ -163,9 +185,10 @@ def double_support(
     """Double support in the `side` sole's frame, shifting toward the `target` foot, `elapsed`
     [s] into the phase, from the motors' encoders and the load cells: eq. (24) on phi (eqs.
     25-26), P_d(t) a quintic from `start`'s CoP (NaN: take the support sole's low-passed CoP,
-    else this one) to the target's centre, kp, kd on a CoM quintic to the same point. Returns the
-    torques, the start, the lateral and sagittal integrals and the `Record`. `sensed` and
-    `plain_laws` are a `Sensed` and `WalkLaws` as plain tuples (`plain`)."""
+    else this one) to the target's centre, kp, kd on the posture reference `theta_d` (its start
+    in `start`: the CoM and its rate, or phi "fixed"). Returns the torques, the start, the
+    lateral and sagittal integrals and the `Record`. `sensed` and `plain_laws` are a `Sensed` and
+    `WalkLaws` as plain tuples (`plain`)."""
     sensed, laws = Sensed(*sensed), named(plain_laws)
     pose, tree, load = sensed.pose, sensed.tree, sensed.load
     law, gravity, dt = laws.double, laws.gravity, laws.dt
@@ -181,25 +204,34 @@ def double_support(
     com_y = point_in(sole, com(pose, tree, no_feet))[1]
     j = sway_direction(pose, tree)
     phi_dot = dot4(j, qd[rolls]) / dot4(j, j)
+    phi = (q[ANKLE_ROLL[LEFT]] + q[ANKLE_ROLL[RIGHT]]) / 2  # the mean ankle roll (`sway`)
     # The CoM seen from the sole as phi moves (Theta = J phi): [m/rad]
     rate = vector_in(sole, com_rate(pose, tree, side, rolls, j, no_feet))
     dcom = rate[1]
+    held = law.theta_d == FIXED
     if math.isnan(start[0]):
-        start = (p_cop if math.isnan(support_cop) else support_cop, com_y, dcom * phi_dot)
-    p_d, _ = blend(start[0], target_y, law.duration_s, elapsed)
-    com_d, com_rate_d = quintic_from(start[1], start[2], target_y, law.duration_s, elapsed)
+        reference = (phi, 0.0) if held else (com_y, dcom * phi_dot)
+        start = (p_cop if math.isnan(support_cop) else support_cop, reference[0], reference[1])
+    p_d, p_d_rate = blend(start[0], target_y, law.duration_s, elapsed)
+    if held:  # phi_d, phi at the phase's start
+        theta_error, theta_dot = start[1] - phi, phi_dot
+    else:  # the CoM on P_d(t) (its static CoP at P_d), or on its quintic to the target
+        com_d, com_rate_d = (
+            (p_d, p_d_rate)
+            if law.theta_d == STATIC_COP
+            else quintic_from(start[1], start[2], target_y, law.duration_s, elapsed)
+        )
+        theta_error, theta_dot = (com_d - com_y) / dcom, phi_dot - com_rate_d / dcom
     # The model's gravity term, -dV/dphi, V the potential with gravity normal to the sole:
     # V = M G (com - origin).z in the sole's frame.
     g = -tree[TOTAL_MASS] * G * rate[2]
-    if gravity.mode != MODEL_GRAVITY:  # the paper's M g P_CoP (from the ankles' midpoint), or none
+    if gravity.modes[DOUBLE_G] != MODEL_GRAVITY:  # M g P_CoP (from the ankles' midpoint), or none
         ankles_y = (
             point_in(sole, ankle(pose, tree, LEFT))[1] + point_in(sole, ankle(pose, tree, RIGHT))[1]
         ) / 2
-        g = gravity_term(gravity, g, p_cop - ankles_y, mass_without(tree, both_feet), 0)
+        g = gravity_term(gravity, DOUBLE_G, g, p_cop - ankles_y, mass_without(tree, both_feet))
     integral += (p_cop - p_d) * dt
-    tau_phi = balance_torque(
-        law.gains, (com_d - com_y) / dcom, phi_dot - com_rate_d / dcom, integral, g
-    )
+    tau_phi = balance_torque(law.gains, theta_error, theta_dot, integral, g)
     u = np.zeros(len(MOTORS))
     sway_actuators(sway_torques(j, tau_phi), u)
     u[U_SWING] = 0.0  # the sagittal motor gives zero output in double support
@@ -259,10 +291,12 @@ def single_support(
 ) -> Any:
     """Single support on the `support` foot, `elapsed` [s] into the phase, from the motors'
     encoders and the load cells: eq. (24) on its ankle roll with a constant P_d (more inward late
-    in the phase), the hip motors on PD trajectories (hip_swing from `swing_start`, its torque
-    scaled by the sole's grip, its second-most-loaded cell over `hips.swing_grip_n`, if that is set), the swing
-    sole parallel to the support sole. Returns the torques, the lateral and sagittal integrals
-    and the `Record` (`sensed` and `plain_laws` as `double_support`'s)."""
+    in the phase), or eq. (2) (`force_across`: its integral drives the CoP to the sole's centre,
+    kp still aiming the CoM at P_d); the hip motors on PD trajectories (hip_swing from
+    `swing_start`, its torque scaled by the sole's grip, its second-most-loaded cell over
+    `hips.swing_grip_n`, if that is set); the swing sole parallel to the support sole. Returns
+    the torques, the lateral and sagittal integrals and the `Record` (`sensed` and `plain_laws`
+    as `double_support`'s)."""
     sensed, laws = Sensed(*sensed), named(plain_laws)
     pose, tree, load = sensed.pose, sensed.tree, sensed.load
     law, gravity, dt = laws.single, laws.gravity, laws.dt
@@ -271,7 +305,8 @@ def single_support(
     toward_support = 1.0 if support == LEFT else -1.0  # the support foot's side, in y
     sole = sole_frame(pose, tree, support)
     at = 4 * support
-    p_cop = cop_in(sole, load[at : at + 4], cells(pose, tree)[at : at + 4])[1]
+    forces, points = load[at : at + 4], cells(pose, tree)[at : at + 4]
+    p_cop = cop_in(sole, forces, points)[1]
     foot = np.array([support])
     mass_above = mass_without(tree, foot)
     # [m] the CoM above the support ankle, laterally from it, in the support sole's frame,
@@ -284,12 +319,12 @@ def single_support(
     d_offset = vector_in(sole, com_rate(pose, tree, support, roll, np.ones(1), foot))[1]
     inward = -toward_support
     p_d = inward * (law.p_d_m + (law.slant_m if elapsed > law.slant_start_s else 0.0))
-    integral += (p_cop - p_d) * dt
+    integral += (force_across(sole, forces, points) if law.force else cop_error(p_cop, p_d)) * dt
     # The posture target: statically the CoP sits under the whole CoM (the foot's CoM is
     # under its ankle), so aim the CoM above the ankle at P_d.
     com_y = mass_above * y_offset / total_mass
     theta_error = (p_d - com_y) / (d_offset * mass_above / total_mass)
-    g = gravity_term(gravity, gravity_model(mass_above, y_offset), p_cop, mass_above, 0)
+    g = gravity_term(gravity, SINGLE_G, gravity_model(mass_above, y_offset), p_cop, mass_above)
     u = np.zeros(len(MOTORS))
     u[U_ROLL[support]] = balance_torque(
         law.gains, theta_error, qd[ANKLE_ROLL[support]], integral, g
@@ -298,7 +333,7 @@ def single_support(
     cop_x, sag_integral = ankle_pitches(
         sensed, q, qd, foot, support, laws, pitches, sag_integral, u
     )
-    u[U_SWING] = hip_swing(laws.hips, q, qd, load[at : at + 4], support, elapsed, swing_start)
+    u[U_SWING] = hip_swing(laws.hips, q, qd, forces, support, elapsed, swing_start)
     u[U_SWAY] = hip_sway(laws.hips, sensed, q, qd, sole, support, elapsed)
     swing_sole(laws.swing_ankle, q, qd, support, elapsed, u)
     return u, integral, sag_integral, Record(cop_x, p_cop, p_d, support, u[U_ROLL[support]], g)

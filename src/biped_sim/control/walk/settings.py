@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Literal, get_args
 
 from pydantic import Field
 
 from biped_sim.config import _Settings
-from biped_sim.control.settings import Filter, Gains, GainTuning, GravityTerm
+from biped_sim.control.settings import Feedback, Filter, Gains, GainTuning, GravityTerm
+
+GravityTable = Literal["double_support", "single_support", "sagittal"]
+"""The tables that take a gravity term of their own (`WalkController.gravity_of`)."""
 
 
 class Sagittal(_Settings):
@@ -26,12 +29,28 @@ class Sagittal(_Settings):
     )
     p_d_m: float = Field(ge=-0.06, le=0.06)  # [m] desired CoP x from the sole's centre
     reset_integral: bool = False  # for "cop": the integral of P_x - p_d_m reset at phase changes
+    gravity: GravityTerm | None = None  # for "cop": its gravity term; unset: the top-level one
+
+
+ThetaD = Literal["com_quintic", "fixed", "static_cop"]
+THETA_D: tuple[ThetaD, ...] = get_args(ThetaD)
+"""Double support's posture references (`DoubleSupport.theta_d`), by their index here (as the
+compiled law takes them)."""
 
 
 class DoubleSupport(_Settings):
-    """Eqs. (24)-(26) on the sway coordinate phi, with P_d(t) a quintic to the front foot's centre."""
+    """Eqs. (24)-(26) on the sway coordinate phi, with P_d(t) a quintic to the front foot's centre.
 
-    balance: Gains  # kp, kd on a CoM posture reference; kf on P_CoP - P_d
+    The paper does not give theta_d, the reference of kp and kd (`theta_d`): `com_quintic`, a CoM
+    quintic from the measured CoM (and its rate) to the front foot's centre over duration_s;
+    `fixed`, phi held at its value at the phase's start (no reference rate); `static_cop`, the
+    posture whose static CoP is P_d(t): the CoM reference is P_d(t) itself, laterally.
+    """
+
+    balance: Gains  # kp, kd on the posture reference `theta_d`; kf on P_CoP - P_d
+    # kp, kd's reference: a CoM quintic from the CoM, phi held at the start, or the CoM at P_d(t)
+    theta_d: ThetaD = "com_quintic"
+    gravity: GravityTerm | None = None  # this phase's gravity term; unset: the top-level one
     duration_s: float = Field(gt=0.0, le=5.0)  # [s] of the P_d and CoM quintics
     switch_m: float = Field(
         gt=0.0, le=0.1
@@ -46,9 +65,19 @@ class DoubleSupport(_Settings):
 
 
 class SingleSupport(_Settings):
-    """Eq. (24) on the support ankle roll with a constant P_d, the slant late in the phase."""
+    """Eq. (24) or eq. (2) on the support ankle roll with a constant P_d, the slant late in the
+    phase.
 
-    balance: Gains  # kp, kd on a CoM posture reference; kf on P_CoP - P_d
+    `feedback` is the integrand: `cop`, eq. (24)'s P_CoP - P_d (kf in N/s, negative); `force`,
+    eq. (2)'s F_H - F_T across the support sole (its cells toward -y minus those toward +y, in the
+    sole's frame: the sign for which kf is positive, in N m per N s, K_f(2) = -K_f(24) l / W).
+    Eq. (2) has no P_d: its integral drives the CoP to the sole's centre, while kp still aims the
+    CoM at P_d (the slant acting through kp), the integral taking up kp's torque at rest.
+    """
+
+    feedback: Feedback = "cop"  # integrand P_CoP - P_d (eq. 24) or F_H - F_T (eq. 2)
+    balance: Gains  # kp, kd on the CoM above P_d; kf on `feedback`'s integrand
+    gravity: GravityTerm | None = None  # this phase's gravity term; unset: the top-level one
     p_d_m: float = Field(ge=0.0, le=0.065)  # [m] P_d from the support foot's centre, inward
     slant_m: float = Field(ge=0.0, le=0.065)  # [m] more inward P_d late in the phase
     slant_start_s: float = Field(ge=0.0, le=5.0)  # [s] into single support
@@ -104,7 +133,7 @@ class WalkController(_Settings):
     """The phase-switching gait of the paper's "Actual control" and "Switching" sections."""
 
     type: Literal["walk"]  # the walking controller
-    gravity: GravityTerm = "model"  # eq. (2)'s model term, the slope form M g P_CoP, or none
+    gravity: GravityTerm = "model"  # eq. (2)'s term, M g P_CoP or none: where no table sets one
     gravity_cop_cutoff_hz: float = Field(
         0.0, ge=0.0, le=200.0
     )  # [Hz] low-pass on `cop`'s P_CoP; 0 off
@@ -117,3 +146,9 @@ class WalkController(_Settings):
     switching: Switching
     tuning: GainTuning = GainTuning()
     filter: Filter = Filter()
+
+    def gravity_of(self, table: GravityTable) -> GravityTerm:
+        """The gravity term of `table` (`double_support`, `single_support` or `sagittal`): its
+        own, or unset the top-level `gravity`."""
+        own: GravityTerm | None = getattr(self, table).gravity
+        return self.gravity if own is None else own

@@ -37,6 +37,11 @@ K = k kp - K_g for none (eq. 1; K_g = dQ_g/dq), and for the paper's M g P_CoP th
 CoP back, an algebraic loop through b: I' = I + M g b, K = k kp + M g a - K_g. So
 p2 = (kd + c - b kf)/I', p1 = K/I', p0 = -a kf/I': a > 0 makes kf < 0 necessary, and p2 > 0 and
 p2 p1 > p0 bound it below.
+
+Each phase takes its own gravity term (`WalkController.gravity_of`). Eq. (2) in single support
+(`single_support.feedback = "force"`) integrates F_H - F_T = -W P / l instead (the sole carrying
+W, l half the distance between its two rows of cells, from the model's sites): the same loop with
+kf(24) = -kf(2) W / l, at rest with P at the sole's centre.
 """
 
 from __future__ import annotations
@@ -61,14 +66,15 @@ from biped_sim.control.kinematics import (
     vector_in,
 )
 from biped_sim.control.references import blend, lift_bump
-from biped_sim.control.settings import Gains, GravityTerm
+from biped_sim.control.settings import Feedback, Gains, GravityTerm
 from biped_sim.control.stability import cubic_roots, kf_interval, routh_hurwitz
-from biped_sim.control.walk.settings import WalkController
+from biped_sim.control.walk.settings import GravityTable, WalkController
 from biped_sim.robots import ROBOTS
-from biped_sim.sim.model import G
+from biped_sim.sim.model import CELLS, G
 
 WalkPhase = Literal["double", "single"]
 PHASES: tuple[WalkPhase, ...] = ("double", "single")
+TABLES: dict[WalkPhase, GravityTable] = {"double": "double_support", "single": "single_support"}
 STEP_RAD = 1e-4  # [rad] central differences of Q_g along the motion
 HINGE_DOFS = slice(6, 6 + len(HINGES))  # after the free joint's six
 
@@ -89,6 +95,7 @@ class OperatingPoint:
     com_height: float  # z_c [m] over the sole
     cop: float  # P0 [m] the static CoP (the CoM's projection) in the sole's frame
     kp_scale: float  # k: the kp term's error per radian of -q
+    lever_arm: float  # l [m] half the distance between the sole's two rows of cells, across it
 
     def effective(self, gravity: GravityTerm) -> tuple[float, float]:
         """(I', K - kp): the inertia and the stiffness besides kp of the closed loop."""
@@ -101,22 +108,29 @@ class OperatingPoint:
 
 
 def characteristic(
-    point: OperatingPoint, gains: Gains, gravity: GravityTerm = "model"
+    point: OperatingPoint, gains: Gains, gravity: GravityTerm = "model", feedback: Feedback = "cop"
 ) -> tuple[float, float, float]:
-    """(p2, p1, p0) of lambda^3 + p2 lambda^2 + p1 lambda + p0, the loop of eq. (24) at `point`."""
+    """(p2, p1, p0) of lambda^3 + p2 lambda^2 + p1 lambda + p0, the loop of eq. (24) at `point`,
+    or of eq. (2) (`feedback` "force": its kf as eq. (24)'s, -kf W / l)."""
     inertia, stiffness = point.effective(gravity)
+    kf = gains.kf if feedback == "cop" else -gains.kf * point.weight / point.lever_arm
     return (
-        (gains.kd + point.damping - point.cop_accel * gains.kf) / inertia,
+        (gains.kd + point.damping - point.cop_accel * kf) / inertia,
         (point.kp_scale * gains.kp + stiffness) / inertia,
-        -point.cop_rate * gains.kf / inertia,
+        -point.cop_rate * kf / inertia,
     )
 
 
 def kf_window(
-    point: OperatingPoint, kp: float, kd: float, gravity: GravityTerm = "model"
+    point: OperatingPoint,
+    kp: float,
+    kd: float,
+    gravity: GravityTerm = "model",
+    feedback: Feedback = "cop",
 ) -> tuple[float, float]:
-    """The open interval of kf [N/s] that Routh-Hurwitz admits at `point` for kp, kd."""
-    at = [characteristic(point, Gains(kp=kp, kd=kd, kf=kf), gravity) for kf in (0.0, 1.0)]
+    """The open interval of kf that Routh-Hurwitz admits at `point` for kp, kd: [N/s] on
+    P_CoP - P_d (eq. 24), [m/s] on F_H - F_T (eq. 2, `feedback` "force")."""
+    at = [characteristic(point, Gains(kp=kp, kd=kd, kf=kf), gravity, feedback) for kf in (0.0, 1.0)]
     return kf_interval(at[0], at[1])
 
 
@@ -204,7 +218,7 @@ class _Rates:
         self, hinges: np.ndarray, rates: np.ndarray, sole: int, ankle: str | None = None
     ) -> dict[str, float]:
         """In the sole's frame: the CoM (y, z) and its velocity (y, z), the angular momentum about
-        the CoM (x); along `rates` the inertia and damping, J^T M J and J^T D J, or with `ankle`
+        the CoM (x), half the distance between the sole's two rows of cells across it (l); along `rates` the inertia and damping, J^T M J and J^T D J, or with `ankle`
         that joint's: the angular momentum about its axis (the body above it turning by +rate)
         plus its armature, its damping, and the gravity moment about it of what it carries."""
         m, d = self.model, self.data
@@ -227,7 +241,12 @@ class _Rates:
         com = mat_vec(rot.T, com_w - d.site_xpos[self.sites[sole]])
         v_w, h_w = d.subtree_linvel[self.torso], d.subtree_angmom[self.torso]
         v, h = mat_vec(rot.T, v_w), mat_vec(rot.T, h_w)
+        cells = [
+            mat_vec(rot.T, d.site_xpos[m.site(c).id] - d.site_xpos[self.sites[sole]])[1]
+            for c in CELLS[4 * sole : 4 * sole + 4]
+        ]
         out = {"y": com[1], "z": com[2], "vy": v[1], "vz": v[2], "hx": h[0]}
+        out["l"] = (max(cells) - min(cells)) / 2
         out = {k: float(x) for k, x in out.items()}
         if ankle is None:
             mq = np.zeros(m.nv)
@@ -285,6 +304,7 @@ def operating_point(model: mujoco.MjModel, m: Motion, q: float) -> OperatingPoin
         com_height=here["z"],
         cop=here["y"],
         kp_scale=kp_scale,
+        lever_arm=here["l"],
     )
 
 
@@ -312,9 +332,11 @@ def with_payload(model: mujoco.MjModel, payload_kg: float) -> mujoco.MjModel:
 
 def nominal_target(model: mujoco.MjModel, s: WalkController, phase: WalkPhase, side: int) -> float:
     """The phase's constant P_d [m] in its sole's frame: double support the midpoint between the
-    soles' centres, single support p_d_m inward of the support sole's centre (before the slant)."""
+    soles' centres, single support p_d_m inward of the support sole's centre (before the slant),
+    or with eq. (2) that centre (where its integral rests)."""
     if phase == "single":
-        return (1.0 if side == RIGHT else -1.0) * s.single_support.p_d_m
+        ss = s.single_support
+        return 0.0 if ss.feedback == "force" else (1.0 if side == RIGHT else -1.0) * ss.p_d_m
     rates = _Rates(model)
     rates.at(double_support_posture(0.0, 0.0), np.zeros(len(HINGES)), side)
     d = rates.data
@@ -330,19 +352,21 @@ class WalkStabilityReport:
     point: OperatingPoint
     gains: Gains
     gravity: GravityTerm
+    feedback: Feedback  # "force": eq. (2), its kf and window in m/s
     p_d: float  # [m] the constant P_d the operating point holds, in the sole's frame
     p2: float
     p1: float
     p0: float
     roots: list[complex]
     stable: bool
-    kf_window: tuple[float, float]  # [N/s] stable kf for these kp, kd
+    kf_window: tuple[float, float]  # stable kf for these kp, kd, in kf's units
 
     def as_dict(self) -> dict[str, object]:
         point = asdict(self.point)
         return {
             "phase": self.point.phase,
             "gravity": self.gravity,
+            "feedback": self.feedback,
             "gains": self.gains.model_dump(),
             "p_d_m": self.p_d,
             "p2": self.p2,
@@ -356,8 +380,13 @@ class WalkStabilityReport:
 
 
 def phase_gains(s: WalkController, phase: WalkPhase) -> Gains:
-    """The phase's eq. (24) gains in the controller file."""
+    """The phase's eq. (24) (or eq. 2) gains in the controller file."""
     return (s.double_support if phase == "double" else s.single_support).balance
+
+
+def phase_law(s: WalkController, phase: WalkPhase) -> tuple[GravityTerm, Feedback]:
+    """The phase's gravity term and integrand (eq. 2's "force" in single support only)."""
+    return s.gravity_of(TABLES[phase]), s.single_support.feedback if phase == "single" else "cop"
 
 
 def analyse(
@@ -371,24 +400,26 @@ def analyse(
 ) -> WalkStabilityReport:
     """The phase's operating point (at its nominal P_d, `payload_kg` on the torso, `swing_rad` as
     `motion` takes it), polynomial, roots, verdict and kf window for `gains` (None: the file's)
-    and the gravity term of `s`."""
+    and the phase's gravity term and integrand in `s`."""
     robot = with_payload(model, payload_kg) if payload_kg else model
     m = motion(robot, s, phase, side, swing_rad)
     p_d = nominal_target(robot, s, phase, side)
     point = operating_point(robot, m, equilibrium(robot, m, p_d))
     gains = gains or phase_gains(s, phase)
-    p2, p1, p0 = characteristic(point, gains, s.gravity)
+    gravity, feedback = phase_law(s, phase)
+    p2, p1, p0 = characteristic(point, gains, gravity, feedback)
     return WalkStabilityReport(
         point,
         gains,
-        s.gravity,
+        gravity,
+        feedback,
         p_d,
         p2,
         p1,
         p0,
         cubic_roots(p2, p1, p0),
         bool(routh_hurwitz(p2, p1, p0)),
-        kf_window(point, gains.kp, gains.kd, s.gravity),
+        kf_window(point, gains.kp, gains.kd, gravity, feedback),
     )
 
 
