@@ -18,7 +18,8 @@ class BuildPy(build_py):
         if getattr(self, "editable_mode", False):
             return
         lib = Path(self.build_lib)
-        env = {**os.environ, "PYTHONPATH": str(lib)}
+        # no __pycache__ of the compile's own imports in the wheel
+        env = {**os.environ, "PYTHONPATH": str(lib), "PYTHONDONTWRITEBYTECODE": "1"}
         probe = [sys.executable, "-c", "import mujoco, numba, pydantic, scipy"]
         if subprocess.run(probe, check=False, env=env, capture_output=True).returncode:
             print("biped_sim: no compiled functions shipped (the build lacks the dependencies)")
