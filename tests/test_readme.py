@@ -188,10 +188,10 @@ def test_the_departures_table_holds(runs: dict[str, Any]) -> None:
     made = analysed_rows("departures", runs["departures"]).data["rows"]
     for row, cells in zip(made, rows, strict=True):
         if not row["switch"]:
-            assert cells[-1] == "", row["topic"]
+            assert cells[-2] == "", row["topic"]
             continue
         assert len(row["runs"]) == 3, row["topic"]
-        for text, run in zip(cells[-1].split(" / "), row["runs"], strict=True):
+        for text, run in zip(cells[-2].split(" / "), row["runs"], strict=True):
             now = measured(run)
             words = [re.sub(NUMBER, "#", x) for x in (text, now)]
             assert words[0] == words[1], (row["topic"], text, now)

@@ -23,6 +23,7 @@ class Departure:
     paper: str
     here: str
     why: str
+    paper_toml: str = "keeps it"  # what controllers/paper.toml does of it
 
 
 DEPARTURES = (
@@ -34,9 +35,13 @@ DEPARTURES = (
         "masses, in the sole's frame",
         "the raw `M g P_CoP` feeds the ankle torque back through the CoP and falls (docs: the "
         "ablation); the model's term needs no slope, which the controller never learns. The "
-        "switch applies the raw `M g P_CoP` in both phases and in the sagittal law, where the "
-        "paper used it in single support with its integral as the low-pass; "
-        "`gravity_cop_cutoff_hz` low-passes it instead (the ablation's reading)",
+        "switch runs the paper's configuration (controllers/paper.toml): eq. (2) and `M g P_CoP` "
+        "in single support, low-passed at 0.5 Hz (`gravity_cop_cutoff_hz`, the paper's "
+        '"integral operation as the low-pass filter" read as one on the term), the model\'s term '
+        "in double support, which the paper does not say it replaced (docs: what carries the "
+        "walk)",
+        'the paper\'s in single support (`single_support.gravity = "cop"`, low-passed), the '
+        "model's in double support",
     ),
     Departure(
         "single-support law",
@@ -45,8 +50,11 @@ DEPARTURES = (
         "more after 0.3 s (the paper's slant that promotes landing)",
         "eq. (24) is eq. (2) with the CoP as the feedback variable (the paper offers both); the "
         "inward `P_d` keeps the CoM over the support foot while the other swings. The switch "
-        "puts `P_d` at the foot's centre but keeps eq. (24) and the slant: it measures the "
-        "inward offset, not eq. (2)",
+        'runs eq. (2) (paper.toml\'s `single_support.feedback = "force"`, F_H - F_T across '
+        "the support sole, its kf walk.toml's in eq. (2)'s units) with the model's gravity "
+        "term: its integral drives the CoP to the foot's centre while kp still aims the CoM at "
+        "the inward `P_d`",
+        "the paper's: eq. (2), kp's target inward",
     ),
     Departure(
         "the slant late in single support",
@@ -59,8 +67,9 @@ DEPARTURES = (
         "eq. (24) on phi with `theta_d` (not given for double support)",
         "kp, kd act on a CoM quintic (the same 0.8 s and end point as `P_d(t)`) from the CoM's "
         "measured position and velocity at the phase's start, seen through `dCoM/dphi`",
-        "a fixed `phi_d` would hold the body back while `P_d` moves, and a quintic from rest "
-        "would jerk it at the start; built in, not switchable",
+        "a fixed `phi_d` holds the body back while `P_d` moves (the switch, "
+        '`double_support.theta_d = "fixed"`: phi held at its value at the phase\'s start), '
+        "and a quintic from rest would jerk it at the start",
     ),
     Departure(
         "kp, kd reference in single support",
@@ -115,6 +124,22 @@ DEPARTURES = (
         "with the sagittal CoP law the posture finds the slope, and the steepest slopes ask "
         "opposite swings: a short one to keep the speed uphill, a long one to keep the step "
         "downhill (docs: the frontier). The switch turns it off in walk_tuned",
+    ),
+    Departure(
+        "the grip-gated swing",
+        "PD trajectory tracking of the hip swing",
+        "off in the default (`hips.swing_grip_n = 0`); on in controllers/walk_grip.toml and "
+        "walk_tuned.toml: the swing's torque times the support sole's second-most-loaded cell "
+        "over `hips.swing_grip_n` (at most 1)",
+        "a sole bearing on one cell (a point contact) resists no turn, so the swing waits for a "
+        "second cell to load (docs: the frontier). The switch turns it off in walk_tuned",
+    ),
+    Departure(
+        "the sagittal CoP target",
+        "not stated (the gait controls the lateral plane)",
+        "`sagittal.p_d_m`, the sagittal CoP target ahead of the soles' centre with `sagittal.mode "
+        '= "cop"`: 0 in controllers/walk.toml, the search\'s in walk_tuned.toml',
+        "found by `biped-sim tune` (docs: the frontier). The switch sets it to 0 in walk_tuned",
     ),
     Departure(
         "the lift bump",
@@ -178,6 +203,27 @@ DEPARTURES = (
         "four 4 mm spheres a sole at the cells, MuJoCo's condim 3: no torsional friction",
         "a sole bearing on one cell pivots freely about it (docs: frontier, why the cross-slopes "
         "drift); the switch gives every floor contact 5 mm of torsional friction (condim 4)",
+    ),
+    Departure(
+        "floor friction",
+        "not given",
+        "friction 1 on the floor and on the soles' contacts (robots/biped/scene.xml, biped.xml)",
+        "assumed (docs: the frontier's friction target walks on less); the switch halves it",
+    ),
+    Departure(
+        "contacts' impedance",
+        "a rigid floor, load cells",
+        "MuJoCo's solref 0.004 1 and solimp 0.95 0.99 0.001 on every floor contact: near-rigid "
+        "cells",
+        "assumed; the true CoP chatters in double support on near-rigid cells (docs: the "
+        "contacts' chatter); the switch makes the cells softer",
+    ),
+    Departure(
+        "timestep",
+        "a real-time PC loop (its rate not given)",
+        "0.5 ms physics steps (implicitfast, elliptic cones, impratio 100; biped.xml) under a "
+        "1 kHz control loop",
+        "assumed; the switch halves the step (docs: convergence)",
     ),
     Departure(
         "ankle height",
@@ -260,19 +306,23 @@ def departures_table(rows: list[dict[str, Any]], seconds: float) -> str:
     lines = [
         (
             "| | the paper | here (the default) | why | switch (`--set`) | "
-            f"measured, {seconds:g} s: -5 / 0 / +5 deg |"
+            f"measured, {seconds:g} s: -5 / 0 / +5 deg | paper.toml |"
         ),
-        "|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|",
     ]
     for d, row in zip(DEPARTURES, rows, strict=True):
-        switch = " ".join(f"`{k}={_toml(v)}`" for k, v in row["switch"].items()) or "built in"
+        switch = " ".join(f"`{k}={typed(v)}`" for k, v in row["switch"].items()) or "built in"
         effect = " / ".join(measured(r) for r in row["runs"])
-        lines.append(f"| {d.topic} | {d.paper} | {d.here} | {d.why} | {switch} | {effect} |")
+        lines.append(
+            f"| {d.topic} | {d.paper} | {d.here} | {d.why} | {switch} | {effect} | {d.paper_toml} |"
+        )
     return "\n".join(lines)
 
 
-def _toml(value: Any) -> str:
+def typed(value: Any) -> str:
     """A `--set` value as typed at the command line."""
     if isinstance(value, bool):
         return str(value).lower()
+    if isinstance(value, list):
+        return f"[{','.join(map(typed, value))}]"
     return value if isinstance(value, str) else f"{value:g}"
