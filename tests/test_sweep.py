@@ -89,6 +89,51 @@ def test_variants_multiply_the_grid_with_keys_that_change_together(tmp_path: Pat
     assert {r.params["balance.kf"] for r in runs if r.params["variant"] == "none"} == {-0.2, 0.14}
 
 
+CELLS = """
+scenario = "pendulum"
+seconds = 2.5
+edge_replicas = 2
+[set]
+"success.settle" = false
+[cells]
+calm = { noise = 0.0 }
+"pushed" = { push = [0.05, 0.0, 0.0] }
+[variants]
+"as is" = {}
+"no integral" = { "balance.kf" = 0.0 }
+"no gravity" = { gravity = "none" }
+"""
+
+
+def test_cells_cross_the_variants_and_a_variant_is_replicated_where_it_moves_the_first(
+    tmp_path: Path,
+) -> None:
+    spec = load_spec(write(tmp_path, CELLS))
+    runs = spec.runs()
+    assert spec.axes == ["cell", "variant", "replica"]
+    assert [(r.params["cell"], r.params["variant"]) for r in runs[:4]] == [
+        ("calm", "as is"),
+        ("calm", "no integral"),
+        ("calm", "no gravity"),
+        ("pushed", "as is"),
+    ]
+    assert runs[3].overrides == {
+        "seconds": 2.5,
+        "success.settle": False,
+        "push.impulse_ns": [0.05, 0.0, 0.0],
+    }
+    # calm: "no integral" fails where "as is" succeeds; pushed: every variant agrees
+    rows = [
+        {
+            "overrides": r.overrides,
+            "success": r.params["variant"] != "no integral" or r.params["cell"] == "pushed",
+        }
+        for r in runs
+    ]
+    edges = {(r.params["cell"], r.params["variant"]) for r in at_edges(spec, rows)}
+    assert edges == {("calm", "as is"), ("calm", "no integral")}
+
+
 def test_a_spec_on_a_base_merges_its_tables_key_by_key(tmp_path: Path) -> None:
     write(tmp_path, PENDULUM, "family.toml")
     spec = load_spec(
@@ -211,7 +256,16 @@ def test_a_tables_replicated_cell_counts_and_spans() -> None:
         ),
         (
             'scenario = "pendulum"\n[grid]\nnoise = [0.0]\n[variants]\na = { noise = 1.0 }\n',
-            "variants.a.noise_n: expected a key not in [set], [grid] or [random]",
+            "variants.a.noise_n: expected a key not in [set], [grid], [random], [variants] or",
+        ),
+        ('scenario = "pendulum"\n[cells]\na = {}\n', "cells.a: expected a table of one"),
+        (
+            'scenario = "pendulum"\n[cells]\na = { noise = 1.0 }\n[variants]\nv = { noise = 2.0 }\n',
+            "variants.v.noise_n: expected a key not in [set], [grid], [random], [variants] or",
+        ),
+        (
+            'scenario = "pendulum"\n[cells]\na = { noise = 1.0 }\nb = { noise_n = 1.0 }\n',
+            "cells.b: expected settings unlike cell 'a''s",
         ),
         (
             'scenario = "pendulum"\n[variants]\na = { noise = 1.0 }\nb = { noise_n = 1.0 }\n',

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Any
 from biped_sim.errors import ConfigError
 from biped_sim.experiments import (
     ablation,
+    attribution,
     contacts,
     convergence,
     convergence_table,
@@ -52,6 +53,7 @@ class Analysis:
 
 ANALYSES = {
     "ablation": Analysis(ablation.tabulate),
+    "attribution": Analysis(attribution.tabulate, figure=attribution.figure),
     "contacts": Analysis(contacts.tabulate, figures=contacts.FIGURES, keep=contacts.keep),
     "walks": Analysis(walks.tabulate, figures=walks.MORE_FIGURES),
     "invariance": Analysis(invariance.tabulate, keep=invariance.keep, figure=invariance.figure),

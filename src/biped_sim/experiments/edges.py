@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from biped_sim.config import is_number
-from biped_sim.experiments.sweep_spec import REPLICA, Run, SweepSpec, run_key
+from biped_sim.experiments.sweep_spec import REPLICA, VARIANT, Run, SweepSpec, run_key
 
 
 def verdicts(
@@ -35,15 +35,20 @@ def verdicts(
 def at_edges(spec: SweepSpec, rows: list[dict[str, Any]]) -> list[Run]:
     """The replicas 1 to `edge_replicas` of each run at an edge: one whose verdict
     (`verdicts`) differs from a neighbour's along a numeric axis of the grid (the other
-    values equal), and each run replicated before. As replicas move an edge (a cell that
+    values equal; with `[cells]`, also the first variant's run and, of that, the other
+    variants'), and each run replicated before. As replicas move an edge (a cell that
     walked alone falls in most of its replicas), its new neighbours join in turn."""
     verdict, replicated = verdicts(spec, rows)
     runs = spec.runs()
     by_params = {run_key(r.params): r for r in runs}
     numeric = {k: sorted(v) for k, v in spec.grid.items() if all(map(is_number, v))}
+    variants = list(spec.variants) if spec.cells else []
 
     def neighbours(run: Run) -> list[Run]:
         out = []
+        if variants:
+            others = variants[1:] if run.params[VARIANT] == variants[0] else variants[:1]
+            out += [by_params[run_key(run.params | {VARIANT: v})] for v in others]
         for name, values in numeric.items():
             i = values.index(run.params[name])
             for j in (i - 1, i + 1):

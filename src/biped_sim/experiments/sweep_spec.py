@@ -18,13 +18,22 @@ together; every grid point runs under each, its name swept as `variant`:
     model = { gravity = "model" }
     "cop 0.5 Hz" = { gravity = "cop", gravity_cop_cutoff_hz = 0.5 }
 
+A `[cells]` table names the settings a case is made of (a ground, a force, a push), crossed
+with the grid and the variants and swept as `cell`, in its order:
+
+    [cells]
+    "+5 deg" = { slope = 5.0 }
+    "3 N left" = { force = [0.0, 3.0, 0.0] }
+
 `replicas = 8` runs every run as its replicas 1 to 8 (the scenario's `replica` key, swept as
 `replica`: 1e-6 N more load-cell noise, seeded apart), so that an outcome near an edge reads as
 counts and ranges (docs/reproducibility.md). `edge_replicas = 8` runs the grid as it is, then
 replicas 1 to 8 of each run at an edge of success: one that met the scenario's criterion where a
 neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse; and
 again, with a replicated run's verdict its replicas' (all met it, none did, or mixed), until the
-replicas move the edge no further.
+replicas move the edge no further. With `[cells]`, a run's neighbours are also the run of the
+first variant in the same cell (an empty table: the controller as it is), and that run's every
+other variant's: a variant is replicated where it changes the verdict of the first.
 
 `analysis = "ablation"` names what `biped-sim sweep` makes of the runs (`analyses.ANALYSES`):
 a table, written beside the results file and with `--page` into a Markdown file.
@@ -72,6 +81,7 @@ class SpecFile(_Settings):
     grid: dict[str, list[Any]] = Field(default_factory=dict)
     random: dict[str, Any] = Field(default_factory=dict)
     variants: dict[str, dict[str, Any]] = Field(default_factory=dict)
+    cells: dict[str, dict[str, Any]] = Field(default_factory=dict)
     replicas: int = Field(0, ge=0, le=100)  # 0: each run as it is; n: its replicas 1 to n
     edge_replicas: int = Field(0, ge=0, le=100)  # n: the runs at an edge also as replicas 1 to n
     analysis: str | None = None  # a name in `analyses.ANALYSES`: the table made of the runs
@@ -80,6 +90,8 @@ class SpecFile(_Settings):
 
 VARIANT = "variant"
 """The swept parameter that names a run's `[variants]` entry."""
+CELL = "cell"
+"""The swept parameter that names a run's `[cells]` entry."""
 REPLICA = "replica"
 """The swept parameter (and scenario key) of a run's replica (`replicas`)."""
 
@@ -138,6 +150,7 @@ class SweepSpec:
     samples: int
     seed: int
     variants: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
+    cells: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
     replicas: int = 0  # each run's replicas 1 to this; 0: the runs as they are
     edge_replicas: int = 0  # the replicas 1 to this of each run at an edge of success
     analysis: str | None = None  # the table made of the runs (`analyses.ANALYSES`)
@@ -155,17 +168,19 @@ class SweepSpec:
 
     @property
     def axes(self) -> list[str]:
-        """The swept parameters' names, grid first, then the ranges, `variant` and `replica`."""
+        """The swept parameters' names, grid first, then the ranges, `cell`, `variant` and
+        `replica`."""
         return [
             *self.grid,
             *self.ranges,
+            *([CELL] if self.cells else []),
             *([VARIANT] if self.variants else []),
             *([REPLICA] if self.replicas or self.edge_replicas else []),
         ]
 
     def runs(self) -> list[Run]:
-        """Every grid point under every variant with every random draw (the grid alone without
-        draws or variants)."""
+        """Every grid point in every cell under every variant with every random draw (the grid
+        alone without draws, cells or variants)."""
         rng = np.random.default_rng(self.seed)
         draws = [
             {name: _draw(rng, lo, hi) for name, (lo, hi) in self.ranges.items()}
@@ -175,16 +190,16 @@ class SweepSpec:
             dict(zip(self.grid, combo, strict=True))
             for combo in itertools.product(*self.grid.values())
         ]
-        variants: list[tuple[str | None, dict[str, Any]]] = [*self.variants.items()] or [(None, {})]
+        variants = [({VARIANT: n}, sets) for n, sets in self.variants.items()] or [({}, {})]
+        cells = [({CELL: n}, sets) for n, sets in self.cells.items()] or [({}, {})]
         copies = [{REPLICA: k} for k in range(1, self.replicas + 1)] or [{}]
         runs = []
-        for point in points:
-            for name, sets in variants:
-                for draw in draws:
-                    for copy in copies:
-                        params = point | draw | ({} if name is None else {VARIANT: name}) | copy
-                        swept = {override_key(k): v for k, v in (point | draw).items()}
-                        runs.append(Run(params, self.fixed | sets | swept | copy))
+        for point, (cell, ground), (variant, sets), draw, copy in itertools.product(
+            points, cells, variants, draws, copies
+        ):
+            params = point | cell | variant | draw | copy
+            swept = {override_key(k): v for k, v in (point | draw).items()}
+            runs.append(Run(params, self.fixed | ground | sets | swept | copy))
         return runs
 
 
@@ -260,7 +275,9 @@ def load_spec(
             check(f"random.{name}", fixed | {override_key(name): value})
     if sets and "controller" in sets:
         data = data.model_copy(update={"controller": None})  # `--set controller=` stands for it
-    variants = _variants(source, data, ranges, check, fixed)
+    # a variant may be empty with cells: the controller as it is, in each
+    variants = _named("variants", source, data, ranges, check, fixed, empty=bool(data.cells))
+    cells = _named("cells", source, data, ranges, check, fixed, empty=False)
     _check_replicas(source, data, random)
     return SweepSpec(
         path,
@@ -272,6 +289,7 @@ def load_spec(
         count,
         seed,
         variants,
+        cells,
         data.replicas,
         data.edge_replicas,
         data.analysis,
@@ -284,7 +302,7 @@ def _sets(
 ) -> dict[str, Any]:
     """`--set` values as settings keys, over the spec's own: each a key the spec does not
     sweep, valid with the fixed values (a controller there stands for the spec's)."""
-    variants = (k for v in data.variants.values() for k in v)
+    variants = (k for table in (data.variants, data.cells) for v in table.values() for k in v)
     swept = {override_key(k) for k in (*data.grid, *data.random, *variants)}
     out: dict[str, Any] = {}
     for name, value in sets.items():
@@ -331,6 +349,7 @@ def _check_controller(source: str, data: SpecFile, random: dict[str, Any]) -> No
         return
     tables = {"set": data.set, "grid": data.grid, "random": random}
     tables |= {f"variants.{name}": sets for name, sets in data.variants.items()}
+    tables |= {f"cells.{name}": sets for name, sets in data.cells.items()}
     for table, keys in tables.items():
         if "controller" in keys:
             raise ConfigError(
@@ -347,35 +366,43 @@ def _check_replicas(source: str, data: SpecFile, random: dict[str, Any]) -> None
             source, "edge_replicas", "expected `replicas` or `edge_replicas`, not both"
         )
     if data.replicas or data.edge_replicas:
-        swept = [*data.set, *data.grid, *random, *(k for v in data.variants.values() for k in v)]
+        named = (k for table in (data.variants, data.cells) for v in table.values() for k in v)
+        swept = [*data.set, *data.grid, *random, *named]
         if REPLICA in swept:
             raise ConfigError(source, REPLICA, "expected it swept by `replicas` alone, not set too")
 
 
-def _variants(
+def _named(
+    table: str,
     source: str,
     data: SpecFile,
     ranges: dict[str, tuple[Any, Any]],
     check: Callable[[str, dict[str, Any]], None],
     fixed: dict[str, Any],
+    empty: bool,
 ) -> dict[str, dict[str, Any]]:
-    """The `[variants]` table as settings keys: each a non-empty set of keys swept nowhere
-    else, valid with the fixed values, and no two alike."""
-    swept = {override_key(k) for k in (*data.grid, *ranges, *data.set)}
+    """The `[variants]` or `[cells]` table as settings keys: each a non-empty (or with `empty`,
+    possibly empty) set of keys swept nowhere else, valid with the fixed values, and no two
+    alike."""
+    others = data.variants if table == "cells" else data.cells
+    named = (k for v in others.values() for k in v)
+    swept = {override_key(k) for k in (*data.grid, *ranges, *data.set, *named)}
     out: dict[str, dict[str, Any]] = {}
-    for name, sets in data.variants.items():
-        where = f"variants.{name}"
-        if not sets:
+    for name, sets in getattr(data, table).items():
+        where = f"{table}.{name}"
+        if not sets and not empty:
             raise ConfigError(source, where, "expected a table of one or more settings")
         overrides = {override_key(k): v for k, v in sets.items()}
         clash = sorted(overrides.keys() & swept)
         if clash:
             raise ConfigError(
-                source, f"{where}.{clash[0]}", "expected a key not in [set], [grid] or [random]"
+                source,
+                f"{where}.{clash[0]}",
+                "expected a key not in [set], [grid], [random], [variants] or [cells]",
             )
         check(where, fixed | overrides)
         same = [other for other, o in out.items() if o == overrides]
         if same:
-            raise ConfigError(source, where, f"expected settings unlike variant {same[0]!r}'s")
+            raise ConfigError(source, where, f"expected settings unlike {table[:-1]} {same[0]!r}'s")
         out[name] = overrides
     return out

@@ -331,3 +331,27 @@ def plot_rh_window(
         fontsize=10,
     )
     _save(fig, path)
+
+
+def plot_attribution(data: dict, path: str | Path) -> None:
+    """What carries the walk (`experiments.attribution`): a row per element switched off, a
+    column per cell, coloured by the share of its runs that meet the criterion; each cell says
+    how many of its runs did, and "fell" where all fell."""
+    rows = data["rows"]
+    cells = list(rows[0]["walks"])
+    share = np.array(
+        [[np.mean(r["walks"][c]) if r["walks"][c] else np.nan for c in cells] for r in rows]
+    )
+    fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(cells), 1.2 + 0.32 * len(rows)))
+    ax.pcolormesh(share, cmap="RdYlGn", vmin=0.0, vmax=1.0, edgecolors="w")
+    for j, r in enumerate(rows):
+        for i, c in enumerate(cells):
+            runs, text = r["walks"][c], r["cells"][c]
+            word = "no fall" if text.startswith("no fall") else text.split(" ")[0]
+            label = f"{sum(runs)}/{len(runs)}" if len(runs) > 1 else word
+            ax.text(i + 0.5, j + 0.5, label, ha="center", va="center", fontsize=7)
+    ax.set_xticks(np.arange(len(cells)) + 0.5, cells, rotation=45, ha="right", fontsize=7)
+    ax.set_yticks(np.arange(len(rows)) + 0.5, [r["element"] for r in rows], fontsize=7)
+    ax.invert_yaxis()
+    ax.set_title("switched off alone: runs meeting the criterion (green: all)", fontsize=8)
+    _save(fig, path)

@@ -1,0 +1,79 @@
+"""What carries the walk (docs: what carries the walk): each element of the gait switched off
+alone (a spec's `[variants]`, the first the controller as it is) in each case of its `[cells]`,
+and where switching it off changes the verdict, the run again as replicas (`edge_replicas`).
+
+A line per element, a column per cell: the run as `frontier.cell` states it, or its plain run
+and replicas together as `frontier.replicated` does; and where the element is needed (the file
+as it is meets the criterion in every run of the cell, without the element some run does not)
+or in the way (the reverse).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from biped_sim.errors import AnalysisError
+from biped_sim.experiments.departures import typed
+from biped_sim.experiments.frontier import cells as stated
+from biped_sim.experiments.sweep_spec import CELL, VARIANT
+
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
+
+
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """The attribution table of the spec's runs and their replicas, in the spec's order."""
+    from biped_sim.experiments.analyses import Analysed
+
+    if not spec.cells or len(spec.variants) < 2 or next(iter(spec.variants.values())):
+        raise AnalysisError(
+            f"{spec.path}: expected [cells] and [variants], the first variant empty (as it is)"
+        )
+    runs: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in rows:
+        runs.setdefault((r[VARIANT], r[CELL]), []).append(r)
+    first = next(iter(spec.variants))
+    data: list[dict[str, Any]] = []
+    for variant, switch in spec.variants.items():
+        found = {cell: runs.get((variant, cell), []) for cell in spec.cells}
+        data.append(
+            {
+                "element": variant,
+                "switch": switch,
+                "cells": {cell: stated(rs) if rs else "" for cell, rs in found.items()},
+                "walks": {cell: [r["success"] is True for r in rs] for cell, rs in found.items()},
+            }
+        )
+    base = data[0]["walks"]
+    for row in data[1:]:
+        row["needed"] = [c for c in spec.cells if all(base[c]) and not all(row["walks"][c])]
+        row["in_the_way"] = [c for c in spec.cells if not all(base[c]) and all(row["walks"][c])]
+    return Analysed(attribution_table(spec, data, first), {"rows": data})
+
+
+def figure(data: dict[str, Any], path: str) -> None:
+    """The table as a grid (`show.plots.plot_attribution`)."""
+    from biped_sim.show.plots import plot_attribution
+
+    plot_attribution(data, path)
+
+
+def attribution_table(spec: SweepSpec, data: list[dict[str, Any]], first: str) -> str:
+    """The table: a line per element, its switch, a column per cell, where it is needed."""
+    seconds = spec.fixed["seconds"]
+    lines = [
+        f"| switched off ({seconds:g} s) | `--set` | {' | '.join(spec.cells)} | needed in |",
+        "|---|---|" + "---|" * len(spec.cells) + "---|",
+    ]
+    for row in data:
+        switch = " ".join(f"`{k}={typed(v)}`" for k, v in row["switch"].items()) or "none"
+        texts = " | ".join(row["cells"].values())
+        if row["element"] == first:
+            where = ""
+        else:
+            where = ", ".join(row["needed"]) or "none"
+            if row["in_the_way"]:
+                where += f" (walks without it: {', '.join(row['in_the_way'])})"
+        lines.append(f"| {row['element']} | {switch} | {texts} | {where} |")
+    return "\n".join(lines)

@@ -1,0 +1,138 @@
+"""What carries the walk (docs/results/attribution.md): the analysis's table of a spec's cells
+and variants, and the page's cells held by their runs (the slow tier reruns them: a cell whose
+run moves fails here)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Any
+
+import pages
+import pytest
+
+from biped_sim.errors import AnalysisError
+from biped_sim.experiments.attribution import figure, tabulate
+from biped_sim.experiments.frontier import cell, verdict
+from biped_sim.experiments.pool import figures, run_many
+from biped_sim.experiments.sweep_spec import load_spec
+from biped_sim.paths import SWEEP_DIR
+
+SPEC = """
+scenario = "pendulum"
+seconds = 2.5
+edge_replicas = 1
+analysis = "attribution"
+[cells]
+calm = { noise = 0.0 }
+pushed = { push = [0.05, 0.0, 0.0] }
+[variants]
+"as is" = {}
+"no integral" = { "balance.kf" = 0.0 }
+"""
+
+
+def row(variant: str, cell_: str, ok: bool, distance: float, replica: int = 0) -> dict[str, Any]:
+    return {
+        "variant": variant,
+        "cell": cell_,
+        "replica": replica,
+        "outcome": "ok" if ok else "fell",
+        "fell_at_s": None if ok else 1.25,
+        "success": ok,
+        "distance_m": distance,
+        "unmet": "" if ok else "fell",
+    }
+
+
+def test_the_table_says_where_an_element_is_needed(tmp_path: Path) -> None:
+    path = tmp_path / "spec.toml"
+    path.write_text(SPEC)
+    spec = load_spec(path)
+    rows = [
+        row("as is", "calm", True, 0.0),
+        row("as is", "calm", True, 0.0, replica=1),
+        row("no integral", "calm", False, 0.0),
+        row("no integral", "calm", True, 0.0, replica=1),
+        row("as is", "pushed", False, 0.0),
+        row("no integral", "pushed", True, 0.0),
+    ]
+    made = tabulate(spec, rows)
+    lines = made.table.splitlines()
+    assert lines[0] == "| switched off (2.5 s) | `--set` | calm | pushed | needed in |"
+    assert lines[2] == "| as is | none | walks 2/2 0.00 | fell 1.2 s |  |"
+    assert lines[3] == (
+        "| no integral | `balance.kf=0` | fell 1/2 1.2 s; walks 1/2 0.00 | walks 0.00 "
+        "| calm (walks without it: pushed) |"
+    )
+    figure(made.data, str(tmp_path / "grid.png"))
+    assert (tmp_path / "grid.png").stat().st_size > 5_000
+    path.write_text(SPEC.replace('"as is" = {}', '"as is" = { "balance.kp" = 1.0 }'))
+    with pytest.raises(AnalysisError, match="the first variant empty"):
+        tabulate(load_spec(path), rows)
+
+
+def table(marker: str) -> dict[tuple[str, str], str]:
+    """The page's table between `marker`'s markers: each (element, cell)'s text."""
+    lines = pages.block(marker).strip().splitlines()
+    heads = [c.strip() for c in lines[0].strip("|").split("|")][2:-1]
+    out = {}
+    for line in lines[2:]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        out |= {(cells[0], h): text for h, text in zip(heads, cells[2:-1], strict=True)}
+    return out
+
+
+GROUP = re.compile(r"(?P<verdict>.+) \d+/\d+ (?P<low>-?\d+\.\d+)(?:-(?P<high>-?\d+\.\d+))?( s)?")
+"""A replicated cell's verdict group, "walks 8/8 3.31-3.37" or "fell 5/8 40.2-55.1 s"."""
+HELD = {
+    "attribution": [
+        ("as is", "0 deg"),
+        ("as is", "3 N left"),
+        ("double support's CoP integral", "0 deg"),
+        ("double support's CoP integral", "3 N left"),
+        ("double support's kp, kd (the CoM quintic)", "0 deg"),
+        ("double support's reference held (phi at its start)", "0 deg"),
+        ("single support's integral", "0 deg"),
+        ("single support's integral", "0.5 kg"),
+        ("the gravity term (eq. 1, every law)", "cross -4 deg"),
+        ("double support's gravity term", "3 N right"),
+        ("single support's gravity term", "0 deg"),
+    ],
+    "attribution_paper": [
+        ("as is", "0 deg"),
+        ("as is", "+5 deg"),
+        ("as is", "-5 deg"),
+        ("as is", "0.5 kg"),
+        ("single support's integral", "3 N right"),
+        ("single support's gravity term", "0.5 kg"),
+        ("the low-pass on M g P_CoP", "0 deg"),
+    ],
+}
+"""The cells of each attribution table the slow tier runs again: the file as it is on the
+paper's grounds and under the lateral force, and the elements the page's prose names."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(HELD))
+def test_the_pages_cells_are_what_their_runs_give(name: str) -> None:
+    """Each held cell's plain run (replica 0, what the command gives): a single run's cell is
+    its text to the character; a replicated cell's plain run has one of its verdicts, its
+    distance or moment within that verdict's range."""
+    spec = load_spec(SWEEP_DIR / f"{name}.toml")
+    page = table(name)
+    by = {(r.params["variant"], r.params["cell"]): r for r in spec.runs()}
+    held = HELD[name]
+    results = run_many([spec.job(by[k].overrides) for k in held], None)
+    for key, result in zip(held, results, strict=True):
+        text, made = page[key], figures(result)
+        if "/" not in text:
+            assert cell(made) == text, (key, cell(made), text)
+            continue
+        groups = {g.group("verdict"): g for g in map(GROUP.fullmatch, text.split("; ")) if g}
+        found = groups.get(verdict(made))
+        assert found, (key, cell(made), text)
+        value = made["fell_at_s"] if made["outcome"] == "fell" else made["distance_m"]
+        low, high = float(found["low"]), float(found["high"] or found["low"])
+        half = 0.5 * 10.0 ** -len(found["low"].split(".")[1])  # the text's last digit's half
+        assert low - half <= value <= high + half, (key, cell(made), text)
