@@ -24,7 +24,9 @@ def test_every_analysis_serves_a_shipped_spec() -> None:
 def test_a_spec_names_a_known_analysis(tmp_path: Path) -> None:
     spec = tmp_path / "s.toml"
     spec.write_text('scenario = "pendulum"\nanalysis = "nope"\n[grid]\n"balance.kp" = [5.0]\n')
-    with pytest.raises(ConfigError, match="analysis: expected one of ablation, contacts, walks"):
+    with pytest.raises(
+        ConfigError, match="analysis: expected one of ablation, attribution, contacts, walks"
+    ):
         load_spec(spec)
 
 

@@ -12,8 +12,9 @@ from biped_sim.cli import main
 from biped_sim.control.kinematics import LEFT, RIGHT, cells, sole_frame
 from biped_sim.control.walk.controller import WalkBalance
 from biped_sim.control.walk.gait import Phase
+from biped_sim.control.walk.joints import U_ROLL, U_SWAY
 from biped_sim.control.walk.params import GRAVITY_TABLES, laws_of
-from biped_sim.control.walk.phases import U_ROLL, U_SWAY, cop_in, force_across
+from biped_sim.control.walk.phases import cop_in, force_across
 from biped_sim.control.walk.settings import THETA_D
 from biped_sim.control.walk.stability import analyse, kf_window
 from biped_sim.robots import load_robot

@@ -35,7 +35,7 @@ def test_the_swing_takes_its_time_from_the_lean_the_posture_finds() -> None:
     the laws are the file's."""
     import biped_sim
     from biped_sim.control.walk import controller as walk
-    from biped_sim.control.walk.phases import U_PITCH, U_SWING
+    from biped_sim.control.walk.joints import U_PITCH, U_SWING
     from biped_sim.control.walk.slope import SWING_S_RANGE, lean_of, swung
     from biped_sim.sim.plant import describe
 

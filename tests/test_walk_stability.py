@@ -13,15 +13,14 @@ from biped_sim.control.kinematics import LEFT, Kinematics, ankle, com, point_in,
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_interval
 from biped_sim.control.walk.keeping import kept_kf, window_table
-from biped_sim.control.walk.stability import (
+from biped_sim.control.walk.operating_point import (
     PHASES,
-    analyse,
-    characteristic,
     equilibrium,
     motion,
     nominal_target,
     operating_point,
 )
+from biped_sim.control.walk.stability import analyse, characteristic
 from biped_sim.control.walk.sway import sway_direction
 from biped_sim.experiments.held_phases import grid
 from biped_sim.experiments.pool import run_job, run_many

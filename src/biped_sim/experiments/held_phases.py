@@ -25,10 +25,11 @@ from biped_sim.control.laws import gains_of
 from biped_sim.control.settings import Gains
 from biped_sim.control.walk.controller import NO_START, WalkBalance
 from biped_sim.control.walk.gait import Phase
+from biped_sim.control.walk.operating_point import WalkPhase
 from biped_sim.control.walk.params import plain
 from biped_sim.control.walk.phases import switching
 from biped_sim.control.walk.settings import WalkController
-from biped_sim.control.walk.stability import WalkPhase, WalkStabilityReport, analyse
+from biped_sim.control.walk.stability import WalkStabilityReport, analyse
 from biped_sim.experiments.two_link import RH_FRACTIONS
 from biped_sim.robots import load_robot
 from biped_sim.robots.biped.metrics import CONTACT_N

@@ -18,12 +18,8 @@ together; every grid point runs under each, its name swept as `variant`:
     model = { gravity = "model" }
     "cop 0.5 Hz" = { gravity = "cop", gravity_cop_cutoff_hz = 0.5 }
 
-A `[cells]` table names the settings a case is made of (a ground, a force, a push), crossed
-with the grid and the variants and swept as `cell`, in its order:
-
-    [cells]
-    "+5 deg" = { slope = 5.0 }
-    "3 N left" = { force = [0.0, 3.0, 0.0] }
+A `[cells]` table names cases the same way (`"3 N left" = { force = [0.0, 3.0, 0.0] }`),
+crossed with the grid and the variants and swept as `cell`.
 
 `replicas = 8` runs every run as its replicas 1 to 8 (the scenario's `replica` key, swept as
 `replica`: 1e-6 N more load-cell noise, seeded apart), so that an outcome near an edge reads as
@@ -31,9 +27,9 @@ counts and ranges (docs/reproducibility.md). `edge_replicas = 8` runs the grid a
 replicas 1 to 8 of each run at an edge of success: one that met the scenario's criterion where a
 neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse; and
 again, with a replicated run's verdict its replicas' (all met it, none did, or mixed), until the
-replicas move the edge no further. With `[cells]`, a run's neighbours are also the run of the
-first variant in the same cell (an empty table: the controller as it is), and that run's every
-other variant's: a variant is replicated where it changes the verdict of the first.
+replicas move the edge no further. With `[cells]` a variant may be empty (the controller as
+it is), and a run's neighbours are also the first variant's run in its cell (and of that, every
+other variant's): a variant is replicated where it changes the first's verdict.
 
 `analysis = "ablation"` names what `biped-sim sweep` makes of the runs (`analyses.ANALYSES`):
 a table, written beside the results file and with `--page` into a Markdown file.
@@ -275,9 +271,8 @@ def load_spec(
             check(f"random.{name}", fixed | {override_key(name): value})
     if sets and "controller" in sets:
         data = data.model_copy(update={"controller": None})  # `--set controller=` stands for it
-    # a variant may be empty with cells: the controller as it is, in each
-    variants = _named("variants", source, data, ranges, check, fixed, empty=bool(data.cells))
-    cells = _named("cells", source, data, ranges, check, fixed, empty=False)
+    variants = _named("variants", source, data, ranges, check, fixed)
+    cells = _named("cells", source, data, ranges, check, fixed)
     _check_replicas(source, data, random)
     return SweepSpec(
         path,
@@ -379,12 +374,10 @@ def _named(
     ranges: dict[str, tuple[Any, Any]],
     check: Callable[[str, dict[str, Any]], None],
     fixed: dict[str, Any],
-    empty: bool,
 ) -> dict[str, dict[str, Any]]:
-    """The `[variants]` or `[cells]` table as settings keys: each a non-empty (or with `empty`,
-    possibly empty) set of keys swept nowhere else, valid with the fixed values, and no two
-    alike."""
-    others = data.variants if table == "cells" else data.cells
+    """The `[variants]` or `[cells]` table as settings keys: each a non-empty set of keys (a
+    variant with cells may be empty) swept nowhere else, valid with the fixed values, no two alike."""
+    empty, others = (False, data.variants) if table == "cells" else (bool(data.cells), data.cells)
     named = (k for v in others.values() for k in v)
     swept = {override_key(k) for k in (*data.grid, *ranges, *data.set, *named)}
     out: dict[str, dict[str, Any]] = {}
@@ -395,11 +388,8 @@ def _named(
         overrides = {override_key(k): v for k, v in sets.items()}
         clash = sorted(overrides.keys() & swept)
         if clash:
-            raise ConfigError(
-                source,
-                f"{where}.{clash[0]}",
-                "expected a key not in [set], [grid], [random], [variants] or [cells]",
-            )
+            tables = "[set], [grid], [random], [variants] or [cells]"
+            raise ConfigError(source, f"{where}.{clash[0]}", f"expected a key not in {tables}")
         check(where, fixed | overrides)
         same = [other for other, o in out.items() if o == overrides]
         if same:

@@ -36,12 +36,13 @@ import numpy as np
 from biped_sim.control.kinematics import LEFT, RIGHT, Kinematics, Native, forward
 from biped_sim.control.walk import gait
 from biped_sim.control.walk.gait import DOUBLE, FALLEN, LEFT_SUPPORT, Machine, PhaseMachine
+from biped_sim.control.walk.joints import U_ROLL, U_SWING
 from biped_sim.control.walk.keeping import kept_kf, window_table
+from biped_sim.control.walk.operating_point import PHASES, WalkPhase
 from biped_sim.control.walk.params import Record, laws_of, plain
-from biped_sim.control.walk.phases import U_ROLL, U_SWING, double_support, single_support, switching
+from biped_sim.control.walk.phases import double_support, single_support, switching
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.slope import lean_of, swung
-from biped_sim.control.walk.stability import PHASES, WalkPhase
 from biped_sim.jit import njit
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS, G

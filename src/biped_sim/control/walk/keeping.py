@@ -12,16 +12,14 @@ from biped_sim.control.kinematics import (
     RIGHT,
 )
 from biped_sim.control.stability import kept_in_window
-from biped_sim.control.walk.settings import WalkController
-from biped_sim.control.walk.stability import (
+from biped_sim.control.walk.operating_point import (
     WalkPhase,
-    kf_window,
     motion,
     operating_point,
-    phase_gains,
-    phase_law,
     with_payload,
 )
+from biped_sim.control.walk.settings import WalkController
+from biped_sim.control.walk.stability import kf_window, phase_gains, phase_law
 from biped_sim.jit import njit
 
 TABLE_Q = {"double": np.linspace(-0.5, 0.5, 11), "single": np.linspace(0.0, 0.6, 7)}

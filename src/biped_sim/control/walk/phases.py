@@ -35,21 +35,29 @@ from biped_sim.control.laws import (
     gravity_cop,
     gravity_model,
 )
-from biped_sim.control.references import blend, lift_bump, quintic_from
+from biped_sim.control.references import blend, quintic_from
+from biped_sim.control.walk.joints import (
+    ANKLE_PITCH,
+    ANKLE_ROLL,
+    HIP_PITCH,
+    U_PITCH,
+    U_ROLL,
+    U_SWAY,
+    U_SWING,
+)
 from biped_sim.control.walk.params import (
     DOUBLE_G,
     SAGITTAL_G,
     SINGLE_G,
     Gravity,
-    HipsLaw,
     Record,
     SagittalLaw,
     Sensed,
-    SwingAnkleLaw,
     WalkLaws,
     named,
 )
 from biped_sim.control.walk.settings import THETA_D
+from biped_sim.control.walk.stepping import hip_sway, hip_swing, swing_sole
 from biped_sim.control.walk.sway import (
     ROLL_HINGES,
     dot4,
@@ -61,15 +69,6 @@ from biped_sim.jit import njit
 from biped_sim.sim.model import MOTORS, G
 from biped_sim.sim.sensing import cop, lowpass
 
-# Indices into the eight hinge angles (see kinematics.joint_angles), by side.
-HIP_ROLL = (0, 4)
-HIP_PITCH = (1, 5)
-ANKLE_PITCH = (2, 6)
-ANKLE_ROLL = (3, 7)
-# Indices into the six motors, by side.
-U_ROLL = (MOTORS.index("left_ankle_roll"), MOTORS.index("right_ankle_roll"))
-U_PITCH = (MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch"))
-U_SWING, U_SWAY = MOTORS.index("hip_swing"), MOTORS.index("hip_sway")
 FIXED, STATIC_COP = THETA_D.index("fixed"), THETA_D.index("static_cop")
 
 
@@ -171,6 +170,49 @@ def hold_square(kp: float, kd: float, q: np.ndarray, qd: np.ndarray, foot: int) 
 
 
 @njit
+def posture_error(
+    law: Any,
+    start: tuple[float, float, float],
+    sway: tuple[float, float],
+    com_y: tuple[float, float],
+    p_d: tuple[float, float],
+    target_y: float,
+    elapsed: float,
+) -> tuple[float, float]:
+    """Double support's kp, kd error and rate on its posture reference (`law.theta_d`): phi
+    (`sway`, phi and its rate) against its value at the phase's start (`fixed`, `start[1]`), or
+    the CoM (`com_y`, its y and dCoM/dphi [m/rad]) against P_d(t) (`static_cop`, `p_d` and its
+    rate) or against its quintic from `start`'s CoM and rate to the target."""
+    phi, phi_dot = sway
+    if law.theta_d == FIXED:  # phi_d, phi at the phase's start
+        return start[1] - phi, phi_dot
+    com_d, com_rate_d = (
+        p_d
+        if law.theta_d == STATIC_COP
+        else quintic_from(start[1], start[2], target_y, law.duration_s, elapsed)
+    )
+    y, dcom = com_y
+    return (com_d - y) / dcom, phi_dot - com_rate_d / dcom
+
+
+@njit
+def double_gravity(
+    gravity: Any, pose: Any, tree: Any, sole: Any, rate_z: float, p_cop: float
+) -> float:
+    """Double support's gravity term: the model's, -dV/dphi, V the potential with gravity normal
+    to the sole, V = M G (com - origin).z in the sole's frame (`rate_z` the CoM's rate along phi
+    there [m/rad]); or M g P_CoP from the ankles' midpoint; or none."""
+    g = -tree[TOTAL_MASS] * G * rate_z
+    if gravity.modes[DOUBLE_G] != MODEL_GRAVITY:
+        ankles_y = (
+            point_in(sole, ankle(pose, tree, LEFT))[1] + point_in(sole, ankle(pose, tree, RIGHT))[1]
+        ) / 2
+        both_feet = np.array([LEFT, RIGHT])
+        g = gravity_term(gravity, DOUBLE_G, g, p_cop - ankles_y, mass_without(tree, both_feet))
+    return g
+
+
+@njit
 def double_support(
     sensed: Any,
     side: int,
@@ -213,23 +255,10 @@ def double_support(
         reference = (phi, 0.0) if held else (com_y, dcom * phi_dot)
         start = (p_cop if math.isnan(support_cop) else support_cop, reference[0], reference[1])
     p_d, p_d_rate = blend(start[0], target_y, law.duration_s, elapsed)
-    if held:  # phi_d, phi at the phase's start
-        theta_error, theta_dot = start[1] - phi, phi_dot
-    else:  # the CoM on P_d(t) (its static CoP at P_d), or on its quintic to the target
-        com_d, com_rate_d = (
-            (p_d, p_d_rate)
-            if law.theta_d == STATIC_COP
-            else quintic_from(start[1], start[2], target_y, law.duration_s, elapsed)
-        )
-        theta_error, theta_dot = (com_d - com_y) / dcom, phi_dot - com_rate_d / dcom
-    # The model's gravity term, -dV/dphi, V the potential with gravity normal to the sole:
-    # V = M G (com - origin).z in the sole's frame.
-    g = -tree[TOTAL_MASS] * G * rate[2]
-    if gravity.modes[DOUBLE_G] != MODEL_GRAVITY:  # M g P_CoP (from the ankles' midpoint), or none
-        ankles_y = (
-            point_in(sole, ankle(pose, tree, LEFT))[1] + point_in(sole, ankle(pose, tree, RIGHT))[1]
-        ) / 2
-        g = gravity_term(gravity, DOUBLE_G, g, p_cop - ankles_y, mass_without(tree, both_feet))
+    theta_error, theta_dot = posture_error(
+        law, start, (phi, phi_dot), (com_y, dcom), (p_d, p_d_rate), target_y, elapsed
+    )
+    g = double_gravity(gravity, pose, tree, sole, rate[2], p_cop)
     integral += (p_cop - p_d) * dt
     tau_phi = balance_torque(law.gains, theta_error, theta_dot, integral, g)
     u = np.zeros(len(MOTORS))
@@ -337,85 +366,3 @@ def single_support(
     u[U_SWAY] = hip_sway(laws.hips, sensed, q, qd, sole, support, elapsed)
     swing_sole(laws.swing_ankle, q, qd, support, elapsed, u)
     return u, integral, sag_integral, Record(cop_x, p_cop, p_d, support, u[U_ROLL[support]], g)
-
-
-@njit
-def hip_swing(
-    hips: HipsLaw,
-    q: np.ndarray,
-    qd: np.ndarray,
-    sole_load: np.ndarray,
-    support: int,
-    elapsed: float,
-    swing_start: float,
-) -> float:
-    """The hip swing's torque: a quintic from `swing_start` to +-swing_rad, PD without gravity
-    compensation, scaled by the support sole's grip (its second-most-loaded cell over
-    `swing_grip_n`) if that is set."""
-    toward_support = 1.0 if support == LEFT else -1.0
-    h_d, h_rate = blend(swing_start, toward_support * hips.swing_rad, hips.swing_s, elapsed)
-    h = HIP_PITCH[LEFT]
-    torque = hips.swing_kp * (h_d - q[h]) - hips.swing_kd * (qd[h] - h_rate)
-    if hips.swing_grip_n > 0.0:  # the sole's grip: its second-most-loaded cell
-        sole_loads = np.sort(sole_load)
-        torque *= min(1.0, sole_loads[2] / hips.swing_grip_n)
-    return torque
-
-
-@njit
-def hip_sway(
-    hips: HipsLaw,
-    sensed: Sensed,
-    q: np.ndarray,
-    qd: np.ndarray,
-    sole: Any,
-    support: int,
-    elapsed: float,
-) -> float:
-    """The hip sway's torque: PD on the torso's roll relative to the support sole, with the lift
-    bump, and with `sway_feedforward` the swing leg's weight held."""
-    pose, tree = sensed.pose, sensed.tree
-    total_mass = tree[TOTAL_MASS]
-    toward_support = 1.0 if support == LEFT else -1.0
-    hip_roll = 0.5 * (q[HIP_ROLL[LEFT]] + q[HIP_ROLL[RIGHT]])
-    hip_roll_rate = 0.5 * (qd[HIP_ROLL[LEFT]] + qd[HIP_ROLL[RIGHT]])
-    torso_roll = -(q[ANKLE_ROLL[support]] + hip_roll)
-    torso_roll_rate = -(qd[ANKLE_ROLL[support]] + hip_roll_rate)
-    lift = -toward_support * lift_bump(hips.lift_rad, hips.lift_s, elapsed)
-    ff = 0.0
-    if hips.sway_feedforward:
-        # dV/d(hip rolls), V the potential with gravity normal to the support sole
-        both = np.array([HIP_ROLL[LEFT], HIP_ROLL[RIGHT]])
-        ff = (
-            total_mass
-            * G
-            * vector_in(
-                sole, com_rate(pose, tree, support, both, np.ones(2), np.empty(0, np.int64))
-            )[2]
-        )
-    return hips.sway_kp * (torso_roll - lift) + hips.sway_kd * torso_roll_rate + ff
-
-
-@njit
-def swing_sole(
-    swing_ankle: SwingAnkleLaw,
-    q: np.ndarray,
-    qd: np.ndarray,
-    support: int,
-    elapsed: float,
-    u: np.ndarray,
-) -> None:
-    """The swing ankle's roll and pitch into `u`: the swing sole parallel to the support sole,
-    softened late in the swing."""
-    swing = 1 - support
-    k = swing_ankle.kp * (swing_ankle.soften if elapsed > swing_ankle.soften_after_s else 1.0)
-    a_sup, a_sw = ANKLE_ROLL[support], ANKLE_ROLL[swing]
-    u[U_ROLL[swing]] = k * (q[a_sup] - q[a_sw]) - swing_ankle.kd * (qd[a_sw] - qd[a_sup])
-    pitch_target = q[HIP_PITCH[support]] + q[ANKLE_PITCH[support]] - q[HIP_PITCH[swing]]
-    pitch_rate = (
-        qd[ANKLE_PITCH[swing]]
-        + qd[HIP_PITCH[swing]]
-        - qd[HIP_PITCH[support]]
-        - qd[ANKLE_PITCH[support]]
-    )
-    u[U_PITCH[swing]] = k * (pitch_target - q[ANKLE_PITCH[swing]]) - swing_ankle.kd * pitch_rate

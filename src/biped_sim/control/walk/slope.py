@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from biped_sim.control.kinematics import LEFT, RIGHT
-from biped_sim.control.walk.phases import U_PITCH, U_SWING
+from biped_sim.control.walk.joints import U_PITCH, U_SWING
 from biped_sim.jit import njit
 
 SWING_S_RANGE = (0.5, 2.0)
