@@ -107,6 +107,9 @@ HELD = {
         ("single support's integral", "3 N right"),
         ("single support's gravity term", "0.5 kg"),
         ("the low-pass on M g P_CoP", "0 deg"),
+        ("the gravity term (eq. 1, every law)", "0 deg"),
+        ("the gravity term (eq. 1, every law)", "+5 deg"),
+        ("the gravity term (eq. 1, every law)", "-5 deg"),
     ],
 }
 """The cells of each attribution table the slow tier runs again: the file as it is on the
@@ -136,3 +139,18 @@ def test_the_pages_cells_are_what_their_runs_give(name: str) -> None:
         low, high = float(found["low"]), float(found["high"] or found["low"])
         half = 0.5 * 10.0 ** -len(found["low"].split(".")[1])  # the text's last digit's half
         assert low - half <= value <= high + half, (key, cell(made), text)
+
+
+def test_the_claims_page_states_the_paper_tables_cells() -> None:
+    """docs, the claims: paper.toml with no gravity term walks 0, +5 and -5 degrees (the
+    distances its table's cells give), and the raw `M g P_CoP` falls on each within 1.5 s."""
+    page = table("attribution_paper")
+    grounds = ("0 deg", "+5 deg", "-5 deg")
+    walks = [page["the gravity term (eq. 1, every law)", g] for g in grounds]
+    assert all(w.startswith("walks ") and "/" not in w for w in walks), walks
+    claims = (pages.DOCS / "results" / "claims.md").read_text()
+    a, b, c = (w.split()[1] for w in walks)
+    assert f"({a}, {b} and {c} m)" in " ".join(claims.split())
+    falls = [GROUP.fullmatch(page["the low-pass on M g P_CoP", g]) for g in grounds]
+    assert all(f and f["verdict"] == "fell" and float(f["high"] or f["low"]) <= 1.5 for f in falls)
+    assert "within 1.5 s" in " ".join(claims.split())
