@@ -111,6 +111,11 @@ HELD = {
         ("the gravity term (eq. 1, every law)", "+5 deg"),
         ("the gravity term (eq. 1, every law)", "-5 deg"),
     ],
+    "attribution_tuned": [
+        ("as is", "cross +6 on +5"),
+        ("the grip-gated swing", "0 deg"),
+        ("the sagittal CoP law", "-12 deg"),
+    ],
 }
 """The cells of each attribution table the slow tier runs again: the file as it is on the
 paper's grounds and under the lateral force, and the elements the page's prose names."""
