@@ -21,6 +21,7 @@ from biped_sim.experiments import (
     departures,
     frontier,
     invariance,
+    speedup,
     walks,
 )
 
@@ -58,6 +59,7 @@ ANALYSES = {
     "walks": Analysis(walks.tabulate, figures=walks.MORE_FIGURES),
     "invariance": Analysis(invariance.tabulate, keep=invariance.keep, figure=invariance.figure),
     "departures": Analysis(departures.tabulate),
+    "speedup": Analysis(speedup.tabulate),
     "frontier": Analysis(frontier.tabulate, laid_out=True),
 }
 """Every analysis by the name a spec gives."""
