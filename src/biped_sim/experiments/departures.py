@@ -123,7 +123,9 @@ DEPARTURES = (
         "0.2 Hz, within 0.5-2 x `hips.swing_s`",
         "with the sagittal CoP law the posture finds the slope, and the steepest slopes ask "
         "opposite swings: a short one to keep the speed uphill, a long one to keep the step "
-        "downhill (docs: the frontier). The switch turns it off in walk_tuned",
+        "downhill (docs: the frontier). The switch turns it off in walk_tuned; where it matters, "
+        "on walk_tuned's frontier cells, +16 degrees and a +5 degree cross-slope need it (docs: "
+        "what carries the walk)",
     ),
     Departure(
         "the grip-gated swing",
@@ -132,7 +134,8 @@ DEPARTURES = (
         "walk_tuned.toml: the swing's torque times the support sole's second-most-loaded cell "
         "over `hips.swing_grip_n` (at most 1)",
         "a sole bearing on one cell (a point contact) resists no turn, so the swing waits for a "
-        "second cell to load (docs: the frontier). The switch turns it off in walk_tuned",
+        "second cell to load (docs: the frontier). The switch turns it off in walk_tuned; on its "
+        "frontier cells too, off, every cell keeps its verdict (docs: what carries the walk)",
     ),
     Departure(
         "the sagittal CoP target",
