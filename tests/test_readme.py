@@ -28,6 +28,7 @@ from biped_sim.experiments.pool import figures, run_job, run_many
 from biped_sim.experiments.replicas import spread
 from biped_sim.experiments.sweep_spec import SweepSpec, load_spec
 from biped_sim.experiments.sweeps import analysed, asked, spec_row
+from biped_sim.experiments.walks import WALK_KEYS
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS
@@ -116,10 +117,34 @@ def test_the_walks_table_holds(runs: dict[str, Any], mode: str, marker: str) -> 
     assert len(rows) == len(made)
     for cells, r in zip(rows, made, strict=True):
         assert (float(cells[0]), cells[1]) == (r["slope_deg"], r["sensing"]), cells
-        where = f"{marker}: {cells[:2]}"
-        assert cells[2].split()[0] == r["outcome"], (where, r)
-        if r["outcome"] != "ok":
-            continue
+        walk_row_holds(f"{marker}: {cells[:2]}", cells, r)
+
+
+@pytest.mark.parametrize(
+    "marker, sets",
+    [
+        ("walks-no-ds-integral", {"double_support.balance.kf": 0.0}),
+        ("walks-paper", {"controller": "paper"}),
+    ],
+)
+def test_claim_4s_walks_tables_hold_without_noise(marker: str, sets: dict[str, Any]) -> None:
+    """docs, walking (claim 4): the rows without noise of the walks tables of double support's
+    CoP integral off and of paper.toml, run again, in the walks table's bands."""
+    spec = load_spec(SWEEP_DIR / "walks.toml", None, sets)
+    picked = [r for r in spec.runs() if r.params["variant"] == "no noise"]
+    results = run_many([spec.job(r.overrides) for r in picked], None)
+    rows = [cells for cells in table(marker) if cells[1].startswith("no noise")]
+    assert len(rows) == len(results) == 3
+    for cells, run, result in zip(rows, picked, results, strict=True):
+        assert float(cells[0]) == run.params["slope"], cells
+        made = {k: result.summary.get(k) for k in WALK_KEYS}
+        walk_row_holds(f"{marker}: {cells[:2]}", cells, made)
+
+
+def walk_row_holds(where: str, cells: list[str], r: dict[str, Any]) -> None:
+    """A walks table's row `cells` against a run's WALK_KEYS `r`, in the module's bands."""
+    assert cells[2].split()[0] == r["outcome"], (where, r)
+    if r["outcome"] == "ok":
         lateral = 100 * abs(r["lateral_m"]) / r["distance_m"]
         checks = {
             "steps": within(cells[3], r["steps"], 2),
