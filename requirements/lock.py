@@ -19,6 +19,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+from biped_sim.experiments.markers import write_between_markers
+
 ROOT = Path(__file__).resolve().parents[1]
 LOCK = ROOT / "requirements" / "lock.txt"
 DOCUMENTED = ROOT / "requirements" / "documented.txt"
@@ -54,16 +56,6 @@ def table(pins: dict[str, str]) -> str:
     return "\n".join(["| package | locked |", "|---|---|", *rows])
 
 
-def write_table(page: Path, text: str) -> None:
-    """Replace what stands between the page's `MARKER` markers with `text`."""
-    start, end = f"<!-- {MARKER}:start -->", f"<!-- {MARKER}:end -->"
-    body = page.read_text()
-    pattern = re.compile(re.escape(start) + ".*?" + re.escape(end), re.DOTALL)
-    if not pattern.search(body):
-        raise SystemExit(f"{page}: no {start} ... {end} markers")
-    page.write_text(pattern.sub(lambda _: f"{start}\n{text}\n{end}", body))
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--check", action="store_true", help="compare, write nothing")
@@ -76,7 +68,7 @@ def main() -> int:
         compile_lock(made, args.cutoff)
         if not args.check:
             LOCK.write_text(made.read_text())
-            write_table(PAGE, table(versions(LOCK.read_text())))
+            write_between_markers(PAGE, MARKER, table(versions(LOCK.read_text())))
             return 0
         stale = [
             str(path.relative_to(ROOT))
