@@ -28,6 +28,7 @@ from biped_sim.experiments.pool import figures, run_job, run_many
 from biped_sim.experiments.replicas import spread
 from biped_sim.experiments.sweep_spec import SweepSpec, load_spec
 from biped_sim.experiments.sweeps import analysed, asked, spec_row
+from biped_sim.experiments.transients import FIGURES as TRANSIENTS
 from biped_sim.experiments.walks import WALK_KEYS
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
@@ -194,6 +195,38 @@ def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str
             value = float(cell.split()[0])
             band = 1.0 if name.endswith("_mm") else 0.2
             assert abs(out[key][name] - value) <= band, (marker, cells[0], name, out[key][name])
+
+
+def test_claim_3s_transients_hold(runs: dict[str, Any]) -> None:
+    """docs, claims (claim 3 in the walk): the transients table's lines of walk.toml, of
+    walk.toml with eq. (1) in every law and of paper.toml, from the same runs of the walks,
+    ablation and departures tables, and every variant's on flat ground, run again: whether it
+    walks, its distance within 5 %, the four figures +-1.5 mm."""
+    picked = {("walk.toml", s): r for s, r in plain_walks(runs, "square").items()}
+    for name, variant, label in (
+        ("ablation-square", "none (eq. 1)", "walk.toml, eq. (1) in every law"),
+        ("departures", "gravity term on slopes", "paper.toml"),
+    ):
+        for run, result in zip(study(name).runs(), runs[name], strict=True):
+            if run.params["variant"] == variant:
+                picked[(label, run.params["slope"])] = result
+    spec = load_spec(SWEEP_DIR / "transients.toml")
+    more = [r for r in spec.runs() if (r.params["variant"], r.params["slope"]) not in picked]
+    flat = [r for r in more if r.params["slope"] == 0.0]
+    picked |= {
+        (r.params["variant"], 0.0): result
+        for r, result in zip(
+            flat, run_many([spec.job(r.overrides) for r in flat], None), strict=True
+        )
+    }
+    rows = {(cells[0], float(cells[1])): cells for cells in table("transients")}
+    assert len(picked) == 14 and picked.keys() <= rows.keys()
+    for key, result in picked.items():
+        cells, s = rows[key], result.summary
+        assert cells[2].startswith("walks") == s.success, (key, cells[2])
+        assert abs(float(cells[2].split()[-1]) - s.distance_m) <= 0.05 * s.distance_m, key
+        for cell, name in zip(cells[3:], TRANSIENTS, strict=True):
+            assert abs(float(cell) - s.get(name)) <= 1.5, (key, name, s.get(name))
 
 
 def test_the_soles_slip_a_millimetre_or_two_and_far_on_ice(runs: dict[str, Any]) -> None:

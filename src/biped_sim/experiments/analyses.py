@@ -22,6 +22,7 @@ from biped_sim.experiments import (
     frontier,
     invariance,
     speedup,
+    transients,
     walks,
 )
 
@@ -60,6 +61,7 @@ ANALYSES = {
     "invariance": Analysis(invariance.tabulate, keep=invariance.keep, figure=invariance.figure),
     "departures": Analysis(departures.tabulate),
     "speedup": Analysis(speedup.tabulate),
+    "transients": Analysis(transients.tabulate, figures=transients.FIGURES),
     "frontier": Analysis(frontier.tabulate, laid_out=True),
 }
 """Every analysis by the name a spec gives."""

@@ -1,6 +1,7 @@
 """Fig. 1's claim: the lateral CoP over a gait cycle is nearly the same on the three grounds
-while the joint angles differ. Its runs are the spec `sweeps/invariance.toml`
-(`analysis = "invariance"`); the report compares its own walks."""
+while the joint angles differ, shown plane by plane (the sagittal CoP and joints too). Its runs
+are the spec `sweeps/invariance.toml` (`analysis = "invariance"`), and its baseline's
+`sweeps/invariance_replay.toml` (`experiments.replay`); the report compares its own walks."""
 
 from __future__ import annotations
 
@@ -25,8 +26,12 @@ SKIP_S = 10.0  # [s] the gait cycles averaged start after this
 CYCLE_SAMPLES = 100  # points per normalised gait cycle
 
 
-JOINTS = ("left_hip_roll", "left_hip_pitch", "left_ankle_pitch", "left_ankle_roll")
-"""Joint angles compared across grounds (the right side mirrors them through the coupling)."""
+PLANES = (
+    ("lateral_CoP_mm", "left_hip_roll", "left_ankle_roll"),
+    ("sagittal_CoP_mm", "left_hip_pitch", "left_ankle_pitch"),
+)
+"""What is compared across grounds, plane by plane: the true CoP's component in the plane and its
+joint angles (the right side mirrors them through the coupling)."""
 
 
 def cycle_starts(result: RunResult, skip_s: float) -> np.ndarray:
@@ -69,14 +74,16 @@ def cycle_profiles(
 
 def profile(result: RunResult, skip_s: float = SKIP_S) -> dict[str, list[float]] | None:
     """One walk's cycle-averaged profiles (cycles after `skip_s`): the lateral CoP [mm] and each
-    compared joint [deg]; None for a walk that did not end "ok" or has no whole gait cycle."""
+    compared joint [deg], plane by plane (PLANES); None for a walk that did not end "ok" or has
+    no whole gait cycle."""
     if result.outcome != "ok" or len(cycle_starts(result, skip_s)) < 2:
         return None
     p = cycle_profiles(result, ("true_cop", "qpos"), skip_s)
-    adr = [7 + HINGES.index(j) for j in JOINTS]  # the scene's qpos: free joint, then HINGES
-    out = {"lateral_CoP_mm": 1000.0 * p["true_cop"][:, 1]} | {
-        j: np.degrees(p["qpos"][:, a]) for j, a in zip(JOINTS, adr, strict=True)
-    }
+    out = {}
+    for axis, (cop, *joints) in zip((1, 0), PLANES, strict=True):
+        out[cop] = 1000.0 * p["true_cop"][:, axis]
+        for j in joints:  # the scene's qpos: the free joint's 7, then HINGES
+            out[j] = np.degrees(p["qpos"][:, 7 + HINGES.index(j)])
     return {name: values.tolist() for name, values in out.items()}
 
 

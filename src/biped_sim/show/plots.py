@@ -75,7 +75,7 @@ def plot_run(
 
 
 def plot_invariance(out: dict, path: str | Path) -> None:
-    """Fig. 1: cycle-averaged lateral CoP and joint angles on the three grounds."""
+    """Fig. 1: cycle-averaged CoP and joint angles on the three grounds, plane by plane."""
     profiles = out["profiles"]
     names = list(next(iter(profiles.values())).keys())
     fig, axes = plt.subplots(
@@ -92,7 +92,7 @@ def plot_invariance(out: dict, path: str | Path) -> None:
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=7, ncol=3)
     axes[-1, 0].set_xlabel("gait cycle [%] (from left single support)")
-    fig.suptitle("Fig. 1: the lateral CoP stays, the joint angles change with the slope")
+    fig.suptitle("Fig. 1 plane by plane: the CoP and the joint angles on each ground")
     _save(fig, path)
 
 

@@ -47,6 +47,10 @@ class BipedSummary(Summary):
     cop_side_end_pct: float
     cop_ds_rms_mm: float  # RMS of the true CoP against P_d in double support
     cop_ds_lag_ms: float  # the CoP's lag behind P_d (negative: it leads)
+    cop_ss_start_mm: float  # RMS of the true CoP against P_d over a single support's first 0.1 s
+    cop_ss_rest_mm: float  # the same over the rest of it
+    cop_ds_start_mm: float  # ... over a double support's first 0.1 s
+    cop_ds_rest_mm: float
 
     def missed(self, criterion: Success) -> list[str]:
         """The parts of the walking criterion a run that did not fall missed."""

@@ -116,6 +116,32 @@ def tracking(
     return rms, float(np.median(lags)) if lags else float("nan")
 
 
+START_S = 0.1
+"""[s] a phase's first stretch, its transient (claim 3: the gravity term speeds the response)."""
+
+
+def transients(series: dict[str, np.ndarray]) -> dict[str, float]:
+    """[mm] the true lateral CoP against `p_d` at each walking phase's start: the RMS of their
+    difference over a true single or double support's first START_S and over the rest of it,
+    the mean over the phases (not the first, nor one the run's ends cut); NaN without any."""
+    t, support_now = series["time"], series["support"]
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
+    error = 1000.0 * (at_reference(series, "cop_in_sole") - series["p_d"])
+    n = max(1, round(START_S / dt))
+    out = {}
+    single = (support_now == LEFT) | (support_now == RIGHT)
+    for name, mask in (("ss", single), ("ds", support_now == DOUBLE)):
+        starts, rests = [], []
+        for a, b in stretches(mask):
+            part = error[a:b]
+            if a > 0 and b < len(t) and b - a > 2 * n and np.isfinite(part).all():
+                starts.append(np.sqrt(np.mean(part[:n] ** 2)))
+                rests.append(np.sqrt(np.mean(part[n:] ** 2)))
+        out[f"cop_{name}_start_mm"] = float(np.mean(starts)) if starts else float("nan")
+        out[f"cop_{name}_rest_mm"] = float(np.mean(rests)) if rests else float("nan")
+    return out
+
+
 CHATTER_MEAN_S = 0.02
 """[s] the moving mean the CoP's chatter is measured about (50 Hz and above is chatter)."""
 
@@ -183,7 +209,7 @@ def walk_metrics(
     lateral sway of a step; the last sample after a fall), steps (touchdowns of either sole),
     each step's swing clearance, saturation, the soles' slip, the support sole's CoP on its edges
     (`cop_edges`, over the run and its last END_EDGE_S), and the true CoP against `p_d` in double
-    support."""
+    support, over the whole of it and at each phase's start (`transients`)."""
     t, torso = series["time"], series["torso"]
     dt = float(np.median(np.diff(t))) if len(t) > 1 else 1.0
     end = torso[-1] if fell else torso[t >= t[-1] - END_WINDOW_S].mean(axis=0)
@@ -193,7 +219,11 @@ def walk_metrics(
     clear = [float(series["clearance"][a:b, f].max()) for f, a, b in landed]
     saturated = (np.abs(series["ctrl"]) >= 0.999 * ctrl_limit).any(axis=1)
     rms = lag = float("nan")
+    starts = dict.fromkeys(
+        ("cop_ss_start_mm", "cop_ss_rest_mm", "cop_ds_start_mm", "cop_ds_rest_mm"), float("nan")
+    )
     if "p_d" in series:
+        starts = transients(series)
         double = series["support"] == DOUBLE
         cop_y, new_sole = at_reference(series, "cop_in_sole"), at_reference(series, "other_sole")
         sole = series.get("p_d_sole", np.ones(n, dtype=int))
@@ -211,4 +241,5 @@ def walk_metrics(
         **{f"cop_{k}_end_pct": v for k, v in end_edges.items()},
         "cop_ds_rms_mm": 1000.0 * rms,
         "cop_ds_lag_ms": 1000.0 * lag,
+        **starts,
     }

@@ -1,0 +1,40 @@
+"""Claim 3 in the walk (docs: the claims): how the true CoP meets `P_d` at the start of each
+walking phase, the transient the paper's gravity term is meant to shorten, with the term as the
+file has it and switched off phase by phase (`sweeps/transients.toml`): the RMS of the true
+lateral CoP against `P_d` over each true single and double support's first 0.1 s and over its
+rest (`robots.biped.metrics.transients`), beside the run's verdict."""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+from biped_sim.experiments.frontier import cell
+from biped_sim.experiments.sweep_spec import VARIANT
+from biped_sim.experiments.walks import num
+
+if TYPE_CHECKING:
+    from biped_sim.experiments.analyses import Analysed
+    from biped_sim.experiments.sweep_spec import SweepSpec
+
+FIGURES = ("cop_ss_start_mm", "cop_ss_rest_mm", "cop_ds_start_mm", "cop_ds_rest_mm")
+"""The summary's transient figures [mm] each run keeps."""
+
+
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+    """A line per variant and slope, in the spec's order: the verdict and the four figures."""
+    from biped_sim.experiments.analyses import Analysed
+
+    data = [
+        {"variant": r[VARIANT], "slope_deg": r["slope"], "verdict": cell(r)}
+        | {k: r[k] for k in FIGURES}
+        for r in rows
+    ]
+    head = (
+        f"| variant | slope [deg] | {spec.fixed['seconds']:g} s walk | SS first 0.1 s [mm] "
+        "| SS rest [mm] | DS first 0.1 s [mm] | DS rest [mm] |"
+    )
+    lines = [head, "|---|---|---|---|---|---|---|"]
+    for d in data:
+        figures = " | ".join(num(d[k], ".1f") for k in FIGURES)
+        lines.append(f"| {d['variant']} | {d['slope_deg']:+g} | {d['verdict']} | {figures} |")
+    return Analysed("\n".join(lines), {"rows": data})
