@@ -14,11 +14,13 @@ from pathlib import Path
 from typing import Any
 
 import optuna
+import pages
 import pytest
 from conftest import Started, error
 from optuna.trial import TrialState, create_trial
 
 from biped_sim.cli import main
+from biped_sim.experiments.pool import run_many
 from biped_sim.paths import TUNE_DIR
 from biped_sim.scenario import Success
 from biped_sim.settings import load_settings
@@ -30,6 +32,7 @@ from biped_sim.tune.spec import Score, load_tune_spec
 from biped_sim.tune.study import STORAGE, cell_order, prune_set
 
 QUICK = (TUNE_DIR / "quick.toml").read_text()
+GEARED = {"hardware.actuators": "geared", "hardware.latency_s": 0.002}
 
 
 @pytest.fixture
@@ -87,7 +90,32 @@ BAD = [
         'seed = 0\nstart = [{ "hips.lift_rad" = 0.1 }]',
         "start.0.hips.lift_rad: expected a key of the space",
     ),
+    (
+        "set = { slope = 12.0, replica = 3 }",
+        "set = { slope = 12.0 }",
+        (
+            "held_out.uphill 12: expected a seed or replica no cell uses (got seed 0, replica 0, "
+            "as cell 'flat' has)"
+        ),
+    ),
 ]
+
+
+def test_a_held_out_push_at_a_searched_instant_is_one_line(
+    tmp_path: Path, no_search: None, capsys: pytest.CaptureFixture[str]
+) -> None:
+    push = ", push = [0.0, 1.0, 0.0] }"
+    text = QUICK.replace("set = { slope = 10.0 }", "set = { slope = 10.0" + push)
+    spec = tmp_path / "pushed.toml"
+    spec.write_text(
+        text.replace(
+            "set = { slope = 12.0, replica = 3 }", "set = { slope = 12.0, replica = 3" + push
+        )
+    )
+    assert error(capsys, ["tune", str(spec), "--trials", "1", "--out", str(tmp_path / "t")]) == (
+        f"{spec}: held_out.uphill 12: expected a push instant no cell uses (got 1 s, as cell "
+        "'uphill 10' has)"
+    )
 
 
 @pytest.mark.parametrize(("old", "new", "expected"), BAD)
@@ -115,7 +143,7 @@ def test_bad_flags_are_one_line(
         "--trials: expected at least 1 (got 0)"
     )
     assert error(capsys, ["tune", "nospec", "--trials", "1", "--out", out]).startswith(
-        "nospec: no such tune spec file (expected a name in tunes/: frontier, frontier_slope, quick; or a path)"
+        "nospec: no such tune spec file (expected a name in tunes/: frontier, frontier_held, frontier_slope, quick; or a path)"
     )
     (tmp_path / "f").write_text("")
     said = error(capsys, ["tune", "quick", "--trials", "1", "--out", str(tmp_path / "f")])
@@ -341,3 +369,25 @@ def test_start_trials_run_after_the_base(tmp_path: Path) -> None:
     study = tune_study.open_study(spec, tmp_path / "study")
     waiting = study.get_trials(states=(TrialState.WAITING,))
     assert [t.system_attrs["fixed_params"] for t in waiting] == [spec.base, spec.start[0]]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    ("sets", "said"),
+    [
+        ({}, r"(\d+) of 20 held-out cells pass on the ideal robot"),
+        (GEARED, r"\) (\d+) of 20 held-out"),
+    ],
+)
+def test_walk_tuned_on_the_frontiers_held_out_cells(sets: dict[str, Any], said: str) -> None:
+    """docs, frontier (the third search): walk_tuned's held-out cells that pass, on the ideal
+    robot and on the geared drives, as the page counts them."""
+    spec = load_tune_spec(TUNE_DIR / "frontier_held.toml", sets)
+    found = re.search(said, " ".join(pages.page_of("frontier-slopes").read_text().split()))
+    assert found, said
+    jobs = [job for cell in spec.held_out for job in cell.jobs]
+    results = iter(run_many(jobs, None))
+    passed = [all(next(results).success for _ in cell.jobs) for cell in spec.held_out]
+    assert sum(passed) == int(found.group(1)), [
+        c.name for c, p in zip(spec.held_out, passed) if not p
+    ]

@@ -8,12 +8,13 @@ from typing import Any
 
 
 def cmd_tune(args: argparse.Namespace) -> int:
+    from biped_sim.cli.common import sets
     from biped_sim.config import resolve
     from biped_sim.paths import TUNE_DIR
     from biped_sim.tune.spec import load_tune_spec
     from biped_sim.tune.tuner import tune
 
-    spec = load_tune_spec(resolve(args.spec, TUNE_DIR, "tune spec"))
+    spec = load_tune_spec(resolve(args.spec, TUNE_DIR, "tune spec"), sets(args.set))
     summary = tune(spec, Path(args.out), args.trials, args.workers, args.scheduler, not args.quiet)
     best = summary["best_value"]
     shown = (
@@ -44,6 +45,14 @@ def add_tune(sub: Any) -> None:
     )
     tu.add_argument(
         "--scheduler", metavar="ADDRESS", help="run on this Dask scheduler (tcp://host:8786)"
+    )
+    tu.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="set a scenario key in every cell, held-out ones too (the search on geared drives: "
+        "--set hardware.actuators=geared)",
     )
     tu.add_argument("--quiet", action="store_true", help="no progress bar")
     tu.set_defaults(func=cmd_tune)

@@ -141,6 +141,8 @@ class Cell:
     seconds: float  # [s] simulated per run
     success: Success
     weight: float
+    draws: frozenset[tuple[int, int]]  # its runs' load-cell noise streams: (seed, replica)
+    push_s: float | None  # [s] its push's instant; None: no push
 
     @property
     def cost_s(self) -> float:
@@ -178,12 +180,16 @@ class TuneSpec:
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
-def load_tune_spec(path: Path) -> TuneSpec:
+def load_tune_spec(path: Path, sets: dict[str, Any] | None = None) -> TuneSpec:
     """Read and check a tune spec: its structure, each cell's runs, and each key's ends (or
     choices) in the base controller; each error one line naming the spec, its key and what was
-    expected."""
+    expected. `sets` (`--set`, scenario keys) join every cell's, under the cell's own."""
     source = str(path)
     data: SpecFile = validate(SpecFile, read_layered(path, TUNE_DIR, "tune spec"), source)
+    sets = sets or {}
+    for key in sets:
+        if override_key(key).split(".")[0] not in Scenario.model_fields:
+            raise ConfigError("--set", key, "expected a scenario key (the cells' runs)")
     for key, spec_key in data.space.items():
         if (problem := spec_key.problem()) is not None:
             raise ConfigError(source, f"space.{key}", problem)
@@ -192,8 +198,11 @@ def load_tune_spec(path: Path) -> TuneSpec:
     if len(set(names)) < len(names):
         twice = next(n for n in names if names.count(n) > 1)
         raise ConfigError(source, "cells", f"expected each cell's name once (got {twice!r} twice)")
-    cells = tuple(_cell(source, path, data, controller, c, "cells") for c in data.cells)
-    held = tuple(_cell(source, path, data, controller, c, "held_out") for c in data.held_out)
+    cells = tuple(_cell(source, path, data, controller, c, "cells", sets) for c in data.cells)
+    held = tuple(
+        _cell(source, path, data, controller, c, "held_out", sets) for c in data.held_out
+    )
+    _check_held_out(source, cells, held)
     first = cells[0].jobs[0]
     for key, spec_key in data.space.items():
         if key.split(".")[0] in Scenario.model_fields:
@@ -219,14 +228,20 @@ def load_tune_spec(path: Path) -> TuneSpec:
 
 
 def _cell(
-    source: str, path: Path, data: SpecFile, controller: str, cell: CellFile, table: str
+    source: str,
+    path: Path,
+    data: SpecFile,
+    controller: str,
+    cell: CellFile,
+    table: str,
+    sets: dict[str, Any],
 ) -> Cell:
-    """A cell's jobs, each checked against its scenario's settings."""
+    """A cell's jobs (`sets` under its own keys), each checked against its scenario's settings."""
     seconds = cell.seconds or data.seconds
     scenario = cell.scenario or data.scenario
     if scenario.endswith(".toml") and not Path(scenario).is_absolute():
         scenario = str((path.parent / scenario).resolve())  # a path from the spec's folder
-    overrides = {override_key(k): v for k, v in cell.set.items()}
+    overrides = {override_key(k): v for k, v in (sets | cell.set).items()}
     if "controller" in overrides:
         raise ConfigError(
             source, f"{table}.{cell.name}.set.controller", "expected the spec's controller only"
@@ -241,7 +256,49 @@ def _cell(
         keys = f"{cell.scenario}; {keys}" if keys else cell.scenario
     success = scenario_settings.success
     target = cell.target or cell.name
-    return Cell(cell.name, target, keys, jobs, scenario_settings.seconds, success, cell.weight)
+    seed, replica = scenario_settings.seed, scenario_settings.replica
+    draws = frozenset((seed, job[1].get(REPLICA, replica)) for job in jobs)
+    push = scenario_settings.push
+    push_s = push.start_s if any(push.impulse_ns) else None
+    return Cell(
+        cell.name,
+        target,
+        keys,
+        jobs,
+        scenario_settings.seconds,
+        success,
+        cell.weight,
+        draws,
+        push_s,
+    )
+
+
+def _check_held_out(source: str, cells: tuple[Cell, ...], held: tuple[Cell, ...]) -> None:
+    """Held-out cells are held out in their draws too: no run of one shares a load-cell noise
+    stream (seed and replica) with a searched cell's, nor a push instant with a searched push."""
+    draws: dict[tuple[int, int], str] = {}
+    instants: dict[float | None, str] = {}
+    for c in cells:
+        for d in c.draws:
+            draws.setdefault(d, c.name)
+        if c.push_s is not None:
+            instants.setdefault(c.push_s, c.name)
+    for cell in held:
+        if shared := sorted(cell.draws & draws.keys()):
+            seed, replica = shared[0]
+            raise ConfigError(
+                source,
+                f"held_out.{cell.name}",
+                f"expected a seed or replica no cell uses (got seed {seed}, replica {replica}, "
+                f"as cell {draws[shared[0]]!r} has)",
+            )
+        if cell.push_s in instants:
+            raise ConfigError(
+                source,
+                f"held_out.{cell.name}",
+                f"expected a push instant no cell uses (got {cell.push_s:g} s, "
+                f"as cell {instants[cell.push_s]!r} has)",
+            )
 
 
 def _start(
