@@ -58,7 +58,8 @@ def test_the_replay_walks_every_ground(replays: dict[float, biped_sim.RunResult]
     """The page's steps (+-2) and distances (within 5 %): the replay meets the criterion on -5, 0
     and +5 degrees."""
     said = re.search(
-        r"\((\d+) steps; ([\d.]+), ([\d.]+) and ([\d.]+) m on -5, 0 and \+5", pages.text()
+        r"\((\d+) steps; ([\d.]+), ([\d.]+) and ([\d.]+) m on -5, 0 and \+5",
+        " ".join(pages.text().split()),
     )
     assert said, "the page's sentence on the replay's walks"
     steps, *distances = (float(x) for x in said.groups())
