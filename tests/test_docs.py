@@ -127,7 +127,7 @@ def test_each_headline_result_is_its_pages() -> None:
     text = pages.README.read_text()
     shown = text.split("## What it shows", 1)[1].split("\n\n", 2)[1]
     bullets = [b for b in shown.splitlines() if b.startswith("- ")]
-    assert len(bullets) == 6
+    assert len(bullets) == 7
     for bullet in bullets:
         link = re.findall(r"\]\((docs/[^)#]+)\)", bullet)[0]
         page = " ".join((ROOT / link).read_text().split())

@@ -42,18 +42,18 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
         "15",
         {"steps": (59, STEPS), "cop_heel_pct": (95, SHARE)},
     ),
-    "default, next up": ("frontier-slopes", ("walk",), "16", {"cop_heel_pct": (91, SHARE)}),
-    "default, steepest down": ("frontier-slopes", ("walk",), "-7", {"steps": (67, STEPS)}),
-    "default, next down": ("frontier-slopes", ("walk",), "-8", {"steps": (11, STEPS)}),
-    "reach, steepest down": (
+    "default, next up": (
         "frontier-slopes",
-        ("walk_reach",),
-        "-12",
-        {"steps": (60, STEPS), "cop_toe_pct": (39, SHARE), "cop_side_pct": (34, SHARE)},
+        ("walk",),
+        "16",
+        {"cop_heel_pct": (91, SHARE)},
     ),
-    "reach, next down": ("frontier-slopes", ("walk_reach",), "-13", {"cop_toe_pct": (43, SHARE)}),
-    "reach, steepest up": ("frontier-slopes", ("walk_reach",), "17", {"steps": (71, STEPS)}),
-    "reach, next up": ("frontier-slopes", ("walk_reach",), "18", {"cop_heel_pct": (68, SHARE)}),
+    "default, steepest down": ("frontier-slopes", ("walk",), "-7", {"steps": (67, STEPS)}),
+    "default, next down": ("frontier-slopes", ("walk",), "-8", {}),
+    "reach, steepest down": ("frontier-slopes", ("walk_reach",), "-12", {}),
+    "reach, next down": ("frontier-slopes", ("walk_reach",), "-13", {}),
+    "reach, steepest up": ("frontier-slopes", ("walk_reach",), "17", {}),
+    "reach, next up": ("frontier-slopes", ("walk_reach",), "18", {}),
     "reach, cross-slope 6": ("frontier-cross", ("walk_reach", "0"), "6", {}),
     "reach, cross-slope 4 up": ("frontier-cross", ("walk_reach", "5"), "4", {}),
     "reach, 0.82 kg down": ("frontier-payload", ("walk_reach", "-5"), "0.82", {}),
@@ -62,13 +62,13 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "reach, cross-slope 7 flat": ("frontier-cross", ("walk_reach", "0"), "7", {}),
     "reach, 4 N noise": ("frontier-noise", ("walk_reach", "4"), "3", {}),
     "reach geared, 0.82 kg up": ("frontier-payload-geared", ("walk_reach", "5"), "0.82", {}),
-    "cross file, next down": ("frontier-slopes", ("walk_cross",), "-12", {"steps": (3, STEPS)}),
-    "cross file, steepest up": ("frontier-slopes", ("walk_cross",), "15", {"steps": (74, STEPS)}),
+    "cross file, next down": ("frontier-slopes", ("walk_cross",), "-12", {}),
+    "cross file, steepest up": ("frontier-slopes", ("walk_cross",), "15", {}),
     "cross file, next up": (
         "frontier-slopes",
         ("walk_cross",),
         "16",
-        {"steps": (65, STEPS), "cop_side_end_pct": (88, SHARE)},
+        {"cop_side_end_pct": (88, SHARE)},
     ),
     "cross file, 0.82 kg up": ("frontier-payload", ("walk_cross", "5"), "0.82", {}),
     "cross file, -6 up": ("frontier-cross", ("walk_cross", "5"), "-6", {}),
@@ -77,8 +77,8 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "cross file, +6 down": ("frontier-cross", ("walk_cross", "-5"), "6", {}),
     "cross file geared, +5 up": ("frontier-cross-geared", ("walk_cross", "5"), "5", {}),
     "grip, steepest down": ("frontier-slopes", ("walk_grip",), "-11", {}),
-    "grip, next down": ("frontier-slopes", ("walk_grip",), "-12", {"steps": (3, STEPS)}),
-    "grip, steepest up": ("frontier-slopes", ("walk_grip",), "16", {"steps": (73, STEPS)}),
+    "grip, next down": ("frontier-slopes", ("walk_grip",), "-12", {}),
+    "grip, steepest up": ("frontier-slopes", ("walk_grip",), "16", {}),
     "grip, next up": ("frontier-slopes", ("walk_grip",), "17", {}),
     "grip, cross-slope -6 up": ("frontier-cross", ("walk_grip", "5"), "-6", {}),
     "grip, cross-slope +6 up": ("frontier-cross", ("walk_grip", "5"), "6", {}),
@@ -87,17 +87,11 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "grip, forward push": ("frontier-push", ("walk_grip", "1.5 N s forward"), "5.5", {}),
     "grip, friction 0.3": ("frontier-friction", ("walk_grip",), "0.3", {}),
     "grip, 3 N noise": ("frontier-noise", ("walk_grip", "3"), "3", {}),
-    # (+4 on +5 is no case: its run itself scuffs, 2.24 m, a verdict none of its 8 replicas show)
     "grip geared, cross-slope -6 up": ("frontier-cross-geared", ("walk_grip", "5"), "-6", {}),
     "reach, torsion, +5 up": ("torsion-cross", ("walk_reach", "5"), "5", {}),
     "reach, torsion, +6 up": ("torsion-cross", ("walk_reach", "5"), "6", {}),
     "cross file, torsion, -7 up": ("torsion-cross", ("walk_cross", "5"), "-7", {}),
-    "reach, push left 5.5 s": (
-        "frontier-push",
-        ("walk_reach", "1.5 N s left"),
-        "5.5",
-        {"min_swing_clearance_mm": (6.4, CLEARANCE)},
-    ),
+    "reach, push left 5.5 s": ("frontier-push", ("walk_reach", "1.5 N s left"), "5.5", {}),
     "default, 0.82 kg down": ("frontier-payload", ("walk", "-5"), "0.82", {}),
     "default, friction 0.3": (
         "frontier-friction",
@@ -124,7 +118,6 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "tuned, steepest down": ("frontier-slopes", ("walk_tuned",), "-12", {}),
     "tuned, steepest up": ("frontier-slopes", ("walk_tuned",), "16", {}),
     "tuned, cross-slope -6 up": ("frontier-cross", ("walk_tuned", "5"), "-6", {}),
-    # (+6 on +5 is no case: its run itself scuffs, 2.51 m, a verdict none of its 8 replicas show)
     "tuned, 0.82 kg up": ("frontier-payload", ("walk_tuned", "5"), "0.82", {}),
     "tuned, push right at 5 s": ("frontier-push", ("walk_tuned", "1.5 N s right"), "5", {}),
     "tuned, friction 0.3": ("frontier-friction", ("walk_tuned",), "0.3", {}),
@@ -133,6 +126,12 @@ CASES: dict[str, tuple[str, tuple[str, ...], str, dict[str, Any]]] = {
     "default, 1.5 N s right at 5.5 s": ("robust-push", ("walk", "1.5 N s right"), "5.5", {}),
     "default, 2 N s forward at 5.25 s": ("robust-push", ("walk", "2 N s forward"), "5.25", {}),
     "default, 1 kg down": ("robust-payload", ("walk", "-5"), "1", {}),
+    "tuned, cross-slope +6 up": (
+        "frontier-cross",
+        ("walk_tuned", "5"),
+        "6",
+        {"min_swing_clearance_mm": (0.3, CLEARANCE)},
+    ),
 }
 """The cells held, with the figures the docs' text quotes for them."""
 LAYOUTS = layouts()
@@ -219,7 +218,7 @@ def test_a_frontier_cell_holds(results: dict[str, Any], name: str) -> None:
         )
 
 
-EDGES = [  # docs, Frontier: (controller, slope, replicas that walk, the first and last fall [s])
+EDGES = [  # docs, Frontier: (controller, slope, runs of 8 that walk, the first and last fall [s])
     ("walk", -8.0, 0, (4.6, 10.9)),
     ("walk", -7.0, 8, None),
     ("walk", 15.0, 8, None),
@@ -234,13 +233,11 @@ EDGES = [  # docs, Frontier: (controller, slope, replicas that walk, the first a
 
 
 def test_the_slopes_limits_over_replicas() -> None:
-    """docs, Frontier: 8 replicas of each limit's cell and the next (60 s): the walks that
-    meet the criterion (+-1) and the falls' first and last moments (+-0.5 s)."""
-    jobs = [
-        job
-        for controller, slope, _, _ in EDGES
-        for job in replicas(("flat", {"slope_deg": slope, "controller": controller}, None))
-    ]
+    """docs, Frontier: each limit's cell and the next over its 8 runs (60 s), the plain run and
+    7 replicas: the walks that meet the criterion (+-1) and the falls' first and last moments
+    (+-0.5 s)."""
+    cells = [("flat", {"slope_deg": s, "controller": c}, None) for c, s, _, _ in EDGES]
+    jobs = [job for plain in cells for job in (plain, *replicas(plain, 7))]
     results = run_many(jobs)
     for i, (controller, slope, walks, falls) in enumerate(EDGES):
         s = Spread(results[8 * i : 8 * i + 8])

@@ -19,7 +19,7 @@ from biped_sim.experiments.analyses import STUDIES
 from biped_sim.experiments.edges import at_edges, own, verdicts
 from biped_sim.experiments.frontier import replicated
 from biped_sim.experiments.pool import Failed, run_each
-from biped_sim.experiments.results import ResultsFile, as_drawn, read_rows
+from biped_sim.experiments.results import ResultsFile, read_rows
 from biped_sim.experiments.study_spec import is_study, load_study
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.experiments.sweeps import run_sweep, stability_boundary
@@ -145,7 +145,7 @@ def test_a_spec_on_a_base_merges_its_tables_key_by_key(tmp_path: Path) -> None:
     assert shipped.axes[0] == "controller" and "variant" in shipped.axes
     assert (
         shipped.edge_replicas == 0
-        and load_spec(SWEEP_DIR / "frontier_cross.toml").edge_replicas == 8
+        and load_spec(SWEEP_DIR / "frontier_cross.toml").edge_replicas == 7
     )
     write(tmp_path, 'base = "loop.toml"\n', "loop.toml")
     with pytest.raises(ConfigError, match="base: expected no cycle of base files"):
@@ -203,9 +203,24 @@ def test_a_sweep_runs_its_edges_replicas_and_states_each_cell_by_them(tmp_path: 
     rows = read_rows(path)
     assert made == 4 + 4 * 2 and len(own(spec, rows)) == 12  # kf -0.2 falls, 0.14 stands: all edges
     assert run_sweep(spec, tmp_path / "out", workers=2, progress=False)[1] == 0
-    drawn = as_drawn(rows)
-    assert len(drawn) == 8 and {r["replica"] for r in drawn} == {1, 2}
-    assert {r["outcome"] for r in drawn if r["balance.kf"] < 0} == {"fell"}
+    cells: dict[tuple[float, float], list[dict[str, Any]]] = {}
+    for r in own(spec, rows):  # a cell: its plain run, what the command gives, and its replicas
+        cells.setdefault((r["balance.kp"], r["balance.kf"]), []).append(r)
+    assert len(cells) == 4
+    assert all(
+        sorted(r["overrides"].get("replica", 0) for r in c) == [0, 1, 2] for c in cells.values()
+    )
+    assert {r["outcome"] for k, c in cells.items() if k[1] < 0 for r in c} == {"fell"}
+
+
+def test_a_replicated_runs_verdict_counts_its_plain_run(tmp_path: Path) -> None:
+    spec = load_spec(write(tmp_path, PENDULUM.replace("[set]", "edge_replicas = 2\n[set]")))
+    run = spec.runs()[0]
+    rows = [{"overrides": run.overrides, "success": False}] + [
+        {"overrides": run.overrides | {"replica": k}, "success": True} for k in (1, 2)
+    ]
+    verdict, replicated = verdicts(spec, rows)
+    assert verdict[run.key] is None and replicated == {run.key}
 
 
 def test_a_tables_replicated_cell_counts_and_spans() -> None:

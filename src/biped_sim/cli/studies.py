@@ -155,13 +155,11 @@ def _heat_map(
     args: argparse.Namespace, spec: Any, rows: list[dict[str, Any]], axes: list[str], measure: str
 ) -> None:
     """The runs' heat map at --plot (one panel per --facet value)."""
-    from biped_sim.experiments.results import as_drawn
     from biped_sim.experiments.sweeps import stability_boundary
     from biped_sim.show.heatmap import facet_grids, success_grid
     from biped_sim.show.plots import plot_success, plot_success_facets
 
     title = f"{spec.path.stem}: {spec.scenario}"
-    rows = as_drawn(rows)
     if args.facet is not None:
         panels = facet_grids(rows, axes[0], axes[1], args.facet, measure)
         plot_success_facets(panels, args.plot, title)

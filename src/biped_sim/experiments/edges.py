@@ -14,8 +14,9 @@ def verdicts(
     spec: SweepSpec, rows: list[dict[str, Any]]
 ) -> tuple[dict[str, bool | None], set[str]]:
     """Each run's verdict as a results file's `rows` show it, by run key: its success, or
-    where it has edge replicas, True if all of them succeeded, False if none did, None if
-    they differ; and the runs that have replicas."""
+    where it has edge replicas, True if all of them and the plain run (what the command
+    gives) succeeded, False if none did, None if they differ; and the runs that have
+    replicas."""
     single: dict[str, bool] = {}
     copies: dict[str, list[bool]] = {}
     for row in rows:
@@ -28,6 +29,7 @@ def verdicts(
             copies.setdefault(run_key(overrides), []).append(success)
     out: dict[str, bool | None] = dict(single)
     for key, said in copies.items():
+        said = said + [single[key]] if key in single else said
         out[key] = said[0] if len(set(said)) == 1 else None
     return out, set(copies)
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.edges import own
-from biped_sim.experiments.results import as_drawn, read_rows
+from biped_sim.experiments.results import read_rows
 from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.paths import SWEEP_DIR
 
@@ -159,8 +159,8 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
 
 
 def _variant(rows: list[dict[str, Any]], variant: str) -> list[dict[str, Any]]:
-    """The rows of one variant as drawn (a spec without variants is the ideal robot's)."""
-    return as_drawn([r for r in rows if r.get(VARIANT, "ideal") == variant])
+    """The rows of one variant (a spec without variants is the ideal robot's)."""
+    return [r for r in rows if r.get(VARIANT, "ideal") == variant]
 
 
 TARGETS: dict[str, tuple[str, Callable[[dict[str, Any]], bool]]] = {

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.sweep_spec import REPLICA, run_key
+from biped_sim.experiments.sweep_spec import run_key
 
 FIGURES = (
     "outcome",  # run.OUTCOMES, or failed (the run raised, or its worker died)
@@ -83,17 +83,6 @@ def read_rows(path: Path) -> list[dict[str, Any]]:
         for row in reader
         if len(row) == len(header)
     ]
-
-
-def as_drawn(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The rows that state each cell of a sweep: its replicas where it has them (a spec's
-    `edge_replicas`), else its one run."""
-
-    def cell(row: dict[str, Any]) -> str:
-        return run_key({k: v for k, v in row["overrides"].items() if k != REPLICA})
-
-    replicated = {cell(r) for r in rows if r["overrides"].get(REPLICA)}
-    return [r for r in rows if r["overrides"].get(REPLICA) or cell(r) not in replicated]
 
 
 class ResultsFile:

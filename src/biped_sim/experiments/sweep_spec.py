@@ -23,11 +23,12 @@ crossed with the grid and the variants and swept as `cell`.
 
 `replicas = 8` runs every run as its replicas 1 to 8 (the scenario's `replica` key, swept as
 `replica`: 1e-6 N more load-cell noise, seeded apart), so that an outcome near an edge reads as
-counts and ranges (docs/reproducibility.md). `edge_replicas = 8` runs the grid as it is, then
-replicas 1 to 8 of each run at an edge of success: one that met the scenario's criterion where a
+counts and ranges (docs/reproducibility.md). `edge_replicas = 7` runs the grid as it is, then
+replicas 1 to 7 of each run at an edge of success: one that met the scenario's criterion where a
 neighbour along a numeric axis of `[grid]` (the other values equal) did not, or the reverse; and
-again, with a replicated run's verdict its replicas' (all met it, none did, or mixed), until the
-replicas move the edge no further. With `[cells]` a variant may be empty (the controller as
+again, with a replicated run's verdict that of its plain run and its replicas together (all met
+it, none did, or mixed), until the replicas move the edge no further; such a cell is stated by
+its plain run and its replicas. With `[cells]` a variant may be empty (the controller as
 it is), and a run's neighbours are also the first variant's run in its cell (and of that, every
 other variant's): a variant is replicated where it changes the first's verdict.
 
