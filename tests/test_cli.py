@@ -231,3 +231,34 @@ def test_a_pendulum_that_has_not_settled_is_unsettled_not_diverged(tmp_path: Pat
     assert main(["run", "pendulum", "--seconds", "3", "--quiet", "--json", str(out)]) == 1
     s = json.loads(out.read_text())
     assert s["outcome"] == "unsettled" and s["warning"] is None and s["unmet"] == ["unsettled"]
+
+
+def test_list_names_every_shipped_file_with_its_first_sentence(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """`biped-sim list tunes`: a line per shipped tune spec, its name and its comment's first
+    sentence (the docs pointers left out); `list` alone: the four kinds under their headings."""
+    from biped_sim.cli.listing import KINDS
+
+    assert main(["list", "tunes"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [line.split()[0] for line in lines] == sorted(
+        p.stem for p in KINDS["tunes"].glob("*.toml")
+    )
+    assert lines[-1].split(None, 1)[1].startswith("The quick tune: two keys of the paper's walk")
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    assert all(f"{kind}:\n" in out for kind in KINDS)
+    assert "\n  pendulum             The two-link model of Fig. 2 under eq. (2)," in out
+    assert "(docs:" not in out.split("attribution_paper")[0]
+
+
+def test_list_of_an_unknown_kind_is_one_line_exit_2() -> None:
+    done = subprocess.run(
+        [sys.executable, "-m", "biped_sim.cli", "list", "robots"],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert done.returncode == 2 and len(done.stderr.strip().splitlines()) == 1
+    assert "invalid choice: 'robots'" in done.stderr

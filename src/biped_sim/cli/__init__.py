@@ -14,6 +14,7 @@ import sys
 from typing import Any, NoReturn
 
 from biped_sim.cli.common import check_numbers, check_outputs
+from biped_sim.cli.listing import add_list
 from biped_sim.cli.run import add_run, add_view
 from biped_sim.cli.stability import add_stability
 from biped_sim.cli.studies import (
@@ -47,6 +48,7 @@ def parser() -> argparse.ArgumentParser:
         add_frontier,
         add_report,
         add_tune,
+        add_list,
     ):
         add(sub)
     return ap
