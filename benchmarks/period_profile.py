@@ -206,7 +206,7 @@ def compiled_run(
     if fast is None:
         raise SystemExit(f"{scenario_name}: its controller has no compiled step")
     t1 = clock()
-    n = run_compiled(stepper, fast, nsteps, None, None) + 1
+    n = run_compiled(stepper, fast, nsteps, None, None, t1)[0] + 1
     t2 = clock()
     plant.truth(n)
     t3 = clock()

@@ -64,7 +64,7 @@ RUNS: dict[str, tuple[str, dict[str, Any], str | None]] = {
     # a controller of one's own (type = "python")
     "python": ("flat", {"seconds": 2.0}, EXAMPLE),
 }
-TIMINGS = ("wall_s", "physics_s")
+TIMINGS = ("wall_s", "compile_s", "physics_s")
 
 
 def digest(values: np.ndarray) -> str:

@@ -92,7 +92,9 @@ def one_line(s: Summary) -> str:
     took, then its robot's figures (`Summary.report`)."""
     head = f"{s.scenario} / {s.controller}: slope {s.slope_deg:+.1f} deg, {s.outcome}"
     head += f" at {s.fell_at_s:.2f} s" if s.fell_at_s is not None else ""
-    parts = [f"{s.sim_s:.1f} s simulated in {s.wall_s:.1f} s"]
+    parts = [f"{s.sim_s:.1f} s simulated in {s.wall_s - s.compile_s:.1f} s"]
+    if s.compile_s:
+        parts[0] += f" (after {s.compile_s:.1f} s compiling)"
     if s.warning:
         parts.insert(0, f"MuJoCo {s.warning['kind']}: {s.warning['text']}")
     if s.outcome == "ok" and not s.success:

@@ -85,7 +85,9 @@ def simulate(
     notice = compiling_notice(bar)
     recording = Recording(times, applied, loads, plant.flat, probes)
     fast = stepper.compile(ctrl, recording) if watch is None else None
-    k = -1 if fast is None else run_compiled(stepper, fast, nsteps, bar, notice)
+    k, first = (
+        (-1, wall0) if fast is None else run_compiled(stepper, fast, nsteps, bar, notice, wall0)
+    )
     for k in range(nsteps if fast is None else 0):  # the Python loop
         obs = stepper.observe()
         u = stepper.act(ctrl.step(obs))
@@ -102,34 +104,38 @@ def simulate(
             break
         if bar is not None and k % CHUNK == 0:
             if k == 0:
-                compiled(bar, notice)
+                compiled(bar, notice, 0.0)
             bar.update(min(CHUNK, nsteps - k))
-    if bar is not None:
-        compiled(bar, notice)  # also where the run ended in its first step
-        bar.close()
+    close(bar, notice)
     n = k + 1
     series = run_series(buffers, probes, spec, slice(0, n)) | plant.truth(n)
     result = RunResult(
         names[0], names[1], stepper.outcome, stepper.fell_at, series, settings=scenario
     )
-    result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0)
+    result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0, first - wall0)
     result.summary.warning = stepper.warning
     return result
 
 
-def run_compiled(stepper: Stepper, fast: Any, nsteps: int, bar: Any, notice: Any) -> int:
+def run_compiled(
+    stepper: Stepper, fast: Any, nsteps: int, bar: Any, notice: Any, wall0: float
+) -> tuple[int, float]:
     """`nsteps` periods in compiled code (`Stepper.run`), `CHUNK` a call (the first alone,
-    which may compile); returns the last one run."""
+    which may compile); returns the last one run and the clock (`time.perf_counter`, as
+    `wall0`, the run's start) when the first was done."""
     start = k = 0
+    first = wall0
     while start < nsteps and stepper.outcome == "ok":
         stop = min(nsteps, start + (CHUNK if start else 1))
         k = stepper.run(fast, start, stop)
+        if not start:
+            first = time.perf_counter()
+            if bar is not None:
+                compiled(bar, notice, first - wall0)
         if bar is not None:
-            if not start:
-                compiled(bar, notice)
             bar.update(stop - start)
         start = stop
-    return k
+    return k, first
 
 
 def progress_bar(periods: int, rate_hz: float, names: tuple[str, str]) -> Any:
@@ -152,22 +158,39 @@ COMPILING = "compiling the controllers: once, then cached"
 a changed source)."""
 
 
+NOTICE_S = 1.0
+"""[s] a first control step that takes longer waited for numba: the bar says so, and the run's
+`compile_s` counts it."""
+
+
 def compiling_notice(bar: Any) -> threading.Timer | None:
-    """A timer that tells the progress bar `COMPILING` if the first control step takes over a
-    second (cancelled once it is done)."""
+    """A timer that tells the progress bar `COMPILING` if the first control step takes over
+    NOTICE_S (cancelled once it is done)."""
     if bar is None:
         return None
-    timer = threading.Timer(1.0, bar.set_postfix_str, (COMPILING,))
+    timer = threading.Timer(NOTICE_S, bar.set_postfix_str, (COMPILING,))
     timer.daemon = True
     timer.start()
     return timer
 
 
-def compiled(bar: Any, notice: threading.Timer | None) -> None:
-    """The first control step is done: no `COMPILING` notice (cancelled, or cleared)."""
+def close(bar: Any, notice: threading.Timer | None) -> None:
+    """The run is over (also where it ended in its first step): no notice, the bar closed."""
+    if bar is not None:
+        compiled(bar, notice, 0.0)
+        bar.close()
+
+
+def compiled(bar: Any, notice: threading.Timer | None, waited_s: float) -> None:
+    """The first control step is done, after `waited_s`: no `COMPILING` notice (cancelled, or
+    cleared); if it waited for numba, a line saying how long above the bar, and the bar's clock
+    restarted, so that its rate and time left are the run's."""
     if notice is not None:
         notice.cancel()
     bar.set_postfix_str("")
+    if waited_s > NOTICE_S:
+        bar.write(f"compiled the controllers in {waited_s:.1f} s (once, then cached)")
+        bar.reset(total=bar.total)
 
 
 def split_columns(
@@ -200,9 +223,12 @@ def scenario_label(names: tuple[str, str]) -> str:
     return f"{names[0]} / {names[1]}" if any(names) else "run"
 
 
-def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float) -> Summary:
-    """The run's summary: what was simulated, the outcome and timings, extended by its robot's
-    judge (`robots.robot_judge`), and the parts of the success criterion it missed."""
+def summarise(
+    scenario: Scenario, plant: Plant, result: RunResult, wall_s: float, first_s: float = 0.0
+) -> Summary:
+    """The run's summary: what was simulated, the outcome and timings (the first control step's
+    `first_s` as `compile_s` where it waited for numba), extended by its robot's judge
+    (`robots.robot_judge`), and the parts of the success criterion it missed."""
     common: dict[str, Any] = {
         "scenario": result.scenario,
         "controller": result.controller,
@@ -215,6 +241,7 @@ def summarise(scenario: Scenario, plant: Plant, result: RunResult, wall_s: float
         "replica": scenario.replica,
         "sim_s": (result.fell_at_s or 0.0) if result.outcome == "diverged" else plant.data.time,
         "wall_s": wall_s,
+        "compile_s": first_s if first_s > NOTICE_S else 0.0,
         "physics_s": plant.data.timer[mujoco.mjtTimer.mjTIMER_STEP].duration,  # inside mj_step
         "outcome": result.outcome,
         "fell_at_s": result.fell_at_s,

@@ -25,6 +25,7 @@ class Summary:
     fell_at_s: float | None
     sim_s: float  # simulated time
     wall_s: float  # wall-clock time of the run loop
+    compile_s: float  # of it, the first control step's wait for numba (0: under a second)
     physics_s: float  # inside `mj_step`
     model: dict[str, float]  # the plant's `model_summary`
     physics: dict[str, Any]  # the scene's solver settings (`sim.model.physics_of`)

@@ -199,9 +199,7 @@ def load_tune_spec(path: Path, sets: dict[str, Any] | None = None) -> TuneSpec:
         twice = next(n for n in names if names.count(n) > 1)
         raise ConfigError(source, "cells", f"expected each cell's name once (got {twice!r} twice)")
     cells = tuple(_cell(source, path, data, controller, c, "cells", sets) for c in data.cells)
-    held = tuple(
-        _cell(source, path, data, controller, c, "held_out", sets) for c in data.held_out
-    )
+    held = tuple(_cell(source, path, data, controller, c, "held_out", sets) for c in data.held_out)
     _check_held_out(source, cells, held)
     first = cells[0].jobs[0]
     for key, spec_key in data.space.items():
