@@ -11,12 +11,13 @@ from typing import TYPE_CHECKING, Any
 from biped_sim.experiments.frontier import cell
 from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.experiments.walks import num
+from biped_sim.robots.biped.metrics import TRANSIENTS
 
 if TYPE_CHECKING:
     from biped_sim.experiments.analyses import Analysed
     from biped_sim.experiments.sweep_spec import SweepSpec
 
-FIGURES = ("cop_ss_start_mm", "cop_ss_rest_mm", "cop_ds_start_mm", "cop_ds_rest_mm")
+FIGURES = TRANSIENTS
 """The summary's transient figures [mm] each run keeps."""
 
 

@@ -118,6 +118,8 @@ def tracking(
 
 START_S = 0.1
 """[s] a phase's first stretch, its transient (claim 3: the gravity term speeds the response)."""
+TRANSIENTS = ("cop_ss_start_mm", "cop_ss_rest_mm", "cop_ds_start_mm", "cop_ds_rest_mm")
+"""`transients`' figures [mm], in order."""
 
 
 def transients(series: dict[str, np.ndarray]) -> dict[str, float]:
@@ -219,9 +221,7 @@ def walk_metrics(
     clear = [float(series["clearance"][a:b, f].max()) for f, a, b in landed]
     saturated = (np.abs(series["ctrl"]) >= 0.999 * ctrl_limit).any(axis=1)
     rms = lag = float("nan")
-    starts = dict.fromkeys(
-        ("cop_ss_start_mm", "cop_ss_rest_mm", "cop_ds_start_mm", "cop_ds_rest_mm"), float("nan")
-    )
+    starts = dict.fromkeys(TRANSIENTS, float("nan"))
     if "p_d" in series:
         starts = transients(series)
         double = series["support"] == DOUBLE
