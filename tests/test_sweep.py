@@ -451,7 +451,8 @@ def test_the_grid_counts_by_the_success_criterion_and_splits_into_facets(tmp_pat
     assert success_grid(rows, "slope", "kf").hits.tolist() == [[2, 1], [0, 1]]
     grid = success_grid(rows, "slope", "kf", "success")
     assert grid.hits.tolist() == [[2, 0], [0, 1]] and grid.measure == "success"
-    assert grid.ended_ok.tolist() == [[2, 1], [0, 1]]  # the cell at +5 holds a run that walked
+    assert grid.standing.tolist() == [[2, 1], [0, 1]]  # the cell at +5 holds a run that walked
+    assert grid.shares()[:, 0, 1].tolist() == [0, 1, 0]  # ... which did not fall
     panels = facet_grids(rows, "slope", "kf", "form", "success")
     assert [label for label, _ in panels] == ["form = model", "form = none"]
     (_, model), (_, none) = panels

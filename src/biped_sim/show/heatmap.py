@@ -37,6 +37,16 @@ MEASURES = {
 that met the scenario's success criterion (the results' `success` column)."""
 
 
+CATEGORIES = {
+    "ok": ("ended ok", "unsettled (did not fall)", "fell or diverged"),
+    "success": ("met the criterion", "did not fall, missed the criterion", "fell or diverged"),
+}
+"""A heat map's three kinds of run under each measure, best first: those that count, those
+that neither counted nor fell (`STANDING` outcomes), and the rest."""
+STANDING = ("ok", "unsettled")
+"""The outcomes of a run that ran its whole time without falling or diverging."""
+
+
 def counts(row: dict[str, Any], measure: str) -> bool:
     """Whether a results row counts under `measure` (a key of MEASURES)."""
     return row["outcome"] == "ok" if measure == "ok" else row.get("success") is True
@@ -46,7 +56,7 @@ def counts(row: dict[str, Any], measure: str) -> bool:
 class SuccessGrid:
     """Runs that count under `measure` (MEASURES) over two swept parameters, the other
     parameters pooled: `hits[j, i]` of `runs[j, i]` at (x_values[i], y_values[j]), of which
-    `ended_ok[j, i]` ended ok (the same as `hits` when the measure is "ok")."""
+    `standing[j, i]` did not fall or diverge (`STANDING`)."""
 
     labels: tuple[str, str]
     x_values: list[Any]
@@ -55,7 +65,12 @@ class SuccessGrid:
     hits: np.ndarray
     runs: np.ndarray
     measure: str = "ok"
-    ended_ok: np.ndarray | None = None
+    standing: np.ndarray | None = None
+
+    def shares(self) -> np.ndarray:
+        """(3, ny, nx) each cell's runs in each of the measure's `CATEGORIES`, in order."""
+        standing = self.hits if self.standing is None else self.standing
+        return np.stack([self.hits, standing - self.hits, self.runs - standing])
 
 
 def _values(coords: list[Any], numeric: bool) -> list[Any]:
@@ -75,13 +90,13 @@ def success_grid(
     (xl, fx, xn), (yl, fy, yn) = (axis(n, [r[n] for r in every]) for n in (x, y))
     xv = _values([fx(r[x]) for r in every], xn)
     yv = _values([fy(r[y]) for r in every], yn)
-    hits, runs, ended_ok = (np.zeros((len(yv), len(xv)), int) for _ in range(3))
+    hits, runs, standing = (np.zeros((len(yv), len(xv)), int) for _ in range(3))
     for row in rows:
         j, i = yv.index(fy(row[y])), xv.index(fx(row[x]))
         runs[j, i] += 1
         hits[j, i] += counts(row, measure)
-        ended_ok[j, i] += counts(row, "ok")
-    return SuccessGrid((xl, yl), xv, yv, (xn, yn), hits, runs, measure, ended_ok)
+        standing[j, i] += row["outcome"] in STANDING
+    return SuccessGrid((xl, yl), xv, yv, (xn, yn), hits, runs, measure, standing)
 
 
 def facet_grids(

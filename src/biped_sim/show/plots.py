@@ -10,7 +10,7 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.collections
+import matplotlib.patches
 import matplotlib.pyplot as plt
 import matplotlib.ticker
 import numpy as np
@@ -18,7 +18,7 @@ import numpy as np
 from biped_sim.robots import plant_class
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.robots.biped.metrics import DOUBLE, at_reference
-from biped_sim.show.heatmap import MEASURES, SuccessGrid
+from biped_sim.show.heatmap import CATEGORIES, SuccessGrid
 from biped_sim.sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
@@ -111,77 +111,92 @@ def _cells(v: np.ndarray, values: list[float]) -> np.ndarray:
 Curve2D = tuple[str, np.ndarray, np.ndarray]
 
 
+CATEGORY_COLOURS = ("#1a9850", "#fdae61", "#d73027")
+"""The heat map's colours of `heatmap.CATEGORIES`, in order: green, amber, red."""
+
+
 def plot_success(
     grid: SuccessGrid, path: str | Path, title: str, curves: tuple[Curve2D, ...] = ()
 ) -> None:
-    """Heat map of the fraction of runs that count under the grid's measure (ended ok, or met
-    the success criterion) at each pair of parameter values (equal cells, the values on the
+    """Heat map of each pair of parameter values' runs by kind (`heatmap.CATEGORIES`: counted,
+    did not fall, fell), a cell split in bands by their shares (equal cells, the values on the
     ticks), the counts when cells pool several runs, and `curves` (label, x, y) in parameter
     values over it (numeric axes only)."""
-    fig, ax = plt.subplots(figsize=(7.5, 5))
-    mesh = _success_panel(ax, grid, curves)
-    fig.colorbar(mesh, ax=ax, label=f"fraction of runs {MEASURES[grid.measure]}")
+    fig, ax = plt.subplots(figsize=(7.5, 5), layout="constrained")
+    _success_panel(ax, grid, curves)
+    _legend(fig, grid.measure)
     ax.set_title(title)
-    _save(fig, path)
+    _save_constrained(fig, path)
 
 
 def plot_success_facets(
     panels: list[tuple[str, SuccessGrid]], path: str | Path, title: str, columns: int = 4
 ) -> None:
     """`plot_success` for several grids on the same axes (a sweep's runs split by one swept
-    parameter), one panel each with its title, `columns` to a row, one colour bar."""
+    parameter), one panel each with its title, `columns` to a row, one legend."""
     n = len(panels)
     cols = min(n, columns)
     rows = math.ceil(n / cols)
     fig, axes = plt.subplots(
         rows,
         cols,
-        figsize=(3.4 * cols + 1.2, 3.2 * rows + 0.5),
+        figsize=(3.4 * cols + 1.2, 3.2 * rows + 0.9),
         squeeze=False,
         layout="constrained",
     )
-    mesh = None
     for k, (ax, (label, grid)) in enumerate(zip(axes.flat, panels, strict=False)):
-        mesh = _success_panel(ax, grid)
+        _success_panel(ax, grid)
         ax.set_title(label, fontsize=9)
         if k % cols:
             ax.set_ylabel("")
     for ax in axes.flat[n:]:
         ax.set_visible(False)
-    if mesh is not None:
-        measure = MEASURES[panels[0][1].measure]
-        fig.colorbar(mesh, ax=axes.ravel().tolist(), label=f"fraction of runs {measure}")
+    if panels:
+        _legend(fig, panels[0][1].measure)
     fig.suptitle(title, fontsize=10)
+    _save_constrained(fig, path)
+
+
+def _save_constrained(fig: plt.Figure, path: str | Path) -> None:
+    """`_save` for a figure laid out by matplotlib's constrained layout (a legend outside)."""
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)  # constrained layout, not _save's tight_layout: one colour bar
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
-def _success_panel(
-    ax: plt.Axes, grid: SuccessGrid, curves: tuple[Curve2D, ...] = ()
-) -> matplotlib.collections.QuadMesh:
-    """Draw one success heat map into `ax`; returns its mesh for a colour bar."""
+def _legend(fig: plt.Figure, measure: str) -> None:
+    """The three kinds of run under `measure`, with their colours, below the panels."""
+    handles = [
+        matplotlib.patches.Patch(color=c, label=label)
+        for c, label in zip(CATEGORY_COLOURS, CATEGORIES[measure], strict=True)
+    ]
+    fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+
+
+def _success_panel(ax: plt.Axes, grid: SuccessGrid, curves: tuple[Curve2D, ...] = ()) -> None:
+    """Draw one heat map into `ax`: each cell in bands of its runs' kinds, bottom to top."""
     ny, nx = grid.runs.shape
-    fraction = np.where(grid.runs > 0, grid.hits / np.maximum(grid.runs, 1), np.nan)
-    mesh = ax.pcolormesh(
-        np.arange(nx + 1) - 0.5,
-        np.arange(ny + 1) - 0.5,
-        fraction,
-        cmap="RdYlGn",
-        vmin=0.0,
-        vmax=1.0,
-        edgecolors="w",
-    )
+    shares = grid.shares()
     pooled = grid.runs.max() > 1
     for j, i in itertools.product(range(ny), range(nx)):
-        # By the criterion, the runs that did not fall but missed it are told apart from falls.
-        missed = 0 if grid.ended_ok is None else grid.ended_ok[j, i] - grid.hits[j, i]
-        texts = [f"{grid.hits[j, i]}/{grid.runs[j, i]}"] if pooled and grid.runs[j, i] else []
-        if grid.measure != "ok" and missed > 0:
-            texts.append(f"{missed} no fall" if pooled else "no fall")
-        if texts:  # upright in narrow cells, so that neighbours' texts do not overlap
+        if not grid.runs[j, i]:
+            continue
+        bottom = j - 0.5
+        for count, colour in zip(shares[:, j, i], CATEGORY_COLOURS, strict=True):
+            height = count / grid.runs[j, i]
+            ax.add_patch(
+                matplotlib.patches.Rectangle(
+                    (i - 0.5, bottom), 1.0, height, facecolor=colour, edgecolor="none"
+                )
+            )
+            bottom += height
+        ax.add_patch(
+            matplotlib.patches.Rectangle((i - 0.5, j - 0.5), 1.0, 1.0, fill=False, edgecolor="w")
+        )
+        if pooled:  # upright in narrow cells, so that neighbours' texts do not overlap
             rotation = 90 if nx > 8 else 0
-            ax.text(i, j, "\n".join(texts), ha="center", va="center", fontsize=7, rotation=rotation)
+            text = f"{grid.hits[j, i]}/{grid.runs[j, i]}"
+            ax.text(i, j, text, ha="center", va="center", fontsize=7, rotation=rotation)
     for axis, values, numeric in (
         (ax.xaxis, grid.x_values, grid.numeric[0]),
         (ax.yaxis, grid.y_values, grid.numeric[1]),
@@ -190,13 +205,12 @@ def _success_panel(
         axis.set_ticks(np.arange(len(values)), labels, fontsize=7 if numeric else 6)
     for label, x, y in curves:
         ax.plot(_cells(x, grid.x_values), _cells(y, grid.y_values), "k--", lw=1.5, label=label)
+    ax.set_xlim(-0.5, nx - 0.5)
+    ax.set_ylim(-0.5, ny - 0.5)
     if curves:
-        ax.set_xlim(-0.5, nx - 0.5)
-        ax.set_ylim(-0.5, ny - 0.5)
         ax.legend(fontsize=8, loc="upper right")
     ax.set_xlabel(grid.labels[0])
     ax.set_ylabel(grid.labels[1])
-    return mesh
 
 
 def _save(fig: plt.Figure, path: str | Path) -> None:
