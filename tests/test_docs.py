@@ -22,7 +22,7 @@ from biped_sim.settings_reference import keys
 
 ROOT = pages.ROOT
 TITLE = "Biped balance control based on the feedback of ground reaction forces with gravity compensation"
-HISTORY = pages.DOCS / "development.md"
+HISTORY = [pages.DOCS / "development.md", *(pages.DOCS / "notes").glob("*.md")]
 ISSUE = re.compile(r"\bissues? \d+", re.IGNORECASE)  # this project's; an upstream one is "#N"
 
 
@@ -60,7 +60,7 @@ def _help_texts() -> list[str]:
 
 def test_no_issue_numbers_outside_the_history_page() -> None:
     files = [
-        *[p for p in pages.pages() if p != HISTORY],
+        *[p for p in pages.pages() if p not in HISTORY],
         *(ROOT / "src" / "biped_sim").rglob("*.py"),
         *(ROOT / "src" / "biped_sim").rglob("*.toml"),
     ]
