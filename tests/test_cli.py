@@ -110,6 +110,20 @@ def test_flags_and_set_override_the_files(tmp_path: Path) -> None:
     )
     s = json.loads(out.read_text())
     assert s["slope_deg"] == 3.0 and s["sim_s"] == pytest.approx(2.0, abs=0.01)
+    assert s["set"] == {"balance.kp": 12}
+
+
+def test_the_line_and_the_plot_say_what_was_set(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    titles: list[str] = []
+    monkeypatch.setattr(
+        "matplotlib.figure.Figure.suptitle", lambda fig, text, **_: titles.append(text)
+    )
+    argv = ["run", "pendulum", "--seconds", "1", "--set", "balance.kp=12", "--set", "seed=3"]
+    main([*argv, "--quiet", "--plot", str(tmp_path / "p.png")])
+    assert capsys.readouterr().out.startswith("pendulum / pendulum [balance.kp=12 seed=3]: ")
+    assert titles[0].endswith("\nset: balance.kp=12 seed=3")
 
 
 def _strict(constant: str) -> None:

@@ -19,7 +19,8 @@ if TYPE_CHECKING:
 def cmd_run(args: argparse.Namespace) -> int:
     from biped_sim.sim.run import simulate
 
-    overrides = sets(args.set)
+    changed = sets(args.set)
+    overrides = dict(changed)
     for flag, key in RUN_FLAGS.items():
         if getattr(args, flag) is not None:
             overrides[key] = getattr(args, flag)
@@ -50,7 +51,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if viewer is not None:
         viewer.finish(result.summary)
     if args.json:
-        write_json(args.json, result.summary.as_dict())
+        write_json(args.json, result.summary.as_dict() | {"set": changed})
     if args.rrd:
         from biped_sim.show.record import write_rrd
 
@@ -58,7 +59,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.plot:
         from biped_sim.show.plots import plot_run
 
-        plot_run(result, args.plot, window)
+        plot_run(result, args.plot, window, " ".join(args.set))
     if args.video:
         from biped_sim.show.video import write_video
 
@@ -69,7 +70,7 @@ def cmd_run(args: argparse.Namespace) -> int:
             args,
             f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame",
         )
-    say(args, one_line(result.summary))
+    say(args, one_line(result.summary, " ".join(args.set)))
     return 0 if result.summary.success else 1
 
 
@@ -87,10 +88,12 @@ def cmd_view(args: argparse.Namespace) -> int:
     return 0
 
 
-def one_line(s: Summary) -> str:
-    """A run's outcome in one line for the terminal: what ran and how it ended, the time it
-    took, then its robot's figures (`Summary.report`)."""
-    head = f"{s.scenario} / {s.controller}: slope {s.slope_deg:+.1f} deg, {s.outcome}"
+def one_line(s: Summary, changed: str = "") -> str:
+    """A run's outcome in one line for the terminal: what ran (with the `--set` overrides
+    `changed`, as given) and how it ended, the time it took, then its robot's figures
+    (`Summary.report`)."""
+    head = f"{s.scenario} / {s.controller}" + (f" [{changed}]" if changed else "")
+    head += f": slope {s.slope_deg:+.1f} deg, {s.outcome}"
     head += f" at {s.fell_at_s:.2f} s" if s.fell_at_s is not None else ""
     parts = [f"{s.sim_s:.1f} s simulated in {s.wall_s - s.compile_s:.1f} s"]
     if s.compile_s:

@@ -35,10 +35,14 @@ def _series(result: RunResult) -> dict[str, np.ndarray]:
 
 
 def plot_run(
-    result: RunResult, path: str | Path, window_s: tuple[float, float] | None = None
+    result: RunResult,
+    path: str | Path,
+    window_s: tuple[float, float] | None = None,
+    changed: str = "",
 ) -> None:
-    """Stacked time traces of the run's main series, with the outcome in the title; double
-    support shaded white and single support grey, as in the paper's Fig. 5."""
+    """Stacked time traces of the run's main series, with the outcome (and the settings
+    `changed` from the files, where given) in the title; double support shaded white and single
+    support grey, as in the paper's Fig. 5."""
     series = _series(result)
     t = series["time"]
     if window_s is None:
@@ -70,7 +74,8 @@ def plot_run(
             ax.legend(fontsize=7, loc="upper right", ncol=len(curves))
     axes[-1, 0].set_xlabel("simulated time [s]")
     s = result.summary
-    fig.suptitle(f"{s.scenario} / {s.controller}, slope {s.slope_deg:+.1f} deg: {s.outcome}")
+    title = f"{s.scenario} / {s.controller}, slope {s.slope_deg:+.1f} deg: {s.outcome}"
+    fig.suptitle(title + (f"\nset: {changed}" if changed else ""))
     _save(fig, path)
 
 
