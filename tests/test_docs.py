@@ -91,7 +91,7 @@ def test_the_licence_and_the_citation() -> None:
 
 
 def test_the_help_of_every_subcommand_prints() -> None:
-    for command in ("run", "sweep", "frontier", "bench", "report", "view", "stability"):
+    for command in ("run", "sweep", "frontier", "bench", "report", "view", "stability", "rerun"):
         done = subprocess.run(
             [sys.executable, "-m", "biped_sim.cli", command, "--help"],
             capture_output=True,

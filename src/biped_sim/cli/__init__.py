@@ -15,6 +15,7 @@ from typing import Any, NoReturn
 
 from biped_sim.cli.common import check_numbers, check_outputs
 from biped_sim.cli.listing import add_list
+from biped_sim.cli.recording import add_rerun
 from biped_sim.cli.run import add_run, add_view
 from biped_sim.cli.stability import add_stability
 from biped_sim.cli.studies import (
@@ -49,6 +50,7 @@ def parser() -> argparse.ArgumentParser:
         add_report,
         add_tune,
         add_list,
+        add_rerun,
     ):
         add(sub)
     return ap
