@@ -52,7 +52,9 @@ def check_request(path: Path, port: int) -> None:
     if path.suffix != ".rrd" or not path.is_file():
         raise ConfigError("FILE", str(path), "expected an existing .rrd file (biped-sim run --rrd)")
     if not 1024 <= port <= 65535 or port == GRPC_PORT:
-        raise ConfigError("--port", str(port), f"expected a port from 1024 to 65535 but {GRPC_PORT}")
+        raise ConfigError(
+            "--port", str(port), f"expected a port from 1024 to 65535 but {GRPC_PORT}"
+        )
 
 
 def _die_with_parent() -> None:
