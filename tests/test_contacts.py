@@ -48,12 +48,12 @@ def test_the_chatter_is_the_contacts_and_softer_cells_remove_it(table: Any) -> N
     for slope in (-5.0, 0.0, 5.0):
         mjcf, fine = rows[(MJCF, slope)], rows[(FINE, slope)]
         assert 35.0 <= mjcf["cop_jump_p95_mm"] <= 62.0, mjcf  # "from 38.0-58.4"
-        assert abs(fine["cop_jump_p95_mm"] / mjcf["cop_jump_p95_mm"] - 1.0) <= 0.09  # "a quarter of the timestep gives the same chatter"
+        assert abs(fine["cop_jump_p95_mm"] / mjcf["cop_jump_p95_mm"] - 1) <= 0.09  # "same"
         for soft in (rows[(SOFT, slope)], rows[(SOFT_1000, slope)]):
             assert soft["cop_jump_p95_mm"] <= 7.5, soft  # "to 2.8-7.1 mm/ms"
             assert soft["cop_chatter_rms_mm"] <= 0.6 * mjcf["cop_chatter_rms_mm"]
             assert abs(soft["steps"] - mjcf["steps"]) <= 1  # "the same within a step"
-            assert 1.0 <= mjcf["cop_ds_rms_mm"] - soft["cop_ds_rms_mm"] <= 3.5  # "a little of the double support's CoP error"
+            assert 1.0 <= mjcf["cop_ds_rms_mm"] - soft["cop_ds_rms_mm"] <= 3.5
             assert 36.5 <= mjcf["cop_ds_rms_mm"] <= 39.5  # "36.7-39.1 mm"
 
 

@@ -188,7 +188,7 @@ def test_the_pages_table_is_what_the_command_writes(
 def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str) -> None:
     """Fig. 1's figures from the walks table's three runs without noise."""
     out = invariance(plain_walks(runs, mode))
-    rows = table(marker)
+    rows = table(marker)[:2]  # the RMS differences; the grounds' walks follow
     names = list(out["range_flat"])
     for cells, key in zip(rows, ("rms_vs_flat_-5", "rms_vs_flat_+5"), strict=True):
         for cell, name in zip(cells[1:], names, strict=True):

@@ -44,7 +44,7 @@ def test_the_replay_table_holds(replays: dict[float, biped_sim.RunResult]) -> No
     """The invariance_replay table from its three runs: the CoP's +-1 mm, the joints' +-0.2
     degree (the invariance table's bands)."""
     out = invariance(replays)
-    lines = pages.block("invariance_replay").strip().splitlines()[2:]
+    lines = pages.block("invariance_replay").strip().splitlines()[2:4]  # the grounds' follow
     names = list(out["range_flat"])
     for line, key in zip(lines, ("rms_vs_flat_-5", "rms_vs_flat_+5"), strict=True):
         cells = [c.strip() for c in line.strip("|").split("|")]

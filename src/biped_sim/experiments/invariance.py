@@ -136,7 +136,28 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
         raise AnalysisError(f"{spec.path}: expected walks at -5, 0 and +5 deg (got {slopes})")
     profiles = {slope: r[KEPT] for slope, r in zip(slopes, rows, strict=True)}
     out = compare(_whole(profiles, {s: f"{spec.path.stem} run" for s in slopes}))
-    return Analysed(invariance_table(out), out)
+    walked = dict(zip(slopes, rows, strict=True))
+    grounds = grounds_table(walked, out["profiles"], spec.fixed["seconds"])
+    return Analysed(f"{invariance_table(out)}\n\n{grounds}", out)
+
+
+def grounds_table(
+    walked: dict[float, dict[str, Any]],
+    profiles: dict[float, dict[str, list[float]]],
+    seconds: float,
+) -> str:
+    """Each ground's walk (its results row): outcome, steps, distance and the mean over its
+    cycle-averaged profile of the left ankle pitch, as a Markdown table."""
+    lines = [
+        f"| ground | outcome ({seconds:g} s) | steps | distance [m] | mean left ankle pitch [deg] |",
+        "|---|---|---|---|---|",
+    ]
+    for slope in sorted(walked):
+        r, pitch = walked[slope], float(np.mean(profiles[slope]["left_ankle_pitch"]))
+        lines.append(
+            f"| {slope:+g} deg | {r['outcome']} | {r['steps']} | {r['distance_m']:.2f} | {pitch:+.2f} |"
+        )
+    return "\n".join(lines)
 
 
 def figure(data: dict[str, Any], path: str) -> None:
