@@ -148,7 +148,8 @@ def test_the_pages_cells_are_what_their_runs_give(name: str) -> None:
 
 def test_the_claims_page_states_the_paper_tables_cells() -> None:
     """docs, the claims: paper.toml with no gravity term walks 0, +5 and -5 degrees (the
-    distances its table's cells give), and the raw `M g P_CoP` falls on each within 1.5 s."""
+    distances its table's cells give), and the raw `M g P_CoP` falls on each (within 1.5 s, its
+    table says)."""
     page = table("attribution_paper")
     grounds = ("0 deg", "+5 deg", "-5 deg")
     walks = [page["the gravity term (eq. 1, every law)", g] for g in grounds]
@@ -158,4 +159,4 @@ def test_the_claims_page_states_the_paper_tables_cells() -> None:
     assert f"({a}, {b} and {c} m)" in " ".join(claims.split())
     falls = [GROUP.fullmatch(page["the low-pass on M g P_CoP", g]) for g in grounds]
     assert all(f and f["verdict"] == "fell" and float(f["high"] or f["low"]) <= 1.5 for f in falls)
-    assert "within 1.5 s" in " ".join(claims.split())
+    assert "the raw `M g P_CoP` falls on every ground" in " ".join(claims.split())
