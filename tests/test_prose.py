@@ -15,7 +15,7 @@ import pages
 import pytest
 
 RESULTS = pages.DOCS / "results"
-HELD: list[Path] = sorted(RESULTS / name for name in ())
+HELD = sorted(RESULTS / name for name in ("contacts.md", "figures.md", "walking.md"))
 """The pages held so far; every results page joins as its prose is made to follow its tables."""
 WORDS = 1500
 GENERATED = re.compile(r"<!-- ([\w-]+):start -->\n(.*?)\n<!-- \1:end -->", re.DOTALL)
