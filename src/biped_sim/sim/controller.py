@@ -11,15 +11,22 @@ nothing else.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Protocol, runtime_checkable
+from typing import NamedTuple, Protocol, runtime_checkable
 
 import mujoco
 import numpy as np
 
 from biped_sim.sim.sensing import Observation
 
-Probe = tuple[str, int, type]
-"""A recorded series of a controller's own state: name, width (0: a scalar) and type."""
+
+class Probe(NamedTuple):
+    """A recorded series of a controller's own state (a plain `(name, width, kind)` tuple also
+    serves)."""
+
+    name: str
+    width: int  # 0: a scalar per period
+    kind: type
+    meaning: str = ""  # [unit] what it is, for the series reference
 
 
 @dataclass(frozen=True)
@@ -53,4 +60,4 @@ class Controller(Protocol):
 
 def probes(controller: Controller) -> tuple[Probe, ...]:
     """The controller's recorded series, if it declares any."""
-    return tuple(getattr(controller, "probes", ()))
+    return tuple(Probe(*p) for p in getattr(controller, "probes", ()))

@@ -90,6 +90,9 @@ class Plant:
     """The `MjData` arrays `record` copies each step, for `truth`."""
     panels: tuple[Panel, ...] = ()
     """What `biped-sim run --plot` draws of a run's series, panel by panel."""
+    truth_series: tuple[tuple[str, str], ...] = ()
+    """The series `truth` returns, in order: (name, "[unit] (shape) meaning"), for the series
+    reference; the judge reads these, never the controller."""
 
     def __init__(
         self,

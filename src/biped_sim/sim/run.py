@@ -14,6 +14,7 @@ import numpy as np
 
 from biped_sim.robots import robot_judge
 from biped_sim.scenario import Scenario
+from biped_sim.sim.controller import Probe
 from biped_sim.sim.controller import probes as probes_of
 from biped_sim.sim.model import physics_of
 from biped_sim.sim.periods import Recording
@@ -28,6 +29,12 @@ OUTCOMES = {
     "unsettled": "ran its whole time but was still moving where the scenario asks it to settle",
 }
 """What each outcome word means; one meaning each, whatever controller ran."""
+RECORDED = {
+    "time": "[s] (n,) the robot's clock at each control period",
+    "ctrl": "[N m] (n, motors) the torques applied, clipped to the limits, in `Robot.motors` order",
+    "load": "[N] (n, cells) the load cells as the controller read them (noise, faults, filter)",
+}
+"""The series every run records, whatever the robot and the controller, with their meaning."""
 
 
 @dataclass
@@ -75,8 +82,8 @@ def simulate(
     times = np.empty(nsteps)
     applied = np.empty((nsteps, model.nu))
     loads = np.empty((nsteps, len(plant.cells)))
-    probes = np.empty((nsteps, sum(max(1, width) for _, width, _ in spec)))
-    buffers = {"time": times, "ctrl": applied, "load": loads}
+    probes = np.empty((nsteps, sum(max(1, p.width) for p in spec)))
+    buffers = dict(zip(RECORDED, (times, applied, loads), strict=True))
     plant.start_recording(nsteps)
     forces_out = data.actuator_force  # a view, read in place
     watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
@@ -193,14 +200,12 @@ def compiled(bar: Any, notice: threading.Timer | None, waited_s: float) -> None:
         bar.reset(total=bar.total)
 
 
-def split_columns(
-    rows: np.ndarray, spec: tuple[tuple[str, int, type], ...]
-) -> dict[str, np.ndarray]:
+def split_columns(rows: np.ndarray, spec: tuple[Probe, ...]) -> dict[str, np.ndarray]:
     """Named series from the columns of `rows`, in `spec`'s order: (name, width, type), a width
     of 0 for a scalar series."""
     out: dict[str, np.ndarray] = {}
     col = 0
-    for name, width, kind in spec:
+    for name, width, kind, _ in spec:
         block = rows[:, col : col + max(1, width)]
         out[name] = (block if width else block[:, 0]).astype(kind)
         col += max(1, width)
@@ -210,7 +215,7 @@ def split_columns(
 def run_series(
     buffers: dict[str, np.ndarray],
     probes: np.ndarray,
-    spec: tuple[tuple[str, int, type], ...],
+    spec: tuple[Probe, ...],
     rows: slice,
 ) -> dict[str, np.ndarray]:
     """The series of the run loop's buffers and the controller's probes (`spec`) over `rows`."""

@@ -22,7 +22,7 @@ from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import external_force, tuned_gains
 from biped_sim.jit import njit
-from biped_sim.sim.controller import Robot
+from biped_sim.sim.controller import Probe, Robot
 from biped_sim.sim.model import PendulumParams
 from biped_sim.sim.sensing import Observation, cop_1d, first_order
 
@@ -49,8 +49,12 @@ class PendulumBalance:
         self.load_sum = math.nan  # [N]
         self.law = (s.feedback == "force", GRAVITY.index(s.gravity), s.p_d, p.M, p.L, p.l)
 
-    probes = (("tau_f", 0, float), ("kp", 0, float), ("kf", 0, float))
-    """What `probe` returns, in order: name, width (0: a scalar) and type of each series."""
+    probes = (
+        Probe("tau_f", 0, float, "[N m] the integral term of eq. (9), accumulated"),
+        Probe("kp", 0, float, "the gain kp in use (online tuning moves it)"),
+        Probe("kf", 0, float, "the gain kf in use"),
+    )
+    """What `probe` returns, in order."""
 
     def probe(self) -> tuple[float, ...]:
         """The controller's internal state, for recording (`probes`)."""

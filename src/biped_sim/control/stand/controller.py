@@ -34,7 +34,7 @@ from biped_sim.control.laws import (
 )
 from biped_sim.control.stand.settings import StandController
 from biped_sim.jit import njit
-from biped_sim.sim.controller import Robot
+from biped_sim.sim.controller import Probe, Robot
 from biped_sim.sim.model import MOTORS
 from biped_sim.sim.sensing import Observation, cop
 
@@ -66,9 +66,12 @@ class StandBalance:
             s.hold_kd,
         )  # as `stand` takes it
 
-    probes = (("cop", 2, float), ("p_d_x", 0, float), ("integral", 0, float))
-    """What `probe` returns, in order: name, width (0: a scalar) and type of each series; `p_d_x`
-    is sagittal (the soles' x)."""
+    probes = (
+        Probe("cop", 2, float, "[m] the CoP the controller computed from its cells, x and y"),
+        Probe("p_d_x", 0, float, "[m] the sagittal CoP reference (the soles' x)"),
+        Probe("integral", 0, float, "[m s] the integral of eq. (24) on the ankle pitches"),
+    )
+    """What `probe` returns, in order."""
 
     def probe(self) -> tuple[float, ...]:
         """The controller's internal state, for recording (`probes`)."""

@@ -44,23 +44,32 @@ from biped_sim.control.walk.phases import double_support, single_support, switch
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.slope import lean_of, swung
 from biped_sim.jit import njit
-from biped_sim.sim.controller import Robot
+from biped_sim.sim.controller import Probe, Robot
 from biped_sim.sim.model import MOTORS, G
 from biped_sim.sim.periods import compiled_step
 from biped_sim.sim.sensing import Observation, first_order
 
 PROBES = (
-    ("phase", 0, int),
-    ("cop", 2, float),
-    ("p_d", 0, float),
-    ("p_d_sole", 0, int),
-    ("p_d_x", 0, float),
-    ("tau_balance", 0, float),
-    ("gravity_term", 0, float),
+    Probe(
+        "phase",
+        0,
+        int,
+        "the phase the controller is in (gait.Phase: 0 double support, 1 left, 2 right, 3 fallen)",
+    ),
+    Probe(
+        "cop",
+        2,
+        float,
+        "[m] the CoP the controller computed from its cells, x and y, in its support sole's frame",
+    ),
+    Probe("p_d", 0, float, "[m] the lateral CoP reference P_d, in the frame of sole p_d_sole"),
+    Probe("p_d_sole", 0, int, "the sole P_d is given in: 0 left, 1 right"),
+    Probe("p_d_x", 0, float, "[m] the sagittal reference P_d,x (NaN with the soles held square)"),
+    Probe("tau_balance", 0, float, "[N m] the balance torque of the phase's CoP law"),
+    Probe("gravity_term", 0, float, "[N m] its gravity-compensation term"),
 )
-"""What `probe` returns, in order: name, width (0: a scalar) and type of each recorded series.
-`p_d` is lateral, in the frame of sole `p_d_sole` (0 left, 1 right): the judge compares the true
-CoP with it there (`metrics.walk_metrics`)."""
+"""What `probe` returns, in order. The judge compares the true CoP with `p_d` in the frame of
+sole `p_d_sole` (`metrics.walk_metrics`)."""
 NO_START = (math.nan, math.nan, math.nan)
 # The gait's state, `WalkState.f` and `.i`, by these indices (NaN: no sample yet):
 (

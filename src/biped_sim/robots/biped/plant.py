@@ -48,6 +48,20 @@ class BipedPlant(Plant):
     joints = MOTORS
     cells = CELLS
     raw = ("qpos", "sensordata", "xpos", "xmat")
+    truth_series = (
+        ("torso", "[m] (n, 3) the torso's position in the floor's frame (x along the walk)"),
+        ("tilt", "[rad] (n,) the torso's tilt from upright"),
+        ("pitch", "[rad] (n,) the torso's pitch, + leaning forward"),
+        ("load_raw", "[N] (n, cells) the load cells before noise, fault and filter"),
+        ("clearance", "[m] (n, 2) each sole's (left, right) lowest point above the floor plane"),
+        ("on_floor", "(n, 2) bool: each sole on the floor by its four true cells"),
+        ("support", "(n,) the true support: 0 double, 1 left, 2 right, 3 none"),
+        ("cop_in_sole", "[m] (n, 2, 2) the true CoP (eq. 23), x and y in each sole's frame"),
+        ("other_sole", "[m] (n, 2, 2) the other sole's centre, x and y in each sole's frame"),
+        ("soles", "[m] (n, 2, 3) each sole's centre in the floor's frame"),
+        ("true_cop", "[m] (n, 2) the true CoP in the frame of the sole it is judged in"),
+        ("qpos", "(n, nq) MuJoCo's qpos: the free root (position, quaternion), then the joints"),
+    )
     panels = (
         (
             "lateral CoP [mm]",

@@ -22,6 +22,14 @@ class PendulumPlant(Plant):
     kind = "pendulum"
     joints = ("ankle",)
     cells = ("F_H", "F_T")
+    truth_series = (
+        ("theta", "[rad] (n,) the body's angle from upright, eq. (3)"),
+        ("ankle_torque", "[N m] (n,) the torque the ankle motor applied"),
+        ("cop", "[m] (n,) the true CoP from the heel, eq. (23)"),
+        ("F_H", "[N] (n,) the heel's load cell, before noise"),
+        ("F_T", "[N] (n,) the toe's load cell, before noise"),
+        ("qpos", "(n, nq) MuJoCo's qpos"),
+    )
     panels = (
         ("body angle [deg]", (("theta", None, math.degrees(1.0), "theta"),)),
         ("ankle torque [N m]", (("ankle_torque", None, 1.0, "tau"),)),
