@@ -12,9 +12,9 @@ import pages
 import pytest
 
 from biped_sim.errors import AnalysisError
-from biped_sim.experiments.attribution import figure, tabulate
-from biped_sim.experiments.frontier import cell, verdict
+from biped_sim.experiments.attribution import figure, tabulate, terse
 from biped_sim.experiments.pool import figures, run_many
+from biped_sim.experiments.replicas import replicas
 from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.paths import SWEEP_DIR
 
@@ -60,11 +60,9 @@ def test_the_table_says_where_an_element_is_needed(tmp_path: Path) -> None:
     made = tabulate(spec, rows)
     lines = made.table.splitlines()
     assert lines[0] == "| switched off (2.5 s) | `--set` | calm | pushed | needed in |"
-    assert lines[2] == "| as is | none | walks 2/2 0.00 | fell 1.2 s |  |"
-    assert lines[3] == (
-        "| no integral | `balance.kf=0` | fell 1/2 1.2 s; walks 1/2 0.00 | walks 0.00 "
-        "| calm (walks without it: pushed) |"
-    )
+    assert lines[2] == "| as is | none | 2/2 0.00 | fell |  |"
+    assert lines[3] == "| no integral | `balance.kf=0` | 1/2 fell | 0.00 | 1; in the way in 1 |"
+    assert made.data["rows"][1]["detail"] == {"calm": "1.2 s", "pushed": ""}
     figure(made.data, str(tmp_path / "grid.png"))
     assert (tmp_path / "grid.png").stat().st_size > 5_000
     path.write_text(SPEC.replace('"as is" = {}', '"as is" = { "balance.kp" = 1.0 }'))
@@ -83,8 +81,9 @@ def table(marker: str) -> dict[tuple[str, str], str]:
     return out
 
 
-GROUP = re.compile(r"(?P<verdict>.+) \d+/\d+ (?P<low>-?\d+\.\d+)(?:-(?P<high>-?\d+\.\d+))?( s)?")
-"""A replicated cell's verdict group, "walks 8/8 3.31-3.37" or "fell 5/8 40.2-55.1 s"."""
+CELL = re.compile(r"(?:(?P<met>\d+)/(?P<of>\d+) )?(?P<plain>.+)")
+"""A cell: its plain run ("3.19", "drift+clearance", "fell"), after the count of its runs that
+meet the criterion where it was replicated ("7/8 fell")."""
 HELD = {
     "attribution": [
         ("as is", "0 deg"),
@@ -124,9 +123,9 @@ paper's grounds and under the lateral force, and the elements the page's prose n
 @pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(HELD))
 def test_the_pages_cells_are_what_their_runs_give(name: str) -> None:
-    """Each held cell's plain run (replica 0, what the command gives): a single run's cell is
-    its text to the character; a replicated cell's plain run has one of its verdicts, its
-    distance or moment within that verdict's range."""
+    """Each held cell's plain run (replica 0, what the command gives) states its cell's plain
+    text to the character; a replicated cell's count of runs meeting the criterion leaves room
+    for the plain run's verdict."""
     spec = load_spec(SWEEP_DIR / f"{name}.toml")
     page = table(name)
     by = {(r.params["variant"], r.params["cell"]): r for r in spec.runs()}
@@ -134,28 +133,33 @@ def test_the_pages_cells_are_what_their_runs_give(name: str) -> None:
     results = run_many([spec.job(by[k].overrides) for k in held], None)
     for key, result in zip(held, results, strict=True):
         text, made = page[key], figures(result)
-        if "/" not in text:
-            assert cell(made) == text, (key, cell(made), text)
-            continue
-        groups = {g.group("verdict"): g for g in map(GROUP.fullmatch, text.split("; ")) if g}
-        found = groups.get(verdict(made))
-        assert found, (key, cell(made), text)
-        value = made["fell_at_s"] if made["outcome"] == "fell" else made["distance_m"]
-        low, high = float(found["low"]), float(found["high"] or found["low"])
-        half = 0.5 * 10.0 ** -len(found["low"].split(".")[1])  # the text's last digit's half
-        assert low - half <= value <= high + half, (key, cell(made), text)
+        found = CELL.fullmatch(text)
+        assert found and found["plain"] == terse([made]), (key, terse([made]), text)
+        if found["met"] is not None:
+            met, of = int(found["met"]), int(found["of"])
+            assert (met >= 1) if made["success"] else (met < of), (key, text)
 
 
 def test_the_claims_page_states_the_paper_tables_cells() -> None:
     """docs, the claims: paper.toml with no gravity term walks 0, +5 and -5 degrees (the
-    distances its table's cells give), and the raw `M g P_CoP` falls on each within 1.5 s."""
+    distances its table's cells give), and the raw `M g P_CoP` falls on each in every run."""
     page = table("attribution_paper")
     grounds = ("0 deg", "+5 deg", "-5 deg")
     walks = [page["the gravity term (eq. 1, every law)", g] for g in grounds]
-    assert all(w.startswith("walks ") and "/" not in w for w in walks), walks
+    assert all(re.fullmatch(r"\d+\.\d\d", w) for w in walks), walks
     claims = (pages.DOCS / "results" / "claims.md").read_text()
-    a, b, c = (w.split()[1] for w in walks)
-    assert f"({a}, {b} and {c} m)" in " ".join(claims.split())
-    falls = [GROUP.fullmatch(page["the low-pass on M g P_CoP", g]) for g in grounds]
-    assert all(f and f["verdict"] == "fell" and float(f["high"] or f["low"]) <= 1.5 for f in falls)
+    assert f"({walks[0]}, {walks[1]} and {walks[2]} m)" in " ".join(claims.split())
+    assert all(page["the low-pass on M g P_CoP", g] == "0/8 fell" for g in grounds)
     assert "within 1.5 s" in " ".join(claims.split())
+
+
+@pytest.mark.slow
+def test_the_papers_raw_slope_form_falls_within_1_5_s() -> None:
+    """docs, the claims: paper.toml's raw `M g P_CoP` (its low-pass off) falls on 0, +5 and -5
+    degrees within 1.5 s in each of the table's eight runs (the plain run and its replicas)."""
+    spec = load_spec(SWEEP_DIR / "attribution_paper.toml")
+    raw = [r for r in spec.runs() if r.params["variant"] == "the low-pass on M g P_CoP"]
+    jobs = [spec.job(r.overrides) for r in raw if r.params["cell"] in ("0 deg", "+5 deg", "-5 deg")]
+    assert len(jobs) == 3
+    results = run_many([j for job in jobs for j in (job, *replicas(job, 7))], None)
+    assert all(r.outcome == "fell" and round(r.fell_at_s, 1) <= 1.5 for r in results)

@@ -2,19 +2,21 @@
 alone (a spec's `[variants]`, the first the controller as it is) in each case of its `[cells]`,
 and where switching it off changes the verdict, the run again as replicas (`edge_replicas`).
 
-A line per element, a column per cell: the run as `frontier.cell` states it, or its plain run
-and replicas together as `frontier.replicated` does; and where the element is needed (the file
-as it is meets the criterion in every run of the cell, without the element some run does not)
-or in the way (the reverse).
+A line per element, a column per cell, each cell short (`terse`; the figure draws each run's
+verdict and distance or moment of the fall, `frontier.cells`); and in how many cells the element
+is needed (the file as it is meets the criterion in every run of the cell, without the element
+some run does not) or in the way (the reverse).
 """
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import AnalysisError
 from biped_sim.experiments.departures import typed
 from biped_sim.experiments.frontier import cells as stated
+from biped_sim.experiments.frontier import missed, replicated, verdict
 from biped_sim.experiments.sweep_spec import CELL, VARIANT
 
 if TYPE_CHECKING:
@@ -42,6 +44,8 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
                 "element": variant,
                 "switch": switch,
                 "cells": {cell: stated(rs) if rs else "" for cell, rs in found.items()},
+                "terse": {cell: terse(rs) if rs else "" for cell, rs in found.items()},
+                "detail": {cell: detail(rs) if rs else "" for cell, rs in found.items()},
                 "walks": {cell: [r["success"] is True for r in rs] for cell, rs in found.items()},
             }
         )
@@ -52,6 +56,32 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     return Analysed(attribution_table(spec, data, first), {"rows": data})
 
 
+def terse(rows: list[dict[str, Any]]) -> str:
+    """A cell in a word or two: its plain run (`rows[0]`) as the distance [m] of a walk that meets
+    the criterion, the parts it missed ("drift", "speed+clearance") or "fell"; after the count of
+    the runs that meet it where the cell has replicas ("7/8 3.19", "0/8 fell")."""
+    plain = rows[0]
+    if plain["outcome"] == "fell":
+        text = "fell"
+    elif plain["success"]:
+        text = f"{plain['distance_m']:.2f}"
+    else:
+        text = "+".join(missed(plain["unmet"]))
+    if len(rows) == 1:
+        return text
+    return f"{sum(r['success'] is True for r in rows)}/{len(rows)} {text}"
+
+
+def detail(rows: list[dict[str, Any]]) -> str:
+    """What `terse` leaves to the figure: the range of the distances [m] or fall moments of the
+    runs with the plain run's verdict ("2.80-2.81", "0.5-3.0 s", as `frontier.replicated` states
+    it), a lone walk's distance being its cell."""
+    if len(rows) == 1 and rows[0]["success"]:
+        return ""
+    same = [r for r in rows if verdict(r) == verdict(rows[0])]
+    return re.split(r" \d+/\d+ ", replicated(same), maxsplit=1)[1]
+
+
 def figure(data: dict[str, Any], path: str) -> None:
     """The table as a grid (`show.plots.plot_attribution`)."""
     from biped_sim.show.plots import plot_attribution
@@ -60,7 +90,7 @@ def figure(data: dict[str, Any], path: str) -> None:
 
 
 def attribution_table(spec: SweepSpec, data: list[dict[str, Any]], first: str) -> str:
-    """The table: a line per element, its switch, a column per cell, where it is needed."""
+    """The table: a line per element, its switch, a column per cell, in how many it is needed."""
     seconds = spec.fixed["seconds"]
     lines = [
         f"| switched off ({seconds:g} s) | `--set` | {' | '.join(spec.cells)} | needed in |",
@@ -68,12 +98,12 @@ def attribution_table(spec: SweepSpec, data: list[dict[str, Any]], first: str) -
     ]
     for row in data:
         switch = " ".join(f"`{k}={typed(v)}`" for k, v in row["switch"].items()) or "none"
-        texts = " | ".join(row["cells"].values())
+        texts = " | ".join(row["terse"].values())
         if row["element"] == first:
             where = ""
         else:
-            where = ", ".join(row["needed"]) or "none"
+            where = str(len(row["needed"]))
             if row["in_the_way"]:
-                where += f" (walks without it: {', '.join(row['in_the_way'])})"
+                where += f"; in the way in {len(row['in_the_way'])}"
         lines.append(f"| {row['element']} | {switch} | {texts} | {where} |")
     return "\n".join(lines)

@@ -335,23 +335,26 @@ def plot_rh_window(
 
 def plot_attribution(data: dict, path: str | Path) -> None:
     """What carries the walk (`experiments.attribution`): a row per element switched off, a
-    column per cell, coloured by the share of its runs that meet the criterion; each cell says
-    how many of its runs did, and "fell" where all fell."""
+    column per cell, coloured by the share of its runs that meet the criterion; each cell its
+    table text (a part of the criterion missed a line) and the range of its plain run's verdict
+    over its runs, the distances [m] or fall moments."""
     rows = data["rows"]
     cells = list(rows[0]["walks"])
     share = np.array(
         [[np.mean(r["walks"][c]) if r["walks"][c] else np.nan for c in cells] for r in rows]
     )
-    fig, ax = plt.subplots(figsize=(1.0 + 0.75 * len(cells), 1.2 + 0.32 * len(rows)))
-    ax.pcolormesh(share, cmap="RdYlGn", vmin=0.0, vmax=1.0, edgecolors="w")
+    fig, ax = plt.subplots(figsize=(1.0 + 1.0 * len(cells), 1.2 + 0.42 * len(rows)))
+    ax.pcolormesh(share, cmap="RdYlGn", vmin=0.0, vmax=1.0, edgecolors="w", alpha=0.7)
     for j, r in enumerate(rows):
         for i, c in enumerate(cells):
-            runs, text = r["walks"][c], r["cells"][c]
-            word = "no fall" if text.startswith("no fall") else text.split(" ")[0]
-            label = f"{sum(runs)}/{len(runs)}" if len(runs) > 1 else word
-            ax.text(i + 0.5, j + 0.5, label, ha="center", va="center", fontsize=7)
+            label = "\n".join([*r["terse"][c].split("+"), r["detail"][c]])
+            ax.text(i + 0.5, j + 0.5, label, ha="center", va="center", fontsize=5.5)
     ax.set_xticks(np.arange(len(cells)) + 0.5, cells, rotation=45, ha="right", fontsize=7)
     ax.set_yticks(np.arange(len(rows)) + 0.5, [r["element"] for r in rows], fontsize=7)
     ax.invert_yaxis()
-    ax.set_title("switched off alone: runs meeting the criterion (green: all)", fontsize=8)
+    ax.set_title(
+        "switched off alone: runs meeting the criterion (green: all), the plain run's"
+        " distance [m] or fall, its verdict's range",
+        fontsize=8,
+    )
     _save(fig, path)
