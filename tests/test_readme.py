@@ -53,6 +53,7 @@ STUDIES = {
     "walks-cop": ("walks", {"sagittal.mode": "cop"}),
     "ablation-square": ("ablation", {}),
     "ablation-cop": ("ablation", {"sagittal.mode": "cop"}),
+    "ablation-cop-reset": ("ablation", {"sagittal.mode": "cop", "sagittal.reset_integral": True}),
     "departures": ("departures", {}),
 }
 """The the docs' tables that specs with an analysis write: (spec, `--set` values)."""
@@ -102,6 +103,13 @@ def runs() -> dict[str, Any]:
     flat = [job for group in jobs.values() for job in group]
     results = iter(run_many(flat, None))
     return {name: [next(results) for _ in group] for name, group in jobs.items()} | params
+
+
+def states(marker: str, *texts: str) -> None:
+    """The hand-written table between `marker`'s markers states each of `texts`, the values a
+    test holds: a number the test moves must move on the page too."""
+    block = pages.block(marker)
+    assert all(t in block for t in texts), (marker, [t for t in texts if t not in block])
 
 
 def within(readme: str, value: float | None, band: float, rel: bool = False) -> bool:
@@ -165,6 +173,7 @@ def walk_row_holds(where: str, cells: list[str], r: dict[str, Any]) -> None:
     [
         ("ablation-square", "ablation"),
         ("ablation-cop", "ablation-sagittal"),
+        ("ablation-cop-reset", "ablation-sagittal-reset"),
         ("walks-square", "walks"),
         ("walks-cop", "walks-sagittal"),
         ("departures", "departures"),
@@ -262,7 +271,14 @@ def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
     """docs, the ablation: in single support `W P_y = 1.05 (-tau) + c` on the true cells
     (r^2 0.95-0.97), 1.03 through the filter (r^2 0.86-0.88); the correlation of `M g P_CoP`
     with the model's term 0.47 and 0.40 on the left and right feet (true cells), 0.57 and 0.50
-    (filtered); a 20 s flat walk. Bands: the slope +-0.03, r^2 +-0.03, the correlation +-0.05."""
+    (filtered); a 20 s flat walk, as the page's slope-form table states them. Bands: the slope
+    +-0.03, r^2 +-0.03, the correlation +-0.05."""
+    states(
+        "slope-form",
+        "| 1.05 | 1.03 |",
+        "| 0.95-0.97 | 0.86-0.88 |",
+        "| 0.47 / 0.40 | 0.57 / 0.50 |",
+    )
     result = run_job(("flat", {"seconds": 20.0}, None))
     s = result.series
     weight = result.summary.model["weight_n"]
@@ -306,7 +322,9 @@ def test_the_papers_slope_form_falls_low_passed_above_the_step_rate(
     cutoff_hz: float, first: float, last: float
 ) -> None:
     """docs, the ablation: `M g P_CoP` low-passed at 2, 5 and 20 Hz falls on flat ground in
-    8 of 8 replicas, at 5.6-12.2, 1.5 and 1.2-2.3 s (each end +-0.5 s)."""
+    8 of 8 replicas, at 5.6-12.2, 1.5 and 1.2-2.3 s (each end +-0.5 s), as the page's
+    slope-form table states them."""
+    states("slope-form", "| 5.6-12.2 / 1.5 / 1.2-2.3 |")
     falls = spread(("flat", {"gravity": "cop", "gravity_cop_cutoff_hz": cutoff_hz}, None)).falls
     assert len(falls) == 8, falls
     assert falls[0] == pytest.approx(first, abs=0.5) and falls[-1] == pytest.approx(last, abs=0.5)
@@ -383,7 +401,9 @@ def test_the_kf_maps_falls_hold(runs: dict[str, Any], phase: str) -> None:
     1.2-2.3 s); -10 degrees falls everywhere (1.0-5.2 s); the low-passed form without single
     support's integral (kf 0, 0.25 x) falls on every slope (3.4-6.9 s); at +10 degrees without
     single support's integral `model` and `none` walk 1.33 m (5 %). Fall moments are the
-    the docs', to its one decimal."""
+    the docs', to its one decimal, as the page's gravity-kf table states them."""
+    states("gravity-kf", "within 2.1 s", "x 4 falls at 1.0-1.2 s", "x 4 falls at 1.2-2.3 s")
+    states("gravity-kf", "-10 deg falls at 1.0-5.2 s", "(3.4-6.9 s)", "+10 at x 0: 1.33 m")
     name = f"gravity_kf_{phase}"
     key = f"{phase}_support.balance.kf"
     for params, result in zip(runs[f"{name}-params"], runs[name], strict=True):
@@ -413,7 +433,9 @@ def test_without_gravity_compensation_a_weak_integral_scuffs_in_some_replicas(
     slope: float, walk: int
 ) -> None:
     """docs, claim 6's kf maps: `none` at 0.25 times single support's kf, 30 s on -5 and 0
-    degrees, meets the criterion in 6 and 7 of 8 replicas (+-1); the others scuff."""
+    degrees, meets the criterion in 6 and 7 of 8 replicas (+-1); the others scuff (the page's
+    gravity-kf table)."""
+    states("gravity-kf", "on -5 and 0 deg: scuffs (walks in 6 and 7 of 8 replicas)")
     sets = {"gravity": "none", "single_support.balance.kf": -37.5, "seconds": 30.0}
     runs = spread(("flat", sets | {"slope_deg": slope}, None)).results
     assert abs(sum(r.success for r in runs) - walk) <= 1
@@ -424,7 +446,13 @@ def test_the_sagittal_option_finds_the_slope(runs: dict[str, Any]) -> None:
     """docs, the option: from 10 s on, with `square` soles the torso leans 5.7-6.4 degrees
     downhill on +-5 degrees; with `cop` it is within 0.9-1.1 degree of the vertical on all three
     grounds and the mean left ankle pitch is +3.95, -1.11 and -6.35 degrees on -5, 0 and +5
-    (bands: +-0.5 degree)."""
+    (bands: +-0.5 degree), as the page's sagittal-posture table states them."""
+    states(
+        "sagittal-posture",
+        "| 5.7-6.4 downhill",
+        "| 0.9-1.1 from the vertical",
+        "+3.95 / -1.11 / -6.35",
+    )
     ankle = 7 + HINGES.index("left_ankle_pitch")  # the scene's qpos: free joint, then HINGES
     for mode in ("square", "cop"):
         walks = plain_walks(runs, mode)
