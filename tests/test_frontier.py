@@ -305,11 +305,9 @@ def test_a_target_is_held_when_every_run_of_every_cell_meets_the_criterion() -> 
             "overrides": overrides,
         }
 
-    assert held([row(-6.0, True), row(-7.0, True)], ["slope"]) == "**yes**, 2 of 2"
-    replicated = [row(-7.0, True, 1), row(-7.0, False, 2)]
-    assert held([row(-6.0, True), *replicated], ["slope"]) == (
-        "no, 1 of 2; missed slope -7: fell 1/2 3.0 s; walks 1/2 3.10"  # a tie: by name
-    )
+    assert held([row(-6.0, True), row(-7.0, True)], ["slope"]) == "**yes** 2/2"
+    replicated = [row(-7.0, True, 1), row(-7.0, False, 2)]  # one replica of -7 falls
+    assert held([row(-6.0, True), *replicated], ["slope"]) == "no 1/2"
 
 
 @pytest.mark.parametrize(

@@ -373,21 +373,16 @@ def test_start_trials_run_after_the_base(tmp_path: Path) -> None:
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    ("sets", "said"),
-    [
-        ({}, r"(\d+) of 20 held-out cells pass on the ideal robot"),
-        (GEARED, r"\) (\d+) of 20 held-out"),
-    ],
+    ("sets", "printed"),
+    [({}, 0), (GEARED, 1)],  # the page's first tune command, and its second
 )
-def test_walk_tuned_on_the_frontiers_held_out_cells(sets: dict[str, Any], said: str) -> None:
-    """docs, frontier (the third search): walk_tuned's held-out cells that pass, on the ideal
-    robot and on the geared drives, as the page counts them."""
+def test_walk_tuned_on_the_frontiers_held_out_cells(sets: dict[str, Any], printed: int) -> None:
+    """docs, frontier (walk_tuned on held-out cells): walk_tuned's held-out cells that pass, on
+    the ideal robot and on the geared drives, as the page's tune commands print them."""
     spec = load_tune_spec(TUNE_DIR / "frontier_held.toml", sets)
-    found = re.search(said, " ".join(pages.page_of("frontier-slopes").read_text().split()))
-    assert found, said
+    text = pages.page_of("frontier-summary").read_text()
+    counted = int(re.findall(r"\((\d+)/20 passed against", text)[printed])
     jobs = [job for cell in spec.held_out for job in cell.jobs]
     results = iter(run_many(jobs, None))
     passed = [all(next(results).success for _ in cell.jobs) for cell in spec.held_out]
-    assert sum(passed) == int(found.group(1)), [
-        c.name for c, p in zip(spec.held_out, passed) if not p
-    ]
+    assert sum(passed) == counted, [c.name for c, p in zip(spec.held_out, passed) if not p]

@@ -80,15 +80,16 @@ def check_numbers(args: argparse.Namespace) -> None:
 
 def check_outputs(args: argparse.Namespace) -> None:
     """Before any work: every file or folder the command will write can be written (the
-    command's own flags among --json, --rrd, --plot, --out, --page); --video is checked with
+    command's own flags among --json, --rrd, --plot, --out, --figures, --page); --video is checked with
     its renderer (`video.check_video`)."""
     if getattr(args, "json", None) != STDOUT:
         check_output("--json", getattr(args, "json", None))
     check_output("--rrd", getattr(args, "rrd", None))
     if getattr(args, "plot", None) is not None:
         check_output("--plot", args.plot, plot_suffixes())
-    if getattr(args, "out", None) is not None:
-        check_output("--out", args.out, directory=True)
+    for flag in ("out", "figures"):
+        if getattr(args, flag, None) is not None:
+            check_output(f"--{flag}", getattr(args, flag), directory=True)
     if getattr(args, "page", None) is not None:
         if args.page:
             check_output("--page", args.page)
@@ -96,9 +97,9 @@ def check_outputs(args: argparse.Namespace) -> None:
         if args.command == "sweep":
             names = []  # its spec's markers, checked once the spec is loaded (`spec_markers`)
         if args.command == "frontier":
-            from biped_sim.experiments.frontier import SUMMARIES, layouts
+            from biped_sim.experiments.frontier import REACH, SUMMARIES, layouts
 
-            names = [*layouts(), *SUMMARIES]
+            names = [*layouts(), *SUMMARIES, REACH]
         check_pages(args, names)
 
 

@@ -32,11 +32,18 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_frontier(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.frontier import tables
+    from biped_sim.experiments.frontier import tables, verdict_figures
 
     for marker, table in tables(Path(args.out)).items():
         say(args, f"{marker}:")
         write_table(args, marker, table)
+    if args.figures is not None:
+        from biped_sim.show.verdicts import plot_verdicts
+
+        for marker, (title, grids) in verdict_figures(Path(args.out)).items():
+            path = Path(args.figures) / f"{marker}.png"
+            plot_verdicts(grids, path, title)
+            say(args, f"wrote {path}")
     return 0
 
 
@@ -274,6 +281,11 @@ def add_frontier(sub: Any) -> None:
         metavar="FILE",
         help="replace each table between its markers in FILE, or without FILE in the page under "
         "./docs that holds them",
+    )
+    fr.add_argument(
+        "--figures",
+        metavar="DIR",
+        help="write each table's figure, its cells coloured by verdict, as DIR/<marker>.png",
     )
     fr.set_defaults(func=cmd_frontier, marker=None)
 

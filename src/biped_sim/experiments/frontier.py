@@ -1,17 +1,20 @@
 """The frontier's and the default's reach's tables (docs: robustness, frontier): each run of
 the `frontier_*` and `robust_*` specs as one cell, "walks 3.15" (the scenario's criterion met;
 the distance in m), "no fall (speed) 1.68" (ran 60 s, missed the named parts of the criterion)
-or "fell 8.8 s", or where an edge has replicas their counts and ranges; and a spec's results
-file as a Markdown table over two of its swept keys.
+or "fell 8.8 s", or where an edge has replicas their counts and ranges; a spec's results file
+as a Markdown table over two of its swept keys, and as a figure of its cells by verdict.
 
-    biped-sim frontier --out out --page     # the docs' tables, from out/
+    biped-sim frontier --out out --page --figures docs     # the docs' tables and figures, from out/
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
+
+import numpy as np
 
 from biped_sim.errors import ConfigError
 from biped_sim.experiments.edges import own
@@ -88,29 +91,39 @@ def label(value: Any) -> str:
     return str(value)
 
 
+def grouped(
+    rows: list[dict[str, Any]], across: list[str], down: str
+) -> tuple[
+    list[tuple[str, ...]], list[Any], dict[tuple[tuple[str, ...], Any], list[dict[str, Any]]]
+]:
+    """The runs laid out as a frontier table: its lines (the `across` keys' labels, sorted, the
+    ideal robot first), its columns (the values of `down`, sorted) and each cell's runs (one, or
+    its replicas) by (line, column)."""
+    ordered = sorted(rows, key=lambda r: tuple(_rank(k, r[k]) for k in across))
+    lines = list(dict.fromkeys(tuple(label(r[k]) for k in across) for r in ordered))
+    values = sorted({_key(r[down]) for r in rows})
+    found: dict[tuple[tuple[str, ...], Any], list[dict[str, Any]]] = {}
+    for r in rows:
+        found.setdefault((tuple(label(r[k]) for k in across), _key(r[down])), []).append(r)
+    return lines, values, found
+
+
 def table(
     rows: list[dict[str, Any]],
     across: list[str],
     down: str,
     show: Callable[[list[dict[str, Any]]], str] = cells,
 ) -> str:
-    """A Markdown table: one line per combination of the `across` keys (sorted, the ideal robot
-    first), a column per value of `down` (sorted), each cell `show(rows)` of its runs (one, or
-    its replicas)."""
-    ordered = sorted(rows, key=lambda r: tuple(_rank(k, r[k]) for k in across))
-    lines = list(dict.fromkeys(tuple(label(r[k]) for k in across) for r in ordered))
-    values = sorted({_key(r[down]) for r in rows})
+    """A Markdown table of the runs `grouped`: one line per combination of the `across` keys, a
+    column per value of `down`, each cell `show(rows)` of its runs."""
+    lines, values, found = grouped(rows, across, down)
     heads = [label(_value(v)) for v in values]
     out = [
         f"| {' | '.join(across)} \\ {down} | {' | '.join(heads)} |",
         "|" + "---|" * (len(across) + len(heads)),
     ]
     for line in lines:
-        found: dict[Any, list[dict[str, Any]]] = {}
-        for r in rows:
-            if tuple(label(r[k]) for k in across) == line:
-                found.setdefault(_key(r[down]), []).append(r)
-        texts = [show(found[v]) if v in found else "" for v in values]
+        texts = [show(found[line, v]) if (line, v) in found else "" for v in values]
         out.append(f"| {' | '.join(line)} | {' | '.join(texts)} |")
     return "\n".join(out)
 
@@ -174,24 +187,17 @@ TARGETS: dict[str, tuple[str, Callable[[dict[str, Any]], bool]]] = {
 """The frontier's six targets (60 s, the scenario's criterion): each one's spec and its cells."""
 SUMMARIES = {"frontier-summary": "ideal", "frontier-summary-geared": "geared, 2 ms"}
 """The tables of the targets held, by variant."""
-SHOWN_MISSES = 2  # a summary cell names at most this many of the cells missed
 
 
 def held(rows: list[dict[str, Any]], keys: list[str]) -> str:
-    """A target's runs (as drawn: a cell's run or its replicas) as a summary cell: "**yes**" and
-    the cells held, when every run of every cell met the criterion; else the count and the
-    first cells missed, by their `keys`' values, as their table cells read."""
-    by_cell: dict[str, list[dict[str, Any]]] = {}
+    """A target's runs (as drawn: a cell's run or its replicas) as a summary cell: "**yes**"
+    when every run of every cell met the criterion, else "no", with the cells held of the
+    target's cells (by their `keys`' values), "**yes** 13/13" or "no 7/13"."""
+    by_cell: dict[tuple[str, ...], list[dict[str, Any]]] = {}
     for r in rows:
-        name = ", ".join(f"{k} {label(r[k])}" for k in keys)
-        by_cell.setdefault(name, []).append(r)
-    missed = {n: c for n, c in by_cell.items() if not all(r["success"] is True for r in c)}
-    count = f"{len(by_cell) - len(missed)} of {len(by_cell)}"
-    if not missed:
-        return f"**yes**, {count}"
-    shown = [f"{name}: {cells(c)}" for name, c in list(missed.items())[:SHOWN_MISSES]]
-    more = len(missed) - len(shown)
-    return f"no, {count}; missed {'; '.join(shown)}" + (f"; {more} more" if more else "")
+        by_cell.setdefault(tuple(label(r[k]) for k in keys), []).append(r)
+    kept = sum(all(r["success"] is True for r in c) for c in by_cell.values())
+    return f"{'**yes**' if kept == len(by_cell) else 'no'} {kept}/{len(by_cell)}"
 
 
 def summary(results: Path, variant: str, specs: dict[str, SweepSpec]) -> str:
@@ -233,14 +239,118 @@ def _rows(results: Path, spec: SweepSpec) -> list[dict[str, Any]]:
     return in_order(spec, own(spec, rows))
 
 
+def laid_out(results: Path) -> dict[str, tuple[SweepSpec, list[dict[str, Any]]]]:
+    """Each frontier table's spec and the runs it lays out (its variant's), by its marker, from
+    the results files in the folder `results` (a missing file or one of another spec is a
+    one-line `ConfigError`)."""
+    found = layouts()
+    rows = {spec.path.stem: _rows(results, spec) for spec, _ in found.values()}
+    return {m: (spec, _variant(rows[spec.path.stem], v)) for m, (spec, v) in found.items()}
+
+
 def tables(results: Path) -> dict[str, str]:
     """Each frontier table (every spec laid out by the frontier analysis, `layouts`) and each
     summary of the targets held, by its marker, made from the results files in the folder
-    `results` (`biped-sim sweep <spec> --out results`); a missing file or one of another spec is
-    a one-line `ConfigError`."""
+    `results` (`biped-sim sweep <spec> --out results`)."""
     specs = {spec.path.stem: spec for spec, _ in layouts().values()}
     out: dict[str, str] = {}
     for spec in specs.values():
         parts = tabulate(spec, _rows(results, spec)).parts
         out |= parts or {}
-    return out | {marker: summary(results, variant, specs) for marker, variant in SUMMARIES.items()}
+    out |= {marker: summary(results, variant, specs) for marker, variant in SUMMARIES.items()}
+    return out | {REACH: reach(results, [specs[name] for name in REACHED])}
+
+
+REACH, REACHED = "frontier-reach", ("frontier_slopes", "frontier_friction")
+"""The marker of the table of each file's reach, and the specs of one swept key (besides the
+file) whose reach it states."""
+
+
+def spans(values: list[str], walked: list[bool]) -> str:
+    """The runs of consecutive `values` that `walked`, as "-7 to 15" (one alone as itself)."""
+    out, start = [], None
+    for i, ok in enumerate([*walked, False]):
+        if ok and start is None:
+            start = i
+        elif not ok and start is not None:
+            ends = values[start], values[i - 1]
+            out.append(ends[0] if start == i - 1 else " to ".join(ends))
+            start = None
+    return ", ".join(out) or "none"
+
+
+def reach(results: Path, specs: list[SweepSpec]) -> str:
+    """The values of each spec's swept key at which every run of a file walks, a column per
+    spec (its key), a line per file, on the ideal robot."""
+    columns = []
+    for spec in specs:
+        assert spec.table is not None, f"{spec.path}: no [table]"
+        rows = _variant(_rows(results, spec), "ideal")
+        lines, values, found = grouped(rows, ["controller"], spec.table.down)
+        heads = [label(_value(v)) for v in values]
+        ok = {
+            line[0]: spans(
+                heads, [all(r["success"] is True for r in found[line, v]) for v in values]
+            )
+            for line in lines
+        }
+        columns.append((spec.table.down, ok))
+    files = list(columns[0][1])
+    out = [f"| file | {' | '.join(k for k, _ in columns)} |", "|---" * (len(columns) + 1) + "|"]
+    out += [f"| `{f}` | {' | '.join(c[f] for _, c in columns)} |" for f in files]
+    return "\n".join(out)
+
+
+VERDICTS = ("walked", "unsettled or missed the criterion", "fell")
+"""A run's verdict as a figure colours it: it met the criterion; it ran its time without falling
+but missed a part of the criterion (or did not settle); it fell."""
+
+
+def verdict_of(figures: dict[str, Any]) -> int:
+    """The index in VERDICTS of a run's verdict (a row or a summary)."""
+    return 2 if figures["outcome"] == "fell" else 0 if figures["success"] is True else 1
+
+
+@dataclass(frozen=True)
+class VerdictGrid:
+    """One panel of a table's figure: `runs[j, i, v]` of a cell's runs (one, or its replicas)
+    have the verdict VERDICTS[v], at (rows[j], columns[i])."""
+
+    title: str
+    rows: list[str]
+    columns: list[str]
+    names: tuple[str, str]  # what the rows and the columns are
+    runs: np.ndarray
+
+
+def verdict_grids(rows: list[dict[str, Any]], across: list[str], down: str) -> list[VerdictGrid]:
+    """A frontier table's runs as its figure's panels: one grid for a table whose lines are
+    only the controller files (a row each), else a grid per file, its rows the lines' other
+    keys; a column per value of `down`, each cell its runs counted by verdict."""
+    lines, values, found = grouped(rows, across, down)
+    columns = [label(_value(v)) for v in values]
+    split = len(across) > 1
+    panels = list(dict.fromkeys(line[0] for line in lines)) if split else [""]
+    out = []
+    for panel in panels:
+        mine = [line for line in lines if not split or line[0] == panel]
+        runs = np.zeros((len(mine), len(values), len(VERDICTS)), int)
+        for j, line in enumerate(mine):
+            for i, v in enumerate(values):
+                for r in found.get((line, v), []):
+                    runs[j, i, verdict_of(r)] += 1
+        names = (", ".join(across[1:] if split else across), down)
+        texts = [", ".join(line[1:] if split else line) for line in mine]
+        out.append(VerdictGrid(panel, texts, columns, names, runs))
+    return out
+
+
+def verdict_figures(results: Path) -> dict[str, tuple[str, list[VerdictGrid]]]:
+    """Each frontier table's figure, by its marker: its title and its panels (`verdict_grids`),
+    from the results files in the folder `results`."""
+    out = {}
+    for marker, (spec, rows) in laid_out(results).items():
+        assert spec.table is not None, f"{spec.path}: no [table]"
+        title = f"{marker}: the runs of each cell by verdict (sweeps/{spec.path.stem}.toml)"
+        out[marker] = (title, verdict_grids(rows, spec.table.across, spec.table.down))
+    return out
