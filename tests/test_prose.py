@@ -24,6 +24,8 @@ HELD = sorted(
         "attribution_tuned.md",
         "contacts.md",
         "figures.md",
+        "frontier.md",
+        "robustness.md",
         "sagittal.md",
         "walking.md",
     )
