@@ -23,6 +23,7 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinxarg.ext",
     "settings_reference",
+    "series_reference",
     "sphinx_gallery.gen_gallery",
 ]
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}

@@ -58,6 +58,6 @@ class Controller(Protocol):
     def step(self, obs: Observation) -> np.ndarray: ...
 
 
-def probes(controller: Controller) -> tuple[Probe, ...]:
-    """The controller's recorded series, if it declares any."""
+def probes(controller: object) -> tuple[Probe, ...]:
+    """The recorded series a controller (or its class) declares, if any."""
     return tuple(Probe(*p) for p in getattr(controller, "probes", ()))

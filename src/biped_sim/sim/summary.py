@@ -12,27 +12,48 @@ from typing import Any
 class Summary:
     """What every run reports, whatever the robot and the controller."""
 
-    scenario: str  # the scenario file's name
-    controller: str  # the controller file's name
-    model_kind: str  # the robot (`robots.ROBOTS`)
+    #: the scenario file's name
+    scenario: str
+    #: the controller file's name
+    controller: str
+    #: the robot (`robots.ROBOTS`)
+    model_kind: str
+    #: [deg] the floor's slope, + rising in the walking direction
     slope_deg: float
+    #: [deg] the floor's roll about the walking direction, + rising to the left
     cross_slope_deg: float
-    force_n: list[float]  # the constant external force, world frame
-    noise_n: float  # the load cells' noise (standard deviation)
+    #: [N] the constant external force, world frame
+    force_n: list[float]
+    #: [N] the load cells' noise (standard deviation)
+    noise_n: float
+    #: the load cells' noise seed
     seed: int
+    #: the replica of a sweep cell (0: the plain run; others draw other noise streams)
     replica: int
-    outcome: str  # `sim.run.OUTCOMES`
+    #: `sim.run.OUTCOMES`
+    outcome: str
+    #: [s] when it fell or diverged (None: it did not)
     fell_at_s: float | None
-    sim_s: float  # simulated time
-    wall_s: float  # wall-clock time of the run loop
-    compile_s: float  # of it, the first control step's wait for numba (0: under a second)
-    physics_s: float  # inside `mj_step`
-    model: dict[str, float]  # the plant's `model_summary`
-    physics: dict[str, Any]  # the scene's solver settings (`sim.model.physics_of`)
-    hardware: dict[str, Any]  # the scenario's `[hardware]` keys
-    unmet: list[str] = field(default_factory=list)  # the criterion's parts missed
-    success: bool = False  # the scenario's success criterion met
-    warning: dict[str, str] | None = None  # MuJoCo's warning that ended the run
+    #: [s] simulated time
+    sim_s: float
+    #: [s] wall-clock time of the run loop
+    wall_s: float
+    #: [s] of it, the first control step's wait for numba (0: under a second)
+    compile_s: float
+    #: [s] inside `mj_step`
+    physics_s: float
+    #: the plant's `model_summary`
+    model: dict[str, float]
+    #: the scene's solver settings (`sim.model.physics_of`)
+    physics: dict[str, Any]
+    #: the scenario's `[hardware]` keys
+    hardware: dict[str, Any]
+    #: the criterion's parts missed
+    unmet: list[str] = field(default_factory=list)
+    #: the scenario's success criterion met
+    success: bool = False
+    #: MuJoCo's warning that ended the run
+    warning: dict[str, str] | None = None
 
     def as_dict(self) -> dict[str, Any]:
         """The summary as JSON-ready values, fields in order."""

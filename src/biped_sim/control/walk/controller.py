@@ -50,18 +50,8 @@ from biped_sim.sim.periods import compiled_step
 from biped_sim.sim.sensing import Observation, first_order
 
 PROBES = (
-    Probe(
-        "phase",
-        0,
-        int,
-        "the phase the controller is in (gait.Phase: 0 double support, 1 left, 2 right, 3 fallen)",
-    ),
-    Probe(
-        "cop",
-        2,
-        float,
-        "[m] the CoP the controller computed from its cells, x and y, in its support sole's frame",
-    ),
+    Probe("phase", 0, int, "the controller's phase (gait.Phase: 0 double, 1 left, 2 right)"),
+    Probe("cop", 2, float, "[m] its CoP from its cells: x (NaN held square), y by p_d_sole"),
     Probe("p_d", 0, float, "[m] the lateral CoP reference P_d, in the frame of sole p_d_sole"),
     Probe("p_d_sole", 0, int, "the sole P_d is given in: 0 left, 1 right"),
     Probe("p_d_x", 0, float, "[m] the sagittal reference P_d,x (NaN with the soles held square)"),

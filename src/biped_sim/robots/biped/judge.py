@@ -19,8 +19,10 @@ END_LOAD_S = 2.0  # [s] the final window of the load sum
 class Final:
     """The biped at the run's end."""
 
-    tilt_deg: float  # the torso's tilt from upright
-    cop_mm: list[float]  # the true CoP from the soles' midpoint (the mean over the soles' frames)
+    #: [deg] the torso's tilt from upright
+    tilt_deg: float
+    #: [mm] the true CoP from the soles' midpoint (the mean over the soles' frames)
+    cop_mm: list[float]
 
 
 @dataclass(kw_only=True)
@@ -28,28 +30,51 @@ class BipedSummary(Summary):
     """A biped run's summary: the load sum against the weight, the torso's drift, the final
     posture, and the walk's metrics from the simulated world (`metrics.walk_metrics`)."""
 
-    load_sum_n: float  # the eight true cells' sum over the last END_LOAD_S
-    load_error_pct: float  # the load sum against the weight
-    torso_drift_mm: float  # the torso's travel after it settled (5 s or half the run)
+    #: [N] the eight true cells' sum over the last END_LOAD_S
+    load_sum_n: float
+    #: [%] the load sum against the weight
+    load_error_pct: float
+    #: [mm] the torso's travel after it settled (5 s or half the run)
+    torso_drift_mm: float
+    #: the torso's tilt and the true CoP at the run's end
     final: Final
-    steps: int  # touchdowns of either sole
-    distance_m: float  # the torso's travel along x (floor frame)
-    lateral_m: float  # its drift along y
-    speed_mps: float  # distance over the simulated time
-    min_swing_clearance_mm: float | None  # the lowest of each step's highest swing sole
-    saturation: float  # the share of control periods with a motor at its limit
-    max_slip_mm: float  # the furthest a sole slid on the floor while on it
-    cop_heel_pct: float  # the support sole's CoP on its heel row, % of the single support
+    #: touchdowns of either sole
+    steps: int
+    #: [m] the torso's travel along x (floor frame)
+    distance_m: float
+    #: [m] its drift along y
+    lateral_m: float
+    #: [m/s] distance over the simulated time
+    speed_mps: float
+    #: [mm] the lowest of each step's highest swing sole
+    min_swing_clearance_mm: float | None
+    #: the share of control periods with a motor at its limit
+    saturation: float
+    #: [mm] the furthest a sole slid on the floor while on it
+    max_slip_mm: float
+    #: [%] the support sole's CoP on its heel row, % of the single support
+    cop_heel_pct: float
+    #: [%] the support sole's CoP on its toe row, % of the single support
     cop_toe_pct: float
+    #: [%] the support sole's CoP on its outer or inner column, % of the single support
     cop_side_pct: float
-    cop_heel_end_pct: float  # the same over the run's last 0.5 s
+    #: [%] the heel row's share over the run's last 0.5 s
+    cop_heel_end_pct: float
+    #: [%] the toe row's share over the run's last 0.5 s
     cop_toe_end_pct: float
+    #: [%] the side columns' share over the run's last 0.5 s
     cop_side_end_pct: float
-    cop_ds_rms_mm: float  # RMS of the true CoP against P_d in double support
-    cop_ds_lag_ms: float  # the CoP's lag behind P_d (negative: it leads)
-    cop_ss_start_mm: float  # RMS of the true CoP against P_d over a single support's first 0.1 s
-    cop_ss_rest_mm: float  # the same over the rest of it
-    cop_ds_start_mm: float  # ... over a double support's first 0.1 s
+    #: [mm] RMS of the true CoP against P_d in double support
+    cop_ds_rms_mm: float
+    #: [ms] the CoP's lag behind P_d (negative: it leads)
+    cop_ds_lag_ms: float
+    #: [mm] RMS of the true CoP against P_d over a single support's first 0.1 s
+    cop_ss_start_mm: float
+    #: [mm] RMS of the true CoP against P_d over the rest of each single support
+    cop_ss_rest_mm: float
+    #: [mm] RMS of the true CoP against P_d over a double support's first 0.1 s
+    cop_ds_start_mm: float
+    #: [mm] RMS of the true CoP against P_d over the rest of each double support
     cop_ds_rest_mm: float
 
     def missed(self, criterion: Success) -> list[str]:

@@ -20,8 +20,11 @@ SETTLING_BAND = 0.05  # settling time: within 5 % of the step's change in theta
 class Final:
     """The two-link model at the run's end."""
 
-    theta_deg: float  # the body's angle from upright
+    #: [deg] the body's angle from upright
+    theta_deg: float
+    #: [N m] the ankle motor's torque
     ankle_torque_nm: float
+    #: [mm] the true CoP from the sole's centre, eq. (23)
     cop_mm: float
 
 
@@ -30,8 +33,10 @@ class PendulumSummary(Summary):
     """A two-link run's summary: its final posture and its settling time. Settling is judged
     by the outcome ("unsettled"), so nothing more of the criterion can be missed."""
 
+    #: theta, the ankle torque and the true CoP at the run's end
     final: Final
-    settling_s: float | None  # after the force's start, see `settling_time`
+    #: [s] the settling time after the force's start (`settling_time`; None: never)
+    settling_s: float | None
 
     def report(self) -> list[str]:
         f = self.final
