@@ -24,6 +24,7 @@ extensions = [
     "sphinxarg.ext",
     "settings_reference",
     "series_reference",
+    "figure_gallery",
     "sphinx_gallery.gen_gallery",
 ]
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}

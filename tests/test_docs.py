@@ -37,7 +37,8 @@ def test_the_readme_is_read_in_five_minutes() -> None:
 def test_every_relative_link_and_image_is_there(page: Path) -> None:
     """The README's links (which Sphinx does not check) and every page's, to files."""
     for target in re.findall(r"\]\(([^)#\s]+)(?:#[^)]*)?\)", page.read_text()):
-        if "://" not in target:
+        generated = target.startswith("tutorial/")  # the tutorial's pages, made by the build
+        if "://" not in target and not generated:
             assert (page.parent / target).exists(), f"{page.name}: {target}"
 
 
@@ -80,6 +81,28 @@ def test_every_setting_has_a_meaning_and_every_controller_type_a_section() -> No
     reference = (pages.DOCS / "reference" / "settings.md").read_text()
     for name in schemas:
         assert f"{{settings-reference}} {name}\n" in reference, name
+
+
+def test_every_figure_has_the_command_that_makes_it() -> None:
+    """The gallery's rule (`docs/_ext/figure_gallery.py`): under each figure a caption whose
+    command names its file, writes a folder of figures, or is the script that makes it."""
+    sys.path.insert(0, str(pages.DOCS / "_ext"))
+    from figure_gallery import figures
+
+    found = figures(pages.DOCS)
+    assert len(found) >= 25
+    for f in found:
+        c = f.command or ""
+        assert f.image.name in c or "--figures" in c or c.startswith("bash docs/"), f
+
+
+@pytest.mark.slow
+def test_the_landing_pages_first_run_prints_its_line(capsys: pytest.CaptureFixture[str]) -> None:
+    """The quickstart's line, as `biped-sim run uphill_5deg` prints it, its timings aside."""
+    assert main(["run", "uphill_5deg", "--quiet"]) == 0
+    untimed = re.compile(r" simulated in [\d.]+ s( \(after [\d.]+ s compiling\))?")
+    printed = untimed.sub("", capsys.readouterr().out.strip())
+    assert untimed.sub("", pages.block("quickstart-line").split("\n")[1]) == printed
 
 
 def test_the_licence_and_the_citation() -> None:
