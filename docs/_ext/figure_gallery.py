@@ -1,4 +1,4 @@
-"""The `figure-gallery` directive: every figure the site's pages show, each with its page and the
+r"""The `figure-gallery` directive: every figure the site's pages show, each with its page and the
 command that makes it, found when the docs are built.
 
 A figure's command stands in the italic caption right under the image (`*\`biped-sim ...\`:
