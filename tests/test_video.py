@@ -65,7 +65,7 @@ def test_gif_has_a_frame_per_period_and_shows_the_robot_walking(tmp_path: Path) 
     seconds, fps = 3, 10
     code = main(
         ["run", "flat", "--seconds", str(seconds), "--quiet"]
-        + ["--video", str(gif), "--fps", str(fps), "--size", "160x120"]
+        + ["--video", str(gif), "--fps", str(fps), "--size", "160x120", "--overlay", "none"]
     )
     assert code in (0, 1)  # a bad input would be 2
     frames = iio.imread(gif, index=None)

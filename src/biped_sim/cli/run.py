@@ -12,6 +12,11 @@ from biped_sim.outputs import write_json
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
 from biped_sim.settings import load_settings
 
+OVERLAY_HELP = (
+    "marks: some of cop,p_d,loads,phase (the true CoP, the controller's P_d, the cells' true "
+    "loads, the phase as a caption), all or none (default: all)"
+)
+
 if TYPE_CHECKING:
     from biped_sim.sim.summary import Summary
 
@@ -30,10 +35,14 @@ def cmd_run(args: argparse.Namespace) -> int:
     if args.plot_window is not None and not args.plot:
         raise ConfigError("--plot-window", args.plot_window, "expected with --plot FILE")
     window = plot_window(args.plot_window, scenario.seconds)
+    if args.overlay is not None and not args.video:
+        raise ConfigError("--overlay", args.overlay, "expected with --video FILE")
     if args.video:
+        from biped_sim.show.overlay import Overlay
         from biped_sim.show.video import VideoSettings, check_video
 
         video = VideoSettings.from_flags(args.fps, args.size)
+        overlay = Overlay.from_flag(args.overlay or "all")
         check_video(args.video, video, scenario)
     viewer = None
     if args.spawn:
@@ -63,7 +72,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         from biped_sim.show.video import write_video
 
         wall0 = time.perf_counter()
-        frames = write_video(result, scenario, args.video, video, progress=not args.quiet)
+        frames = write_video(result, scenario, args.video, video, not args.quiet, overlay)
         wall_s = time.perf_counter() - wall0
         say(
             args,
@@ -74,12 +83,13 @@ def cmd_run(args: argparse.Namespace) -> int:
 
 
 def cmd_view(args: argparse.Namespace) -> int:
+    from biped_sim.show.overlay import Overlay
     from biped_sim.show.view import view
 
     scenario, controller, spath, cpath = load_settings(
         args.scenario, sets(args.set), args.controller
     )
-    v = view(scenario, controller, args.seconds)
+    v = view(scenario, controller, args.seconds, Overlay.from_flag(args.overlay))
     fell = f", {v.outcome} at {v.fell_at_s:.2f} s" if v.fell_at_s is not None else ""
     print(
         f"{spath.stem} / {cpath.stem}: {v.sim_s:.1f} s simulated in the viewer in {v.wall_s:.1f} s{fell}"
@@ -145,6 +155,7 @@ def add_run(sub: Any) -> None:
     )
     run.add_argument("--fps", type=float, default=25.0, help="the video's frames per second")
     run.add_argument("--size", default="320x240", metavar="WxH", help="the video's frame size [px]")
+    run.add_argument("--overlay", metavar="MARKS", help=f"the video's {OVERLAY_HELP}")
     run.add_argument("--quiet", action="store_true", help="no progress bar")
 
 
@@ -157,4 +168,7 @@ def add_view(sub: Any) -> None:
         "--seconds",
         type=float,
         help="close after this simulated time [s] (default: run until closed)",
+    )
+    vw.add_argument(
+        "--overlay", metavar="MARKS", default="all", help=f"the viewer's {OVERLAY_HELP}"
     )

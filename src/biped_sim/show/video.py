@@ -1,6 +1,7 @@
 """Videos of a run: MuJoCo's offscreen renderer replays the recorded `qpos` series after the run,
-from a camera that tracks the robot's centre of mass; imageio writes the frames (GIF through
-Pillow, MP4 through ffmpeg). The physics loop pays nothing for a video.
+from a camera that tracks the robot's centre of mass, with the overlay's marks (`show.overlay`);
+imageio writes the frames (GIF through Pillow, MP4 through ffmpeg). The physics loop pays nothing
+for a video.
 """
 
 from __future__ import annotations
@@ -17,20 +18,33 @@ import imageio.v2 as imageio
 import mujoco
 import numpy as np
 from OpenGL.error import NullFunctionError  # after mujoco, which picks PyOpenGL's platform
-from PIL import Image, ImageDraw
+from PIL import Image, ImageDraw, ImageFont
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError, DisplayError
 from biped_sim.outputs import check_output
-from biped_sim.robots import ROBOTS
+from biped_sim.robots import ROBOTS, plant_class
 from biped_sim.scenario import Scenario
 from biped_sim.show.display import INSTALL_HINT, glfw_reason
+from biped_sim.show.overlay import (
+    COLOURS,
+    EVERY_MARK,
+    LABELS,
+    Overlay,
+    Painter,
+    caption,
+    marks_at,
+    true_loads,
+)
 from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult
 
 SUFFIXES = (".gif", ".mp4")
 MAX_FPS = 100.0  # [1/s] a GIF's shortest delay is one centisecond
 MAX_SIDE = 4096  # [px]
+CAMERA_ELEVATION_DEG = -25.0  # [deg] looking down enough to see the marks on the floor
+CAMERA_EXTENTS = 1.2  # the camera's distance in the scene's extents (the biped's: 0.72 m)
+WHITE = (255, 255, 255)
 GIF_BITS = 6  # a 64-colour palette per GIF frame: 30 % smaller than 256 colours, alike to the eye
 
 
@@ -69,11 +83,12 @@ def frame_rows(time: np.ndarray, fps: float) -> np.ndarray:
 
 
 def tracking_camera(model: mujoco.MjModel, body_id: int) -> mujoco.MjvCamera:
-    """The scene's default free camera (its `visual/global` azimuth and elevation, 1.5 extents
-    away), tracking the centre of mass of `body_id`'s subtree; its view stays upright in the world,
-    so the floor's slope shows."""
+    """The scene's default free camera (its `visual/global` azimuth), `CAMERA_ELEVATION_DEG`
+    above the floor and `CAMERA_EXTENTS` of the scene away, tracking the centre of mass of
+    `body_id`'s subtree; its view stays upright in the world, so the floor's slope shows."""
     camera = mujoco.MjvCamera()
     mujoco.mjv_defaultFreeCamera(model, camera)
+    camera.elevation, camera.distance = CAMERA_ELEVATION_DEG, CAMERA_EXTENTS * model.stat.extent
     camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
     camera.trackbodyid = body_id
     return camera
@@ -110,11 +125,31 @@ def _writer(path: Path, fps: float) -> Any:
     return imageio.get_writer(path, fps=fps, macro_block_size=2, ffmpeg_log_level="error")
 
 
-def _stamp(frame: np.ndarray, text: str) -> np.ndarray:
-    """The frame with `text` in its top-left corner."""
+def _stamp(frame: np.ndarray, text: str, legend: tuple[str, ...] = ()) -> np.ndarray:
+    """The frame with `text` in its top-left corner and the marks of `legend` named in their
+    colours along its bottom."""
     image = Image.fromarray(frame)
-    ImageDraw.Draw(image).text((4, 2), text, fill=(255, 255, 255))
+    draw = ImageDraw.Draw(image)
+    size = max(10, image.height // 24)  # [px]
+    font = ImageFont.load_default(size=size)
+    draw.text((4, 2), text, fill=WHITE, font=font)
+    x = 4.0
+    for mark in legend:
+        draw.text((x, image.height - 4 - size), LABELS[mark], fill=COLOURS[mark], font=font)
+        x += draw.textlength(LABELS[mark] + "   ", font=font)
     return np.asarray(image)
+
+
+def _gif_colours(frame: np.ndarray, colours: list[tuple[int, int, int]]) -> np.ndarray:
+    """The frame in at most 2**GIF_BITS colours that include `colours`: each pixel its colour in
+    Pillow's palette of the rest, or the nearest of `colours` where that is nearer, so that the
+    GIF's quantiser keeps small marks of those colours (its own palette would drop them)."""
+    own = Image.fromarray(frame).quantize(2**GIF_BITS - len(colours), Image.Quantize.FASTOCTREE)
+    own = own.convert("RGB")
+    rgb, own_rgb, marks = frame.astype(int), np.asarray(own).astype(int), np.array(colours)
+    to_marks = ((rgb[..., None, :] - marks) ** 2).sum(axis=-1)
+    nearer = to_marks.min(axis=-1) < ((rgb - own_rgb) ** 2).sum(axis=-1)
+    return np.where(nearer[..., None], marks[to_marks.argmin(axis=-1)], own_rgb).astype(np.uint8)
 
 
 def write_video(
@@ -123,9 +158,10 @@ def write_video(
     path: str | Path,
     settings: VideoSettings,
     progress: bool = False,
+    overlay: Overlay = EVERY_MARK,
 ) -> int:
     """Render `result`'s recorded poses to `path` (.gif or .mp4), whole whatever the run's
-    outcome; returns the number of frames."""
+    outcome, with `overlay`'s marks; returns the number of frames."""
     path = Path(path)
     model = scene_model(scenario)
     data = mujoco.MjData(model)
@@ -133,6 +169,10 @@ def write_video(
     fps = settings.frame_rate(path.suffix)
     rows = frame_rows(time, fps)
     camera = tracking_camera(model, model.body(ROBOTS[scenario.model].body).id)
+    cells = plant_class(scenario.model).cells
+    painter, loads = Painter(model, cells, overlay), true_loads(result.series, cells)
+    legend = painter.legend("p_d" in result.series)
+    colours = [WHITE, *(COLOURS[m] for m in legend)] if legend and path.suffix == ".gif" else []
     path.parent.mkdir(parents=True, exist_ok=True)
     with renderer(model, settings) as render, _writer(path, fps) as out:
         for k in tqdm(
@@ -140,6 +180,12 @@ def write_video(
         ):
             data.qpos[:] = qpos[k]
             mujoco.mj_forward(model, data)
-            render.update_scene(data, camera)
-            out.append_data(_stamp(render.render(), f"{result.scenario}  t {time[k]:.2f} s"))
+            render.update_scene(data, camera, painter.options)
+            marks = marks_at(result.series, loads, k)
+            painter.draw(render.scene, data, marks)
+            text = f"{result.scenario}  t {time[k]:.2f} s"
+            if overlay.phase and caption(marks):
+                text += f"  {caption(marks)}"
+            frame = _stamp(render.render(), text, legend)
+            out.append_data(_gif_colours(frame, colours) if colours else frame)
     return len(rows)
