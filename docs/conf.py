@@ -25,6 +25,7 @@ extensions = [
     "settings_reference",
     "series_reference",
     "figure_gallery",
+    "env_card",
     "sphinx_gallery.gen_gallery",
 ]
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -100,3 +103,16 @@ def test_a_reset_reuses_the_scene_with_the_numbers_of_a_new_environment() -> Non
         for a, b in zip(got, fresh, strict=True):
             np.testing.assert_array_equal(a, b)
     assert len(models) == 1
+
+
+def test_the_environment_card_lists_every_index() -> None:
+    """docs, the environment card: a row per observation and action index, made from the env."""
+    sys.path.insert(0, str(Path(__file__).parents[1] / "docs" / "_ext"))
+    from env_card import card
+
+    lines = card()
+    assert (
+        sum(line.startswith("| 19 | load cell `right_sole_rear_inner` | N |") for line in lines)
+        == 1
+    )
+    assert "| 5 | `hip_sway` | +-8 |" in lines and "| FALL_PENALTY | -1 |" in lines

@@ -5,8 +5,9 @@ as a controller reads them (after noise, faults and the scenario's controller fi
 `info["time"]` [s] is the robot's clock. Action: the six motor torques [N m] (a `Box` of their
 limits; clipped to it). Reward: the torso's forward progress along the floor this control step
 [m], and FALL_PENALTY once when it falls. `terminated` on a fall or a MuJoCo warning (the judge's
-`fell` or `diverged`), `truncated` at the scenario's `seconds`. `render_mode="rgb_array"`
-renders MuJoCo's offscreen view, the video's tracking camera.
+`fell` or `diverged`), `truncated` at the scenario's `seconds`; `info["outcome"]` is the judge's
+outcome after each step (`sim.run.OUTCOMES`). `render_mode="rgb_array"` renders MuJoCo's
+offscreen view, the video's tracking camera.
 """
 
 from __future__ import annotations
