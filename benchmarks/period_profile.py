@@ -188,6 +188,7 @@ def compiled_run(
 ) -> dict[str, Any]:
     """`compiled_profile`'s run, of the scenario's controller or `controller`."""
     from biped_sim.settings import load_settings
+    from biped_sim.sim.controller import probes
     from biped_sim.sim.periods import Recording
     from biped_sim.sim.run import run_compiled
     from biped_sim.sim.stepper import Stepper, build
@@ -199,7 +200,7 @@ def compiled_run(
     stepper = Stepper(plant, robot.rate_hz)
     nsteps = round(seconds * robot.rate_hz)
     plant.start_recording(nsteps)
-    width = sum(max(1, w) for _, w, _ in getattr(ctrl, "probes", ()))
+    width = sum(max(1, p.width) for p in probes(ctrl))
     shape = (nsteps, plant.model.nu), (nsteps, len(plant.cells)), (nsteps, width)
     rows = (np.empty(nsteps), *(np.empty(s) for s in shape))
     fast = stepper.compile(ctrl, Recording(*rows[:3], plant.flat, rows[3]))

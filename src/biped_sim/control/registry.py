@@ -55,7 +55,18 @@ def register(
     kind: str, schema: type[BaseModel], robots: tuple[str, ...] | None = None
 ) -> Callable[[Factory], Factory]:
     """Register a factory (a class taking its settings) for controller files of `type = kind`,
-    validated against `schema`, on the `robots` named (default: any)."""
+    validated against `schema`, on the `robots` named (default: any).
+
+    >>> class Gains(pydantic.BaseModel):
+    ...     type: str = "hold"
+    ...     kp: float = 20.0
+    >>> @biped_sim.register("hold", Gains, robots=("biped",))
+    ... class Hold:
+    ...     def __init__(self, settings): self.kp = settings.kp
+    ...     def reset(self, robot): self.n = len(robot.motors)
+    ...     def step(self, obs): return -self.kp * obs.q
+    >>> del biped_sim.REGISTRY["hold"]
+    """
 
     def add(factory: Factory) -> Factory:
         REGISTRY[kind] = ControllerType(schema, factory, robots)
