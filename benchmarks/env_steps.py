@@ -1,7 +1,7 @@
 """Benchmark: the Gymnasium environment's steps per second against its own physics (no
 thresholds; run it, read it).
 
-    python benchmarks/env_steps.py [--seconds 5] [--scenario flat] [--repeats 3]
+    python benchmarks/env_steps.py [--seconds 5] [--scenario flat] [--repeats 3] [--page FILE]
 
 `gymnasium.utils.performance.benchmark_step` on `biped_sim/Walk-v0` as `gymnasium.make` builds
 it (its wrappers included): random actions, one 1 ms control period a step, a reset at every end.
@@ -10,6 +10,7 @@ prints steps per second, the physics' steps per second, and their ratio (`over_p
 environment costs what its `mj_step` costs), the median of `--repeats`. `benchmark_step` draws
 each action with the action space's `sample()` inside its clock; `own_over_physics` is the same
 ratio with the actions drawn ahead (the environment's own cost, its wrappers included).
+`--page` writes each repetition and the median as a table between FILE's env-steps markers.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import argparse
 import json
 import statistics
 import time
+from pathlib import Path
 from typing import Any
 
 import gymnasium
@@ -25,6 +27,7 @@ import mujoco
 from gymnasium.utils.performance import benchmark_step
 
 import biped_sim  # noqa: F401 (registers biped_sim/Walk-v0)
+from biped_sim.experiments.markers import machine, write_between_markers
 
 
 class PhysicsTimer(gymnasium.Wrapper):  # type: ignore[type-arg]
@@ -75,14 +78,35 @@ def measure(seconds: float, scenario: str) -> dict[str, float]:
     }
 
 
+def table(title: str, rows: list[dict[str, float]], median: dict[str, float]) -> str:
+    """The repetitions and their median as a Markdown table under `title`."""
+    lines = [
+        title,
+        "",
+        "| | steps/s | physics alone, steps/s | over_physics | own_over_physics |",
+        "|---|---|---|---|---|",
+    ]
+    for name, r in [*((f"run {i + 1}", r) for i, r in enumerate(rows)), ("median", median)]:
+        lines.append(
+            f"| {name} | {r['steps_per_s']:,.0f} | {r['physics_steps_per_s']:,.0f} "
+            f"| {r['over_physics']:.2f} | {r['own_over_physics']:.2f} |"
+        )
+    return "\n".join(lines)
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--seconds", type=float, default=5.0)
     p.add_argument("--scenario", default="flat")
     p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--page", metavar="FILE", help="write the table between its env-steps markers")
     args = p.parse_args()
+    where = machine()  # the load before the runs
     rows = [measure(args.seconds, args.scenario) for _ in range(args.repeats)]
     median = {k: statistics.median(r[k] for r in rows) for k in rows[0]}
+    if args.page:
+        title = f"biped_sim/Walk-v0 ({args.scenario}), {args.seconds:g} s a run; {where}"
+        write_between_markers(Path(args.page), "env-steps", table(title, rows, median))
     print(
         f"biped_sim/Walk-v0 ({args.scenario}), random actions: {median['steps_per_s']:,.0f} "
         f"steps/s; its physics alone {median['physics_steps_per_s']:,.0f} steps/s; "

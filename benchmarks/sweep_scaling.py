@@ -2,7 +2,7 @@
 efficiency (no thresholds; run it, read it).
 
     python benchmarks/sweep_scaling.py [--runs 8] [--seconds 10] [--workers 2] [--repeats 3]
-                                       [--before SRC]
+                                       [--before SRC] [--page FILE]
 
 Runs the same walking jobs (flat ground, seeds 0..runs-1, 1 N of load-cell noise) through the
 sweep's process pool with one worker and with `--workers`, each measurement a fresh process, and
@@ -14,6 +14,7 @@ wall second and core against the reference's (`over_raw`: 1.0 would be a sweep a
 physics) and against the runs' own physics (`over_physics`: the workers' wall time over the
 time inside their runs' `mj_step`), the share of the workers' wall time inside runs, and the parallel efficiency (the
 throughput of `--workers` over one's; the ideal is the number of workers on idle cores).
+`--page` writes this checkout's measurements as a table between FILE's sweep-scaling markers.
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import statistics
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 
 def measure(runs: int, seconds: float, workers: int) -> dict[str, float]:
@@ -69,12 +71,15 @@ def reference_realtime(seconds: float = 5.0) -> float:
 
 
 def main() -> None:
+    from biped_sim.experiments.markers import machine, write_between_markers
+
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=8, help="walking runs per measurement")
     ap.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run")
     ap.add_argument("--workers", type=int, default=2, help="workers to compare with one")
     ap.add_argument("--repeats", type=int, default=3, help="interleaved measurements of each")
     ap.add_argument("--before", metavar="SRC", help="another checkout's src/ to measure beside")
+    ap.add_argument("--page", metavar="FILE", help="write the table between its markers")
     ap.add_argument("--measure", type=int, metavar="WORKERS", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.measure:
@@ -84,6 +89,7 @@ def main() -> None:
     counts = (1, args.workers)
     samples: dict[tuple[str, int], list[dict[str, float]]] = {}
     reference = []
+    where = machine()  # the load before the runs
     for _ in range(args.repeats):
         reference.append(reference_realtime())
         for name, src in trees.items():
@@ -92,20 +98,58 @@ def main() -> None:
     raw = statistics.median(reference)
     print(f"reference (raw mj_step, standing, 0.5 ms elliptic): {raw:.1f} x real time on one core")
     for name in trees:
-        rates = {}
-        for w in counts:
-            rate = statistics.median(s["runs_per_min"] for s in samples[name, w])
-            busy = statistics.median(s["busy"] for s in samples[name, w])
-            over = statistics.median(s.get("over_physics", math.nan) for s in samples[name, w])
-            per_core = rate / w * args.seconds / 60.0  # simulated s per wall s and core
-            rates[w] = rate
+        rows = [summary(samples[name, w], w, args.seconds) for w in counts]
+        for r in rows:
             print(
-                f"{name}, {w} worker(s): {rate:.1f} runs/min ({rate / w:.1f} per core) of "
-                f"{args.seconds:g} s, {per_core:.2f} x real time per core, over_raw "
-                f"{raw / per_core:.2f}, over_physics {over:.2f} (the runs' own mj_step), "
-                f"{100 * busy:.0f} % of the workers' time inside runs"
+                f"{name}, {r['workers']} worker(s): {r['rate']:.1f} runs/min "
+                f"({r['rate'] / r['workers']:.1f} per core) of {args.seconds:g} s, "
+                f"{r['per_core']:.2f} x real time per core, over_raw {raw / r['per_core']:.2f}, "
+                f"over_physics {r['over']:.2f} (the runs' own mj_step), "
+                f"{100 * r['busy']:.0f} % of the workers' time inside runs"
             )
-        print(f"{name}: parallel efficiency {rates[counts[1]] / rates[1]:.2f} x one worker's")
+        print(f"{name}: parallel efficiency {rows[1]['rate'] / rows[0]['rate']:.2f} x one worker's")
+    if args.page:
+        text = table(rows, raw, f"{args.runs} runs of {args.seconds:g} s; {where}")
+        write_between_markers(Path(args.page), "sweep-scaling", text)
+
+
+def summary(measured: list[dict[str, float]], workers: int, seconds: float) -> dict[str, float]:
+    """The medians of one worker count's measurements."""
+    rate = statistics.median(s["runs_per_min"] for s in measured)
+    return {
+        "workers": workers,
+        "rate": rate,
+        "per_core": rate / workers * seconds / 60.0,  # simulated s per wall s and core
+        "busy": statistics.median(s["busy"] for s in measured),
+        "over": statistics.median(s.get("over_physics", math.nan) for s in measured),
+    }
+
+
+def table(rows: list[dict[str, float]], raw: float, title: str) -> str:
+    """The measurements as a Markdown table under `title`, the reference and the efficiency."""
+    lines = [
+        title,
+        "",
+        (
+            "| workers | runs/min | per core | real time per core | over the reference "
+            "| over the runs' physics | workers' time in runs |"
+        ),
+        "|---|---|---|---|---|---|---|",
+    ]
+    lines += [
+        f"| {r['workers']:g} | {r['rate']:.1f} | {r['rate'] / r['workers']:.1f} "
+        f"| {r['per_core']:.2f} x | {raw / r['per_core']:.2f} | {r['over']:.2f} "
+        f"| {100 * r['busy']:.0f} % |"
+        for r in rows
+    ]
+    lines += [
+        "",
+        (
+            f"The reference: {raw:.1f} x real time on one core. Parallel efficiency: "
+            f"{rows[1]['rate'] / rows[0]['rate']:.2f} x one worker's throughput."
+        ),
+    ]
+    return "\n".join(lines)
 
 
 if __name__ == "__main__":

@@ -137,6 +137,15 @@ def test_bench_json_has_the_promised_keys(tmp_path: Path) -> None:
     assert b["walk_over_raw"] == pytest.approx(b["physics_over_raw"] * b["walk_over_physics"])
 
 
+def test_bench_writes_its_scenarios_row_on_the_page(tmp_path: Path) -> None:
+    page = tmp_path / "page.md"
+    page.write_text("<!-- bench:start -->\n<!-- bench:end -->\n")
+    for _ in range(2):
+        assert main(["bench", "--seconds", "0.2", "--repeats", "1", "--page", str(page)]) == 0
+    rows = [line for line in page.read_text().splitlines() if line.startswith("| flat |")]
+    assert len(rows) == 1 and "0.2 s, median of 1" in rows[0] and "load" in rows[0]
+
+
 def test_bench_reference_keeps_its_physics_whatever_the_scene_says(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from biped_sim.experiments.ablation import ablation_table
-from biped_sim.experiments.markers import write_between_markers
+from biped_sim.experiments.markers import write_between_markers, write_row
 from biped_sim.robots.biped.metrics import (
     DOUBLE,
     LEFT,
@@ -107,3 +107,13 @@ def test_readme_tables_are_replaced_between_markers(tmp_path: Path) -> None:
     )
     with pytest.raises(ValueError, match="markers"):
         write_between_markers(readme, "walks", table)
+
+
+def test_a_row_replaces_its_own_and_joins_the_others(tmp_path: Path) -> None:
+    page = tmp_path / "page.md"
+    page.write_text("intro\n<!-- bench:start -->\n<!-- bench:end -->\n")
+    head = ["Caption.", "", "| scenario | x |", "|---|---|"]
+    for row in ("| flat | 1 |", "| uphill | 2 |", "| flat | 3 |"):
+        write_row(page, "bench", head, row)
+    body = "\n".join([*head, "| flat | 3 |", "| uphill | 2 |"])
+    assert page.read_text() == f"intro\n<!-- bench:start -->\n{body}\n<!-- bench:end -->\n"

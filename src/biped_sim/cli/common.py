@@ -102,6 +102,18 @@ def check_outputs(args: argparse.Namespace) -> None:
         check_pages(args, names)
 
 
+def add_page(sp: argparse.ArgumentParser, what: str) -> None:
+    """`--page [FILE]`: `what` in FILE, or without FILE in the page under ./docs holding the
+    markers (`page_for`)."""
+    sp.add_argument(
+        "--page",
+        nargs="?",
+        const="",
+        metavar="FILE",
+        help=f"{what} in FILE, or without FILE in the page under ./docs that holds them",
+    )
+
+
 def page_for(args: argparse.Namespace, name: str) -> Path:
     """The page a table's markers are written in: --page FILE, or with --page alone the
     marker's own page under ./docs (`markers.home`)."""

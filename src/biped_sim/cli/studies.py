@@ -7,14 +7,23 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import check_pages, say, sets, spec_markers, write_table
+from biped_sim.cli.common import (
+    add_page,
+    check_pages,
+    page_for,
+    say,
+    sets,
+    spec_markers,
+    write_table,
+)
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import check_output, write_json
 from biped_sim.settings import load_settings
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.bench import bench, report
+    from biped_sim.experiments.bench import TABLE_HEAD, bench, page_row, report
+    from biped_sim.experiments.markers import write_row
 
     rate_hz = load_settings(args.scenario, {"seconds": args.seconds})[1].rate_hz
     if args.seconds * rate_hz < 1.0:
@@ -27,6 +36,8 @@ def cmd_bench(args: argparse.Namespace) -> int:
     result = bench(args.scenario, args.seconds, args.repeats)
     if args.json:
         write_json(args.json, result)
+    if args.page is not None:
+        write_row(page_for(args, "bench"), "bench", TABLE_HEAD, page_row(result))
     say(args, report(result))
     return 0
 
@@ -234,14 +245,7 @@ def add_sweep(sub: Any) -> None:
         help="override a setting in every run (joins the spec's [set] table)",
     )
     sw.add_argument("--json", metavar="FILE", help="write the spec's analysis's data as JSON")
-    sw.add_argument(
-        "--page",
-        nargs="?",
-        const="",
-        metavar="FILE",
-        help="write the spec's analysis's table between its markers (named as the spec) in FILE, "
-        "or without FILE in the page under ./docs that holds them",
-    )
+    add_page(sw, "write the spec's analysis's table between its markers (named as the spec)")
     sw.add_argument("--marker", help="the markers' name (default: the spec's name)")
     sw.add_argument("--quiet", action="store_true", help="no progress bar")
     sw.set_defaults(func=cmd_sweep)
@@ -256,7 +260,8 @@ def add_bench(sub: Any) -> None:
     bn.add_argument("--seconds", type=float, default=10.0, help="simulated time per run [s]")
     bn.add_argument("--repeats", type=int, default=5, help="interleaved repetitions (median)")
     bn.add_argument("--json", metavar="FILE", help="write the benchmark as JSON")
-    bn.set_defaults(func=cmd_bench)
+    add_page(bn, "write the scenario's row of the table between the bench markers")
+    bn.set_defaults(func=cmd_bench, marker=None)
 
 
 def add_frontier(sub: Any) -> None:
@@ -267,14 +272,7 @@ def add_frontier(sub: Any) -> None:
         "torsion_cross and robust_* sweeps' results",
     )
     fr.add_argument("--out", default="out", metavar="DIR", help="the sweeps' --out (default: out/)")
-    fr.add_argument(
-        "--page",
-        nargs="?",
-        const="",
-        metavar="FILE",
-        help="replace each table between its markers in FILE, or without FILE in the page under "
-        "./docs that holds them",
-    )
+    add_page(fr, "replace each table between its markers")
     fr.set_defaults(func=cmd_frontier, marker=None)
 
 

@@ -30,6 +30,7 @@ from typing import Any
 
 import mujoco
 
+from biped_sim.experiments.markers import machine
 from biped_sim.settings import load_settings
 from biped_sim.sim.model import home_state, load_scene
 from biped_sim.sim.run import simulate
@@ -87,6 +88,7 @@ def bench(scenario_name: str = "flat", seconds: float = 10.0, repeats: int = 5) 
     timestep = build(scenario, controller)[0].model.opt.timestep
     reference = reference_model()
     raw, walk, recorded, physics = [], [], [], []
+    where = machine()  # the load before the runs
     with tempfile.TemporaryDirectory() as tmp:
         rrd = Path(tmp) / "bench.rrd"
         for _ in range(repeats):
@@ -119,13 +121,20 @@ def bench(scenario_name: str = "flat", seconds: float = 10.0, repeats: int = 5) 
         "recorded_over_raw": med["raw"] / med["recorded"],
         "physics_over_raw": med["raw"] / med["walk_physics"],
         "walk_over_physics": med["walk_physics"] / med["walk"],
+        "recorded_over_physics": med["walk_physics"] / med["recorded"],
+        "machine": where,
         "samples": samples,
     }
 
 
+def physics(ref: dict[str, Any]) -> str:
+    """The reference's physics as the reports name it: `0.5 ms, elliptic cones, impratio 100`."""
+    cone = getattr(ref["cone"], "name", ref["cone"]).removeprefix("mjCONE_").lower()
+    return f"{1000 * ref['timestep']:g} ms, {cone} cones, impratio {ref['impratio']:g}"
+
+
 def report(b: dict[str, Any]) -> str:
     """The benchmark as a few lines for the terminal."""
-    ref = b["reference"]
     rows = [
         ("reference", b["raw_realtime"], 1.0),
         ("walk", b["walk_realtime"], b["walk_over_raw"]),
@@ -135,11 +144,10 @@ def report(b: dict[str, Any]) -> str:
         f"{b['scenario']} / {b['controller']}: {b['seconds']:g} s simulated, median of "
         f"{b['repeats']}, timestep {1000 * b['timestep_s']:g} ms, control {b['control_rate_hz']:g} Hz"
     )
-    cone = ref["cone"].removeprefix("mjCONE_").lower()
-    physics = f"{1000 * ref['timestep']:g} ms, {cone} cones, impratio {ref['impratio']:g}"
     lines = [
         head,
-        f"reference: mj_step on the standing biped, {physics}",
+        b["machine"],
+        f"reference: mj_step on the standing biped, {physics(b['reference'])}",
         f"{'':<12} {'real time':>10} {'cost / ref':>11}",
     ]
     lines += [f"{n:<12} {rt:>9.1f}x {r:>10.2f}x" for n, rt, r in rows]
@@ -149,3 +157,32 @@ def report(b: dict[str, Any]) -> str:
         f"{b['walk_over_physics']:.2f}x its physics"
     )
     return "\n".join(lines)
+
+
+TABLE_HEAD = [
+    f"The reference: mj_step on the standing biped, {physics(REFERENCE_PHYSICS)}.",
+    "",
+    (
+        "| scenario | run | walk, real time | walk_over_raw | recorded_over_raw | physics_over_raw "
+        "| walk_over_physics | recorded_over_physics | machine |"
+    ),
+    "|---|---|---|---|---|---|---|---|---|",
+]
+"""The page's table (`biped-sim bench --page`): one row a scenario, each from its own run."""
+
+
+def page_row(b: dict[str, Any]) -> str:
+    """The benchmark as a row of `TABLE_HEAD`'s table."""
+    ratios = [
+        "walk_over_raw",
+        "recorded_over_raw",
+        "physics_over_raw",
+        "walk_over_physics",
+        "recorded_over_physics",
+    ]
+    return (
+        f"| {b['scenario']} | {b['seconds']:g} s, median of {b['repeats']} "
+        f"| {b['walk_realtime']:.1f} x | "
+        + " | ".join(f"{b[k]:.2f}" for k in ratios)
+        + f" | {b['machine']} |"
+    )

@@ -54,3 +54,31 @@ def home(name: str, docs: Path) -> Path:
             "repository's folder, or name the page: --page FILE)",
         )
     return found[0]
+
+
+def write_row(path: Path, name: str, head: list[str], row: str) -> None:
+    """Put `row` in the Markdown table between `path`'s `name` markers: in place of the row with
+    the same first cell, else after the others; `head` (the lines above the rows) replaces the
+    table's own."""
+    start, end, pattern = _markers(name)
+    found = pattern.search(path.read_text())
+    if found is None:
+        raise ValueError(f"no {start} ... {end} markers")
+    key = row.split(" | ")[0]
+    rows = [line for line in found.group(0).splitlines()[1:-1] if line.startswith("| ")]
+    rows = [row if line.split(" | ")[0] == key else line for line in rows if line not in head]
+    write_between_markers(path, name, "\n".join([*head, *rows, *([] if row in rows else [row])]))
+
+
+def machine() -> str:
+    """Where a timing was taken: the CPUs, the 1-minute load average, MuJoCo's and numba's
+    versions (a table of speeds holds one machine's)."""
+    import os
+
+    import mujoco
+    import numba
+
+    return (
+        f"{os.cpu_count()} CPUs, load {os.getloadavg()[0]:.1f}; "
+        f"mujoco {mujoco.__version__}, numba {numba.__version__}"
+    )
