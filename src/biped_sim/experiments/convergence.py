@@ -61,6 +61,10 @@ PERTURBATIONS: tuple[tuple[str, dict[str, Any]], ...] = (
 switches on thresholds), and how far they move each metric is the floor no physics can beat."""
 
 
+PUSH_S = (5.0, 0.1)
+"""[s] each push's start and duration (on flat ground)."""
+
+
 class Walk(_Settings):
     """A walk of the library: a scenario and its keys."""
 
@@ -70,7 +74,7 @@ class Walk(_Settings):
 
 
 class Push(_Settings):
-    """A push on flat ground at 5 s, for 0.1 s."""
+    """A push on flat ground (`PUSH_S`)."""
 
     name: str = Field(min_length=1)
     impulse_ns: list[float] = Field(min_length=3, max_length=3)  # [N s] world frame
@@ -114,7 +118,11 @@ def cases(plan: Library) -> list[tuple[str, str, Job]]:
         (w.name, "walk", (w.scenario, {"seconds": plan.walk_s} | w.set, None)) for w in plan.walks
     ]
     for p in plan.pushes:
-        push = {"push.impulse_ns": p.impulse_ns, "push.start_s": 5.0, "push.duration_s": 0.1}
+        push = {
+            "push.impulse_ns": p.impulse_ns,
+            "push.start_s": PUSH_S[0],
+            "push.duration_s": PUSH_S[1],
+        }
         out.append((p.name, "walk", ("flat", {"seconds": plan.push_s} | push, None)))
     for s in plan.stands:
         job = ("stand", {"seconds": plan.stand_s, "slope_deg": s.slope_deg}, None)

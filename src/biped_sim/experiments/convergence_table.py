@@ -5,7 +5,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from biped_sim.experiments.convergence import SAVING
+from biped_sim.experiments.convergence import PUSH_S, SAVING
+from biped_sim.experiments.two_link import RH_FRACTIONS
 
 
 def physics_label(p: dict[str, Any]) -> str:
@@ -29,6 +30,30 @@ COLUMNS = (
 """The table's deviation columns: key, header, format."""
 
 
+def library(out: dict[str, Any]) -> str:
+    """The study's cases and what judges them, as the sentences above its table."""
+    plan, tol = out["plan"], out["tolerances"]
+
+    def names(key: str) -> str:
+        return ", ".join(c["name"] for c in plan[key])
+
+    forces = "; ".join(f"({p['force_x_n']:g}, {p['force_z_n']:g}) N" for p in plan["postures"])
+    grid = len(plan["rh_kp"]) * len(RH_FRACTIONS)
+    return (
+        f"The library, {len(out['rows'][0]['cases'])} cases: walks of {plan['walk_s']:g} s "
+        f"({names('walks')}); pushes on flat ground at {PUSH_S[0]:g} s for {PUSH_S[1]:g} s, "
+        f"runs of {plan['push_s']:g} s ({names('pushes')}); standing {plan['stand_s']:g} s "
+        f"({names('stands')}); eq. (15)'s posture of the two-link model under (F_x, F_z) = "
+        f"{forces}, {plan['posture_s']:g} s each; its Routh-Hurwitz grid, {grid} runs of "
+        f"{plan['rh_s']:g} s ({len(plan['rh_kp'])} kp x {len(RH_FRACTIONS)} kf).\n\n"
+        f"Within tolerance: every case ends as the reference's does, and its steps are within "
+        f"{tol['steps']:g}, distance {tol['distance_pct']:g} %, clearance {tol['clearance_mm']:g} "
+        f"mm, CoP RMS {tol['cop_rms_mm']:g} mm, the eq. (15) angle and the standing tilt "
+        f"{tol['theta_deg']:g} deg of the reference's, or within its noise floor where that is "
+        f"wider: the reference's own spread over its reruns ({'; '.join(out['perturbations'])})."
+    )
+
+
 def study_table(out: dict[str, Any]) -> str:
     """The study as a Markdown table: the reference's noise floor, then one row per candidate
     with its largest deviations, and the choice."""
@@ -38,6 +63,8 @@ def study_table(out: dict[str, Any]) -> str:
         return " | ".join(format(dev.get(key, 0.0), fmt) for key, _, fmt in COLUMNS)
 
     lines = [
+        library(out),
+        "",
         "| physics | physics time [x ref] | outcomes as ref | "
         + " | ".join(h for _, h, _ in COLUMNS)
         + " | within |",
