@@ -239,8 +239,10 @@ def test_json_to_stdout_is_the_json_alone(here: Path, capsys: pytest.CaptureFixt
     assert json.loads(out)["stable"] is True and err.startswith("pendulum (model): p2 ")
     assert main([*RUN, "--set", "success.settle=false", "--json", "-"]) == 0
     out, err = capsys.readouterr()
-    assert json.loads(out)["sim_s"] == pytest.approx(0.05)
-    assert err.startswith("pendulum / pendulum: slope +0.0 deg, ok")
+    assert json.loads(out)["sim_s"] == pytest.approx(0.05) and json.loads(out)["set"] == {
+        "success.settle": False
+    }
+    assert err.startswith("pendulum / pendulum [success.settle=false]: slope +0.0 deg, ok")
     assert not (here / "-").exists()
 
 

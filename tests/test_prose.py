@@ -23,10 +23,13 @@ HELD = sorted(
         "attribution_paper.md",
         "attribution_tuned.md",
         "contacts.md",
+        "convergence.md",
         "figures.md",
         "frontier.md",
+        "performance.md",
         "robustness.md",
         "sagittal.md",
+        "scaling.md",
         "walking.md",
     )
 )
