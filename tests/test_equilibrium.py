@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import math
 
+import pages
 import pytest
 from conftest import run_scenario
 
 from biped_sim.experiments.pool import run_job
 from biped_sim.experiments.two_link import posture_job, posture_row
+from biped_sim.experiments.two_link_studies import posture_line
 from biped_sim.sim.model import G, PendulumParams
 
 pytestmark = (
@@ -31,6 +33,7 @@ def test_stationary_posture_of_eq15(pendulum_params: PendulumParams, fx: float, 
     assert row["theta_deg"] == pytest.approx(row["predicted_deg"], abs=5e-4)
     assert abs(row["ankle_torque_nm"]) < 5e-5
     assert abs(row["cop_mm"]) < 1e-3
+    assert posture_line(row) in pages.block("posture").splitlines()  # the claims page's line
 
 
 def test_eq2_settles_faster_than_eq1_after_a_force_step() -> None:

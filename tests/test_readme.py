@@ -197,6 +197,12 @@ def test_the_invariance_table_holds(runs: dict[str, Any], mode: str, marker: str
             assert abs(out[key][name] - value) <= band, (marker, cells[0], name, out[key][name])
 
 
+def transient_cells(cell: str) -> list[str]:
+    """A transients cell as its verdict and its four figures."""
+    verdict, single, double = cell.split("; ")
+    return [verdict, *single.split(", "), *double.split(", ")]
+
+
 def test_claim_3s_transients_hold(runs: dict[str, Any]) -> None:
     """docs, claims (claim 3 in the walk): the transients table's lines of walk.toml, of
     walk.toml with eq. (1) in every law and of paper.toml, from the same runs of the walks,
@@ -219,13 +225,20 @@ def test_claim_3s_transients_hold(runs: dict[str, Any]) -> None:
             flat, run_many([spec.job(r.overrides) for r in flat], None), strict=True
         )
     }
-    rows = {(cells[0], float(cells[1])): cells for cells in table("transients")}
+    slopes = [
+        float(c.split()[0]) for c in pages.block("transients").splitlines()[0].split("|")[2:-1]
+    ]
+    rows = {
+        (cells[0], slope): transient_cells(cell)
+        for cells in table("transients")
+        for slope, cell in zip(slopes, cells[1:], strict=True)
+    }
     assert len(picked) == 14 and picked.keys() <= rows.keys()
     for key, result in picked.items():
         cells, s = rows[key], result.summary
-        assert cells[2].startswith("walks") == s.success, (key, cells[2])
-        assert abs(float(cells[2].split()[-1]) - s.distance_m) <= 0.05 * s.distance_m, key
-        for cell, name in zip(cells[3:], TRANSIENTS, strict=True):
+        assert cells[0].startswith("walks") == s.success, (key, cells[0])
+        assert abs(float(cells[0].split()[-1]) - s.distance_m) <= 0.05 * s.distance_m, key
+        for cell, name in zip(cells[1:], TRANSIENTS, strict=True):
             assert abs(float(cell) - s.get(name)) <= 1.5, (key, name, s.get(name))
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pages
 import pytest
 from conftest import run_scenario
 
@@ -18,8 +19,18 @@ from biped_sim.control.stability import (
     linearisation,
     routh_hurwitz,
 )
-from biped_sim.experiments.pool import run_job
+from biped_sim.experiments.pool import run_job, run_many
 from biped_sim.experiments.two_link import RH_FRACTIONS, rh_job, rh_point, rh_row
+from biped_sim.experiments.two_link_studies import (
+    FORMS,
+    Load,
+    form_line,
+    form_row,
+    load_keys,
+    rh_line,
+    tuning_line,
+    tuning_row,
+)
 from biped_sim.sim.model import G, PendulumParams, load_scene
 
 pytestmark = (
@@ -86,6 +97,31 @@ def test_routh_hurwitz_agrees_with_simulation(
     assert row["settled"] is point["predicted"], (row["outcome"], row["fell_at_s"])
     if row["settled"]:
         assert abs(row["final_theta_deg"]) < 0.02
+
+
+def test_the_claims_pages_routh_hurwitz_tables_hold(pendulum_params: PendulumParams) -> None:
+    """The routh_hurwitz table's line of the paper's kp, kd, and its three gravity forms' lines
+    (sweeps/routh_hurwitz.toml), run again."""
+    points = [rh_point(pendulum_params, 10.0, 1.0, f) for f in RH_FRACTIONS]
+    forms = [("pendulum", {"seconds": 60.0, "gravity": g}, None) for g in FORMS.values()]
+    results = run_many([rh_job(p) for p in points] + forms)
+    block = pages.block("routh_hurwitz").splitlines()
+    rows = [rh_row(p, r) for p, r in zip(points, results, strict=False)]
+    assert rh_line(rows) in block
+    for name, result in zip(FORMS, results[len(points) :], strict=True):
+        assert form_line(form_row(pendulum_params, name, result)) in block
+
+
+@pytest.mark.parametrize("fz", [-25.0, -80.0])
+def test_the_claims_pages_tuning_table_holds(pendulum_params: PendulumParams, fz: float) -> None:
+    """Two lines of the tuning table (sweeps/tuning.toml), run again."""
+    case = Load(form="eq. (2)", fx=3.0, fz=fz)
+    fixed, tuned = (
+        run_job(("pendulum", load_keys(case, 30.0) | {"tuning.enabled": on}, None))
+        for on in (False, True)
+    )
+    line = tuning_line(tuning_row(pendulum_params, case, fixed, tuned))
+    assert line in pages.block("tuning").splitlines()
 
 
 def test_eq15_read_backwards_recovers_the_force(pendulum_params: PendulumParams) -> None:

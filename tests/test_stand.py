@@ -5,8 +5,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pages
 import pytest
 from conftest import run_scenario
+
+from biped_sim.experiments.standing import line, row
 
 pytestmark = (
     pytest.mark.slow
@@ -31,6 +34,8 @@ def test_biped_stands_still_for_30_s(slope_deg: float) -> None:
     # The torso ends 1.32 degree from the vertical on +-5 degrees, 3.91 on +-15 (+-0.05).
     tilt = {0.0: 0.0, 5.0: 1.32, 15.0: 3.91}[abs(slope_deg)]
     assert s.final.tilt_deg == pytest.approx(tilt, abs=0.05)
+    if slope_deg >= 0.0:  # the claims page's standing table (sweeps/standing.toml)
+        assert line(row(slope_deg, result)) in pages.block("standing").splitlines()
 
 
 def test_the_posture_adapts_to_the_slope() -> None:

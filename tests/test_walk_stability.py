@@ -7,6 +7,7 @@ import math
 
 import mujoco
 import numpy as np
+import pages
 import pytest
 
 from biped_sim.control.kinematics import LEFT, Kinematics, ankle, com, point_in, sole_frame
@@ -22,7 +23,8 @@ from biped_sim.control.walk.operating_point import (
 )
 from biped_sim.control.walk.stability import analyse, characteristic
 from biped_sim.control.walk.sway import sway_direction
-from biped_sim.experiments.held_phases import grid
+from biped_sim.experiments.held_phases import GRID_PAIRS, grid, held_line, held_row
+from biped_sim.experiments.phase_tables import tables
 from biped_sim.experiments.pool import run_job, run_many
 from biped_sim.experiments.replicas import Spread, replicas, spread
 from biped_sim.robots import load_robot
@@ -196,6 +198,16 @@ def test_the_windows_against_held_phases(phase: str, agree: int) -> None:
     wrong = [f for f, report, run in rows if report.stable and not run.settled]
     assert all(f <= 0.4 for f in wrong)
     assert sum(report.stable == run.settled for _, report, run in rows) == agree
+    table = [held_row(phase, f, report, run) for f, report, run in rows]  # the phases page's
+    n = len(table) // len(GRID_PAIRS[phase])
+    block = pages.block("held_phases").splitlines()
+    assert all(held_line(table[i : i + n]) in block for i in range(0, len(table), n))
+
+
+def test_the_phases_pages_tables_are_the_models() -> None:
+    """`biped-sim stability --page` writes what the page holds."""
+    for marker, table in tables(ROBOT, WALK).items():
+        assert pages.block(marker) == table, marker
 
 
 def test_tuning_keeps_kf_inside_the_window() -> None:

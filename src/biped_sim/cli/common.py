@@ -95,6 +95,10 @@ def check_outputs(args: argparse.Namespace) -> None:
         names = [args.marker or args.command]
         if args.command == "sweep":
             names = []  # its spec's markers, checked once the spec is loaded (`spec_markers`)
+        if args.command == "stability":
+            from biped_sim.experiments.phase_tables import MARKERS
+
+            names = list(MARKERS)
         if args.command == "frontier":
             from biped_sim.experiments.frontier import SUMMARIES, layouts
 

@@ -7,7 +7,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from biped_sim.cli.common import say, vector
+from biped_sim.cli.common import say, vector, write_table
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import write_json
@@ -39,6 +39,8 @@ def cmd_stability(args: argparse.Namespace) -> int:
     from biped_sim.control.stability import analyse, characteristic
     from biped_sim.sim.model import PendulumParams, load_scene
 
+    if args.page is not None:
+        return phase_tables(args)
     if args.phase:
         return walk_stability(args)
     if args.payload is not None:
@@ -78,6 +80,25 @@ def cmd_stability(args: argparse.Namespace) -> int:
         f"{'stable' if report.stable else 'UNSTABLE'} (stable kf window {lo:.4g} .. {hi:.4g} m/s), "
         f"theta_f {math.degrees(report.theta_f):+.3f} deg",
     )
+    return 0
+
+
+def phase_tables(args: argparse.Namespace) -> int:
+    """`biped-sim stability --page`: both walking phases' tables between their markers."""
+    from biped_sim.control.walk.settings import WalkController
+    from biped_sim.experiments.phase_tables import tables
+    from biped_sim.robots import load_robot
+
+    for flag in ("phase", "kp", "kd", "kf", "gravity", "force", "payload", "json"):
+        if getattr(args, flag) is not None:
+            raise ConfigError(f"--{flag}", None, "expected none with --page (the file's gains)")
+    controller, _ = stability_controller(
+        args, "double_support.balance", "walk", WalkController, "a 'walk' controller for --page"
+    )
+    made = tables(load_robot(), controller)
+    for marker, table in made.items():
+        say(args, f"{marker}:")
+        write_table(args, marker, table)
     return 0
 
 
@@ -159,4 +180,13 @@ def add_stability(sub: Any) -> None:
     st.add_argument("--force", help="external force FX,FY,FZ [N]")
     st.add_argument("--payload", type=float, help="[kg] on the torso, with --phase")
     st.add_argument("--json", metavar="FILE", help="write the analysis as JSON")
-    st.set_defaults(func=cmd_stability)
+    st.add_argument(
+        "--page",
+        nargs="?",
+        const="",
+        metavar="FILE",
+        help="write both walking phases' tables (the walk file's gains, its windows over an extra "
+        "mass) between their markers in FILE, or without FILE in the page under ./docs that "
+        "holds them",
+    )
+    st.set_defaults(func=cmd_stability, marker=None)

@@ -20,9 +20,12 @@ from biped_sim.experiments import (
     convergence_table,
     departures,
     frontier,
+    held_phases,
     invariance,
     speedup,
+    standing,
     transients,
+    two_link_studies,
     walks,
 )
 
@@ -81,6 +84,30 @@ class Study:
 STUDIES = {
     "convergence": Study(
         convergence.Library, convergence.study, convergence.rejudge, convergence_table.study_table
+    ),
+    "posture": Study(
+        two_link_studies.PosturePlan,
+        two_link_studies.posture_study,
+        two_link_studies.saved,
+        two_link_studies.posture_table,
+    ),
+    "routh_hurwitz": Study(
+        two_link_studies.RouthHurwitzPlan,
+        two_link_studies.rh_study,
+        two_link_studies.saved,
+        two_link_studies.rh_table,
+    ),
+    "tuning": Study(
+        two_link_studies.TuningPlan,
+        two_link_studies.tuning_study,
+        two_link_studies.saved,
+        two_link_studies.tuning_table,
+    ),
+    "standing": Study(
+        standing.StandingPlan, standing.study, two_link_studies.saved, standing.table
+    ),
+    "held_phases": Study(
+        held_phases.HeldPlan, held_phases.study, two_link_studies.saved, held_phases.held_table
     ),
 }
 """Every study by the name a spec gives."""

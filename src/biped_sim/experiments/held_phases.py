@@ -19,7 +19,9 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from pydantic import Field
 
+from biped_sim.config import _Settings
 from biped_sim.control.kinematics import HINGES, LEFT, RIGHT, SIDES
 from biped_sim.control.laws import gains_of
 from biped_sim.control.settings import Gains
@@ -33,7 +35,7 @@ from biped_sim.control.walk.stability import WalkStabilityReport, analyse
 from biped_sim.experiments.two_link import RH_FRACTIONS
 from biped_sim.robots import load_robot
 from biped_sim.robots.biped.metrics import CONTACT_N
-from biped_sim.settings import load_settings
+from biped_sim.settings import controller_file, load_settings
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS
 from biped_sim.sim.run import RunResult, simulate
@@ -197,3 +199,72 @@ def held_report(
     hip_swing (0), single support as `walk.stability.motion` has it."""
     swing = 0.0 if phase == "double" else None
     return analyse(robot, settings, phase, LEFT, gains=Gains(kp=kp, kd=kd, kf=kf), swing_rad=swing)
+
+
+class HeldPlan(_Settings):
+    """The controller file whose phases are held: the `[study]` table of sweeps/held_phases.toml."""
+
+    controller: str = Field(min_length=1)
+
+
+def study(plan: HeldPlan, workers: int | None = None) -> dict[str, Any]:
+    """Both phases' grids (`grid`), each run as a row (run here, one after another)."""
+    settings = controller_file(plan.controller, {})[0]
+    rows = [
+        held_row(phase, fraction, report, run)
+        for phase in GRID_PAIRS
+        for fraction, report, run in grid(settings, phase)
+    ]
+    return {"plan": plan.model_dump(mode="json"), "rows": rows}
+
+
+def held_row(
+    phase: WalkPhase, fraction: float, report: WalkStabilityReport, run: HeldRun
+) -> dict[str, Any]:
+    """A grid's triple: its prediction and its run."""
+    g = run.gains
+    return {"phase": phase, "kp": g.kp, "kd": g.kd, "kf": g.kf, "fraction": fraction} | {
+        "predicted": report.stable,
+        "settled": run.settled,
+        "fell_at_s": run.fell_at_s,
+        "ptp_deg": run.ptp_deg,
+        "off_deg": run.final_deg - math.degrees(report.point.q),
+        "edge_pct": 100.0 * run.edge,
+    }
+
+
+def held_cell(r: dict[str, Any]) -> str:
+    """A run's cell: ok, or how it failed (when it fell, how far it leaned off the operating
+    point, or its last second's peak-to-peak) and the share of the held time a sole stood on
+    its edge; `*` where eq. (24) says otherwise."""
+    if r["settled"]:
+        word = "ok"
+    elif r["fell_at_s"] is not None:
+        word = f"fell {r['fell_at_s']:.1f} s, {r['edge_pct']:.0f} %"
+    elif abs(r["off_deg"]) >= NEAR_DEG:
+        word = f"off {abs(r['off_deg']):.2g} deg, {r['edge_pct']:.0f} %"
+    else:
+        word = f"{r['ptp_deg']:.2g} deg p-p, {r['edge_pct']:.0f} %"
+    return word + ("" if r["settled"] is r["predicted"] else " *")
+
+
+def held_line(rows: list[dict[str, Any]]) -> str:
+    """A held-phase table's line: one phase's (kp, kd) runs in fraction order."""
+    r = rows[0]
+    agree = sum(x["settled"] is x["predicted"] for x in rows)
+    cells = " | ".join(map(held_cell, rows))
+    return f"| {r['phase']} | {r['kp']:g}, {r['kd']:g} | {cells} | {agree} of {len(rows)} |"
+
+
+def held_table(out: dict[str, Any]) -> str:
+    """A line per phase and (kp, kd), a column per kf (RH_FRACTIONS of the window from lo), and
+    each phase's agreement."""
+    rows, n = out["rows"], len(RH_FRACTIONS)
+    head = " | ".join(f"{f:g}" for f in RH_FRACTIONS)
+    lines = [f"| phase | kp, kd | {head} | agree |", "|---" * (n + 3) + "|"]
+    lines += [held_line(rows[i : i + n]) for i in range(0, len(rows), n)]
+    for phase in GRID_PAIRS:
+        mine = [r for r in rows if r["phase"] == phase]
+        agree = sum(r["settled"] is r["predicted"] for r in mine)
+        lines.append(f"| {phase} | all |{' |' * n} {agree} of {len(mine)} |")
+    return "\n".join(lines)

@@ -75,7 +75,7 @@ def saved_study(path: Path, spec: StudySpec) -> dict[str, Any]:
         raise ConfigError(str(path), None, f"cannot read it ({e.strerror})") from None
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
         raise ConfigError(str(path), None, f"expected a study's JSON ({e})") from None
-    if not isinstance(out, dict) or not {"plan", "rows", "replicas"} <= out.keys():
+    if not isinstance(out, dict) or not {"plan", "rows"} <= out.keys():
         raise ConfigError(str(path), None, "expected a study written by `biped-sim sweep`")
     if out["plan"] != spec.plan.model_dump(mode="json"):
         raise ConfigError(

@@ -22,7 +22,8 @@ FIGURES = TRANSIENTS
 
 
 def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
-    """A line per variant and slope, in the spec's order: the verdict and the four figures."""
+    """A line per variant in the spec's order, a column per slope: each run's verdict and its
+    four figures."""
     from biped_sim.experiments.analyses import Analysed
 
     data = [
@@ -30,12 +31,18 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
         | {k: r[k] for k in FIGURES}
         for r in rows
     ]
-    head = (
-        f"| variant | slope [deg] | {spec.fixed['seconds']:g} s walk | SS first 0.1 s [mm] "
-        "| SS rest [mm] | DS first 0.1 s [mm] | DS rest [mm] |"
-    )
-    lines = [head, "|---|---|---|---|---|---|---|"]
-    for d in data:
-        figures = " | ".join(num(d[k], ".1f") for k in FIGURES)
-        lines.append(f"| {d['variant']} | {d['slope_deg']:+g} | {d['verdict']} | {figures} |")
+    slopes = sorted({d["slope_deg"] for d in data})
+    by = {(d["variant"], d["slope_deg"]): d for d in data}
+    head = " | ".join(f"{s:+g} deg" for s in slopes)
+    walk = f"{spec.fixed['seconds']:g} s walk [m]; SS first 0.1 s, rest; DS first 0.1 s, rest [mm]"
+    lines = [f"| variant ({walk}) | {head} |", "|---" * (1 + len(slopes)) + "|"]
+    for variant in spec.variants:
+        cells = [cell_text(by[(variant, s)]) for s in slopes]
+        lines.append(f"| {variant} | {' | '.join(cells)} |")
     return Analysed("\n".join(lines), {"rows": data})
+
+
+def cell_text(d: dict[str, Any]) -> str:
+    """A run's cell: its verdict; single support's first 0.1 s and rest, double support's [mm]."""
+    ss, ss_rest, ds, ds_rest = (num(d[k], ".1f") for k in FIGURES)
+    return f"{d['verdict']}; {ss}, {ss_rest}; {ds}, {ds_rest}"
