@@ -15,7 +15,9 @@ import pages
 import pytest
 
 RESULTS = pages.DOCS / "results"
-HELD = sorted(RESULTS / name for name in ("contacts.md", "figures.md", "walking.md"))
+HELD = sorted(
+    RESULTS / name for name in ("claims.md", "contacts.md", "figures.md", "phases.md", "walking.md")
+)
 """The pages held so far; every results page joins as its prose is made to follow its tables."""
 WORDS = 1500
 GENERATED = re.compile(r"<!-- ([\w-]+):start -->\n(.*?)\n<!-- \1:end -->", re.DOTALL)
