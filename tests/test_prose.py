@@ -36,6 +36,9 @@ HELD = sorted(
     )
 )
 """The pages held so far; every results page joins as its prose is made to follow its tables."""
+STATED = sorted(pages.DOCS / name for name in ("model/departures.md", "model/robot.md"))
+"""The other pages held to the numbers rule (a guide or a model page has no word limit); each
+joins as its prose states only its tables' numbers, code, and links to the results."""
 WORDS = 1500
 GENERATED = re.compile(r"<!-- ([\w-]+):start -->\n(.*?)\n<!-- \1:end -->", re.DOTALL)
 NOT_PROSE = [
@@ -92,6 +95,6 @@ def test_a_results_page_is_concise(page: Path) -> None:
     assert len(page.read_text().split()) <= WORDS
 
 
-@pytest.mark.parametrize("page", HELD, ids=lambda p: p.name)
+@pytest.mark.parametrize("page", HELD + STATED, ids=lambda p: p.name)
 def test_every_number_of_the_prose_is_in_a_table(page: Path) -> None:
     assert unheld(page) == []
