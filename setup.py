@@ -1,5 +1,5 @@
 """setuptools' build with one step more: a wheel ships the compiled functions a run needs
-(`biped_sim.jit`, `python -m biped_sim.jit`), compiled while it builds where the build can
+(`biped_sim.jit`, `python -m biped_sim.precompile`), compiled while it builds where the build can
 import the package's dependencies (`pip wheel --no-build-isolation`); elsewhere it says so and
 ships none, and the first run compiles them."""
 
@@ -24,7 +24,7 @@ class BuildPy(build_py):
         if subprocess.run(probe, check=False, env=env, capture_output=True).returncode:
             print("biped_sim: no compiled functions shipped (the build lacks the dependencies)")
             return
-        compile_ = [sys.executable, "-m", "biped_sim.jit", str(lib / "biped_sim" / "_compiled")]
+        compile_ = [sys.executable, "-m", "biped_sim.precompile", str(lib / "biped_sim" / "_compiled")]
         subprocess.run(compile_, check=True, env=env)
 
 

@@ -8,8 +8,8 @@ function's own file only, not of the functions it calls from other modules, whic
 into it (numba issue #1833), nor of the globals it froze in (the motor order read from the
 model, say). The folder is `BIPED_SIM_NUMBA_CACHE` if set, else `_compiled/` in the package
 where that is writable, else the user's cache folder, first filled from the package's own
-`_compiled/` (a wheel ships the functions a run needs compiled, `python -m biped_sim.jit`:
-then a read-only install does not compile either). The code is compiled for numba's `generic`
+`_compiled/` (a wheel ships the functions a run needs compiled, `biped_sim.precompile`: then a
+read-only install does not compile either). It imports nothing of the package. The code is compiled for numba's `generic`
 CPU unless `NUMBA_CPU_NAME` says otherwise (`biped_sim/__init__.py`), so that it loads on any
 x86-64 machine; the numbers are the same either way (tests/test_same_numbers.py).
 """
@@ -160,61 +160,3 @@ power = cast(Callable[[float, float], float], _pow)
 """x ** y as Python computes it, C's `pow`, in compiled functions: numba multiplies integer
 exponents out, and LLVM rewrites pow(x, 2.0) as x * x, which rounds differently (glibc's pow is
 within 0.52 ulp)."""
-
-
-WARM_UP = (
-    ("flat", {"seconds": 0.05}),  # the walk's compiled period
-    ("flat", {"seconds": 0.05, "tuning.enabled": True, "noise_n": 1.0}),  # its gain keeping
-    ("flat", {"seconds": 0.05, "faults": [{"cell": 0, "kind": "dead"}]}),  # the Python loop
-    ("stand", {"seconds": 0.05}),
-    ("pendulum", {"seconds": 0.05}),
-    ("pendulum", {"seconds": 0.05, "tuning.enabled": True}),
-)
-"""Short runs that compile what the shipped scenarios' runs use (`main`)."""
-
-
-def main(argv: list[str] | None = None) -> int:
-    """`python -m biped_sim.jit FOLDER`: compile `WARM_UP`'s functions into FOLDER/`cache_key()`
-    (a wheel's `_compiled/`, setup.py); a run then loads them instead of compiling."""
-    args = sys.argv[1:] if argv is None else argv
-    if len(args) != 1:
-        print("usage: python -m biped_sim.jit FOLDER", file=sys.stderr)
-        return 2
-    os.environ[CACHE_ENV] = str(Path(args[0]) / cache_key())
-    cache_root.cache_clear()
-    from biped_sim.settings import load_settings
-    from biped_sim.sim.run import simulate
-
-    for scenario, overrides in WARM_UP:
-        simulate(*load_settings(scenario, overrides)[:2])
-    drive()
-    print(f"biped_sim.jit: compiled into {cache_root()}")
-    return 0
-
-
-def drive() -> None:
-    """A few periods driven by torques (the Gymnasium environment's step), float32 (its
-    action space's) and float64."""
-    import numpy as np
-
-    from biped_sim.settings import load_settings
-    from biped_sim.sim.periods import Boxed, Recording, observed
-    from biped_sim.sim.stepper import Stepper, build
-
-    plant, _, robot = build(*load_settings("flat", {"seconds": 0.01})[:2])
-    stepper = Stepper(plant, robot.rate_hz)
-    plant.start_recording(0)
-    empty = np.empty((0, 0))
-    periods = stepper.periods(Recording(np.empty(4), empty, empty, plant.flat, empty))
-    if periods is None:
-        return
-    boxed = Boxed(periods)
-    time = observed(boxed, 0)
-    for dtype in (np.float32, np.float64):
-        time = stepper.drive(boxed, np.zeros(plant.model.nu, dtype), robot.torque_limits, time)
-
-
-if __name__ == "__main__":  # the package's module, not this copy, holds the cache's state
-    import importlib
-
-    raise SystemExit(importlib.import_module("biped_sim.jit").main())
