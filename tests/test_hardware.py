@@ -6,15 +6,21 @@ tests/test_readme.py)."""
 from __future__ import annotations
 
 import math
+import re
+from typing import Any
 
 import mujoco
 import numpy as np
+import pages
 import pytest
-from test_readme import table, within
+from test_readme import NUMBER, table, within
 
 from biped_sim.api import load_scenario
-from biped_sim.experiments.pool import run_job
-from biped_sim.paths import ROBOT_DIR
+from biped_sim.experiments import real
+from biped_sim.experiments.frontier import cell
+from biped_sim.experiments.pool import figures, run_job, run_many
+from biped_sim.experiments.sweep_spec import Run, SweepSpec, load_spec
+from biped_sim.paths import ROBOT_DIR, SWEEP_DIR
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.scenario import Hardware
 from biped_sim.sim.actuators import driven_joints
@@ -204,7 +210,7 @@ def test_the_sensor_keys_reach_the_observation() -> None:
 
 
 def test_geared_with_a_2ms_latency_walks_as_the_readme_says() -> None:
-    """The the docs' `walks-real` row for flat ground without noise: 60 s, geared, 2 ms."""
+    """The docs' `walks-real` row for flat ground without noise: 60 s, geared, 2 ms."""
     cells = next(c for c in table("walks-real") if c[:2] == ["+0", "no noise, 25 Hz filter"])
     sets = {"hardware.actuators": "geared", "hardware.latency_s": 0.002}
     s = run_job(("flat", sets, None)).summary
@@ -216,3 +222,56 @@ def test_geared_with_a_2ms_latency_walks_as_the_readme_says() -> None:
         "CoP RMS": within(cells[9], s.cop_ds_rms_mm, 1.5),
     }
     assert all(checks.values()), ([k for k, ok in checks.items() if not ok], s)
+
+
+def same_cell(readme: str, now: str) -> bool:
+    """A run's cell (`frontier.cell`) as the page states it and as it reads now: the same words,
+    the distance within 5 % or the fall within 0.5 s (the bands of tests/test_frontier.py)."""
+    words = [re.sub(NUMBER, "#", c) for c in (readme, now)]
+    was, got = (float(re.findall(NUMBER, c)[0]) for c in (readme, now))
+    band = 0.5 if now.startswith("fell") else 0.05 * abs(got)
+    return words[0] == words[1] and abs(got - was) <= band
+
+
+def picked(spec: SweepSpec, wanted: list[dict[str, Any]]) -> list[Run]:
+    """The spec's runs whose swept values include one of `wanted`'s, in `wanted`'s order."""
+    return [r for w in wanted for r in spec.runs() if w.items() <= r.params.items()]
+
+
+def test_the_keys_alone_where_they_break_it_hold() -> None:
+    """The docs' `real` table (each key alone, 60 s on flat ground): twice the armature, which
+    drifts, and 12 ms of latency, which falls, read as the table's entries for them, their steps
+    within 2."""
+    spec = load_spec(SWEEP_DIR / "real.toml")
+    runs = picked(spec, [{"variant": "geared, armature x2"}, {"variant": "latency 12 ms"}])
+    lines = {cells[0].split(",")[0].strip("`"): cells[-1] for cells in table("real")}
+    for run, result in zip(runs, run_many([spec.job(r.overrides) for r in runs]), strict=True):
+        key = real.swept(run.overrides)
+        assert key is not None, run
+        fmt, unit = real.VALUES[key]
+        value = fmt(getattr(spec.settings(run.overrides)[0].hardware, key)) + unit
+        entry = next(e for e in lines[key].split("; ") if e.startswith(f"{value}: "))
+        now = figures(result)
+        steps = int(re.search(r"\((\d+) steps?", entry)[1])  # type: ignore[index]
+        assert same_cell(entry[len(value) + 2 : entry.rindex(" (")], cell(now)), (entry, now)
+        assert abs(now["steps"] - steps) <= 2, (entry, now)
+
+
+def test_the_keys_together_on_the_geared_drives_hold() -> None:
+    """The docs' `real_geared` table: 4096 counts downhill, which falls, and with the sampled
+    load cells on flat ground, which walks."""
+    spec = load_spec(SWEEP_DIR / "real_geared.toml")
+    runs = picked(
+        spec,
+        [
+            {"variant": "4096 encoder counts", "slope": -5.0, "noise": 0.0},
+            {"variant": "4096 counts, 500 Hz, 12 bits", "slope": 0.0, "noise": 0.0},
+        ],
+    )
+    heads = [c.strip() for c in pages.block("real_geared").splitlines()[0].strip("|").split("|")]
+    lines = {
+        cells[0]: dict(zip(heads[1:], cells[1:], strict=True)) for cells in table("real_geared")
+    }
+    for run, result in zip(runs, run_many([spec.job(r.overrides) for r in runs]), strict=True):
+        readme = lines[run.params["variant"]][real.ground(run.params["slope"], run.params["noise"])]
+        assert same_cell(readme, cell(figures(result))), (readme, result.summary)

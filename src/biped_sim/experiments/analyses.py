@@ -21,6 +21,7 @@ from biped_sim.experiments import (
     departures,
     frontier,
     invariance,
+    real,
     speedup,
     transients,
     walks,
@@ -63,6 +64,8 @@ ANALYSES = {
     "speedup": Analysis(speedup.tabulate),
     "transients": Analysis(transients.tabulate, figures=transients.FIGURES),
     "frontier": Analysis(frontier.tabulate, laid_out=True),
+    "real": Analysis(real.tabulate_alone),
+    "real_geared": Analysis(real.tabulate_geared),
 }
 """Every analysis by the name a spec gives."""
 
