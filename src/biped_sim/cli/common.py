@@ -97,9 +97,9 @@ def check_outputs(args: argparse.Namespace) -> None:
         if args.command == "sweep":
             names = []  # its spec's markers, checked once the spec is loaded (`spec_markers`)
         if args.command == "frontier":
-            from biped_sim.experiments.frontier import REACH, SUMMARIES, layouts
+            from biped_sim.experiments.frontier import REACHES, SUMMARIES, layouts
 
-            names = [*layouts(), *SUMMARIES, REACH]
+            names = [*layouts(), *SUMMARIES, *REACHES]
         check_pages(args, names)
 
 

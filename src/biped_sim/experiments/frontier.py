@@ -258,12 +258,14 @@ def tables(results: Path) -> dict[str, str]:
         parts = tabulate(spec, _rows(results, spec)).parts
         out |= parts or {}
     out |= {marker: summary(results, variant, specs) for marker, variant in SUMMARIES.items()}
-    return out | {REACH: reach(results, [specs[name] for name in REACHED])}
+    reached = [specs[name] for name in REACHED]
+    return out | {marker: reach(results, reached, variant) for marker, variant in REACHES.items()}
 
 
-REACH, REACHED = "frontier-reach", ("frontier_slopes", "frontier_friction")
-"""The marker of the table of each file's reach, and the specs of one swept key (besides the
-file) whose reach it states."""
+REACHES = {"frontier-reach": "ideal", "frontier-reach-geared": "geared, 2 ms"}
+"""The tables of each file's reach, by variant."""
+REACHED = ("frontier_slopes", "frontier_friction")
+"""The specs of one swept key (besides the file) whose reach the tables state."""
 
 
 def spans(values: list[str], walked: list[bool]) -> str:
@@ -279,13 +281,13 @@ def spans(values: list[str], walked: list[bool]) -> str:
     return ", ".join(out) or "none"
 
 
-def reach(results: Path, specs: list[SweepSpec]) -> str:
+def reach(results: Path, specs: list[SweepSpec], variant: str) -> str:
     """The values of each spec's swept key at which every run of a file walks, a column per
-    spec (its key), a line per file, on the ideal robot."""
+    spec (its key), a line per file, on `variant`."""
     columns = []
     for spec in specs:
         assert spec.table is not None, f"{spec.path}: no [table]"
-        rows = _variant(_rows(results, spec), "ideal")
+        rows = _variant(_rows(results, spec), variant)
         lines, values, found = grouped(rows, ["controller"], spec.table.down)
         heads = [label(_value(v)) for v in values]
         ok = {
