@@ -25,6 +25,8 @@ HELD = sorted(
         "contacts.md",
         "figures.md",
         "frontier.md",
+        "frontier_geared.md",
+        "realism.md",
         "robustness.md",
         "sagittal.md",
         "walking.md",
