@@ -101,9 +101,9 @@ def check_outputs(args: argparse.Namespace) -> None:
 
             names = list(MARKERS)
         if args.command == "frontier":
-            from biped_sim.experiments.frontier import REACH, SUMMARIES, layouts
+            from biped_sim.experiments.frontier import REACHES, SUMMARIES, layouts
 
-            names = [*layouts(), *SUMMARIES, REACH]
+            names = [*layouts(), *SUMMARIES, *REACHES]
         check_pages(args, names)
 
 

@@ -22,6 +22,7 @@ from biped_sim.experiments import (
     frontier,
     held_phases,
     invariance,
+    real,
     speedup,
     standing,
     transients,
@@ -66,6 +67,8 @@ ANALYSES = {
     "speedup": Analysis(speedup.tabulate),
     "transients": Analysis(transients.tabulate, figures=transients.FIGURES),
     "frontier": Analysis(frontier.tabulate, laid_out=True),
+    "real": Analysis(real.tabulate_alone),
+    "real_geared": Analysis(real.tabulate_geared),
 }
 """Every analysis by the name a spec gives."""
 
