@@ -15,29 +15,8 @@ import pages
 import pytest
 
 RESULTS = pages.DOCS / "results"
-HELD = sorted(
-    RESULTS / name
-    for name in (
-        "ablation.md",
-        "attribution.md",
-        "attribution_paper.md",
-        "attribution_tuned.md",
-        "claims.md",
-        "contacts.md",
-        "convergence.md",
-        "figures.md",
-        "frontier.md",
-        "frontier_geared.md",
-        "performance.md",
-        "phases.md",
-        "realism.md",
-        "robustness.md",
-        "sagittal.md",
-        "scaling.md",
-        "walking.md",
-    )
-)
-"""The pages held so far; every results page joins as its prose is made to follow its tables."""
+HELD = sorted(RESULTS.glob("*.md"))
+"""Every results page (a data page of tables, the frontier's cells, is a reference page)."""
 STATED = sorted(pages.DOCS / name for name in ("model/departures.md", "model/robot.md"))
 """The other pages held to the numbers rule (a guide or a model page has no word limit); each
 joins as its prose states only its tables' numbers, code, and links to the results."""
