@@ -112,9 +112,10 @@ class BipedSummary(Summary):
                 f"saturation {100 * self.saturation:.2f} %",
             ]
             if math.isfinite(self.cop_ds_rms_mm):
+                lag = self.cop_ds_lag_ms
                 parts.append(
-                    f"double-support CoP error {self.cop_ds_rms_mm:.1f} mm RMS, "
-                    f"lag {self.cop_ds_lag_ms:+.0f} ms"
+                    f"double-support CoP error {self.cop_ds_rms_mm:.1f} mm RMS"
+                    + (f", lag {lag:+.0f} ms" if math.isfinite(lag) else "")
                 )
             return parts
         f = self.final
