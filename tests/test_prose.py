@@ -17,7 +17,21 @@ import pytest
 RESULTS = pages.DOCS / "results"
 HELD = sorted(RESULTS.glob("*.md"))
 """Every results page (a data page of tables, the frontier's cells, is a reference page)."""
-STATED = sorted(pages.DOCS / name for name in ("model/departures.md", "model/robot.md"))
+STATED = sorted(
+    pages.DOCS / name
+    for name in (
+        "guide/controllers.md",
+        "guide/gymnasium.md",
+        "guide/judging.md",
+        "guide/recordings.md",
+        "guide/report.md",
+        "guide/scenarios.md",
+        "guide/sweeps.md",
+        "guide/tuning.md",
+        "model/departures.md",
+        "model/robot.md",
+    )
+)
 """The other pages held to the numbers rule (a guide or a model page has no word limit); each
 joins as its prose states only its tables' numbers, code, and links to the results."""
 WORDS = 1500
