@@ -186,7 +186,7 @@ def test_the_faq_names_what_the_code_does() -> None:
     text = (GUIDE / "faq.md").read_text()
     outcomes = text.split('## What "fell"', 1)[1].split("\n## ", 1)[0]
     assert set(re.findall(r"^- `(\w+)`:", outcomes, re.MULTILINE)) == set(run.OUTCOMES)
-    codes = re.findall(r"^\| (\d+) \|", text, re.MULTILINE)
+    codes = re.findall(r"^\| `(\d+)` \|", text, re.MULTILINE)
     assert codes == ["0", "1", "2", "130"]
     assert all(re.search(rf"\b{c} ", biped_sim.cli.__doc__ or "") for c in codes)
     assert f"`{run.COMPILING}`" in " ".join(text.split())
@@ -194,4 +194,6 @@ def test_the_faq_names_what_the_code_does() -> None:
     assert "`src/biped_sim/_compiled/`" in text and f"`{jit.CACHE_ENV}`" in text
     assert "apt-get install libosmesa6" in display.INSTALL_HINT and "libosmesa6" in text
     assert rerun_viewer.HOST == "127.0.0.1" and f"`{rerun_viewer.HOST}`" in text
-    assert f"{rerun_viewer.WEB_PORT} by default" in text and f"on {rerun_viewer.GRPC_PORT}" in text
+    assert (
+        f"`{rerun_viewer.WEB_PORT}` by default" in text and f"on `{rerun_viewer.GRPC_PORT}`" in text
+    )

@@ -8,6 +8,7 @@ comments, link targets and image paths, and a reference by number (eq. (1), clai
 
 from __future__ import annotations
 
+import ast
 import re
 from pathlib import Path
 
@@ -20,7 +21,11 @@ HELD = sorted(RESULTS.glob("*.md"))
 STATED = sorted(
     pages.DOCS / name
     for name in (
+        "guide/add_controller.md",
+        "guide/add_robot.md",
+        "guide/add_scenario.md",
         "guide/controllers.md",
+        "guide/faq.md",
         "guide/gymnasium.md",
         "guide/judging.md",
         "guide/recordings.md",
@@ -28,8 +33,10 @@ STATED = sorted(
         "guide/scenarios.md",
         "guide/sweeps.md",
         "guide/tuning.md",
+        "index.md",
         "model/departures.md",
         "model/robot.md",
+        "reference/glossary.md",
     )
 )
 """The other pages held to the numbers rule (a guide or a model page has no word limit); each
@@ -93,3 +100,32 @@ def test_a_results_page_is_concise(page: Path) -> None:
 @pytest.mark.parametrize("page", HELD + STATED, ids=lambda p: p.name)
 def test_every_number_of_the_prose_is_in_a_table(page: Path) -> None:
     assert unheld(page) == []
+
+
+def constants() -> dict[str, list[object]]:
+    """The package's module-level constants (`NAME = literal`), each name's values."""
+    found: dict[str, list[object]] = {}
+    for path in (pages.ROOT / "src" / "biped_sim").rglob("*.py"):
+        for node in ast.parse(path.read_text()).body:
+            targets = node.targets if isinstance(node, ast.Assign) else []
+            for target in targets:
+                if isinstance(target, ast.Name) and target.id.isupper():
+                    try:
+                        found.setdefault(target.id, []).append(ast.literal_eval(node.value))
+                    except ValueError:
+                        pass
+    return found
+
+
+CONSTANT = re.compile(r"`(?:[\w.]+\.)?([A-Z][A-Z0-9_]+) = ([^`]+)`")
+
+
+def test_a_constant_a_page_quotes_is_the_codes() -> None:
+    """`FALLEN_RAD = 0.6` on a page is the value in the code, so a quoted threshold cannot drift."""
+    known, quoted = constants(), 0
+    for page in pages.pages():
+        for name, value in CONSTANT.findall(page.read_text()):
+            if name in known:
+                quoted += 1
+                assert ast.literal_eval(value) in known[name], (page.name, name, value)
+    assert quoted >= 5
