@@ -19,28 +19,11 @@ RESULTS = pages.DOCS / "results"
 HELD = sorted(RESULTS.glob("*.md"))
 """Every results page (a data page of tables, the frontier's cells, is a reference page)."""
 STATED = sorted(
-    pages.DOCS / name
-    for name in (
-        "guide/add_controller.md",
-        "guide/add_robot.md",
-        "guide/add_scenario.md",
-        "guide/controllers.md",
-        "guide/faq.md",
-        "guide/gymnasium.md",
-        "guide/judging.md",
-        "guide/recordings.md",
-        "guide/report.md",
-        "guide/scenarios.md",
-        "guide/sweeps.md",
-        "guide/tuning.md",
-        "index.md",
-        "model/departures.md",
-        "model/robot.md",
-        "reference/glossary.md",
-    )
+    [*pages.DOCS.glob("guide/*.md"), *pages.DOCS.glob("reference/*.md")]
+    + [pages.DOCS / n for n in ("index.md", "gallery.md", "model/departures.md", "model/robot.md")]
 )
-"""The other pages held to the numbers rule (a guide or a model page has no word limit); each
-joins as its prose states only its tables' numbers, code, and links to the results."""
+"""The other pages held to the numbers rule, without the word limit: every guide and reference
+page, the landing page and the gallery, and the model pages as they join."""
 WORDS = 1500
 GENERATED = re.compile(r"<!-- ([\w-]+):start -->\n(.*?)\n<!-- \1:end -->", re.DOTALL)
 NOT_PROSE = [
