@@ -41,4 +41,5 @@ def test_the_summary_is_json_and_get_is_none_for_another_robots_field() -> None:
     assert set(data["final"]) == {"theta_deg", "ankle_torque_nm", "cop_mm"}
     json.dumps(data)
     assert s.get("steps") is None and s.get("settling_s") == s.settling_s
+    assert s.get("steps", 0) == 0 and s.get("settling_s", 0) == s.settling_s  # a mapping's get
     assert s.get("report") is None  # a method is not a field

@@ -59,10 +59,11 @@ class Summary:
         """The summary as JSON-ready values, fields in order."""
         return dataclasses.asdict(self)
 
-    def get(self, name: str) -> Any:
-        """Field `name`, None where this robot's summary has no such field (a results file's
-        column of another robot's figure)."""
-        return getattr(self, name) if name in {f.name for f in dataclasses.fields(self)} else None
+    def get(self, name: str, default: Any = None) -> Any:
+        """Field `name`, as a mapping's `get`: `default` where this robot's summary has no such
+        field (a results file's column of another robot's figure)."""
+        fields = {f.name for f in dataclasses.fields(self)}
+        return getattr(self, name) if name in fields else default
 
     def missed(self, criterion: Any) -> list[str]:
         """The parts of the scenario's success criterion a run that did not fall missed."""
