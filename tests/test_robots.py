@@ -9,9 +9,18 @@ import typing
 import mujoco
 import pytest
 
+from biped_sim.api import load_scenario
 from biped_sim.errors import ConfigError
 from biped_sim.paths import ROBOT_DIR
-from biped_sim.robots import ROBOTS, cell_names, load_robot, plant_class, robot_check, robot_judge
+from biped_sim.robots import (
+    ROBOTS,
+    cell_names,
+    load_robot,
+    plant_class,
+    register_robot,
+    robot_check,
+    robot_judge,
+)
 from biped_sim.scenario import Scenario
 from biped_sim.sim.model import load_scene
 from biped_sim.sim.plant import Plant
@@ -48,3 +57,12 @@ def test_a_robots_checks_run_on_its_scenarios_only() -> None:
     planar = Scenario(model="pendulum", controller="pendulum", seconds=1.0, cross_slope_deg=5.0)
     with pytest.raises(ConfigError, match="cross_slope_deg: expected 0 for the planar pendulum"):
         robot_check("pendulum")(planar, "pendulum.toml")
+
+
+def test_a_registered_robot_is_a_scenarios_model(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A scenario's `model` is checked against `ROBOTS`, which `register_robot` extends."""
+    with pytest.raises(ConfigError, match="model: expected 'pendulum' or 'biped'"):
+        load_scenario("pendulum", {"model": "twin"})
+    monkeypatch.setitem(ROBOTS, "twin", ROBOTS["pendulum"])
+    register_robot("twin", ROBOTS["pendulum"])
+    assert Scenario(model="twin", controller="pendulum", seconds=1.0).model == "twin"

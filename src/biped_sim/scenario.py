@@ -6,10 +6,12 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field
+from pydantic import Field, field_validator
+from pydantic_core import PydanticCustomError
 
 from biped_sim.config import _Settings
 from biped_sim.errors import ConfigError
+from biped_sim.robots import ROBOTS
 
 MAX_SLOPE_DEG = 30.0  # [deg] beyond what the robot walks (docs: robustness)
 
@@ -134,7 +136,7 @@ def load_cell_hold(hardware: Hardware, rate_hz: float, source: str) -> int:
 class Scenario(_Settings):
     """What is simulated."""
 
-    model: Literal["pendulum", "biped"]  # the robot (robots/)
+    model: str  # the robot: a name in `robots.ROBOTS` (robots/)
     controller: str = Field(min_length=1)  # name in controllers/ or a path
     seconds: float = Field(gt=0.0, le=600.0)  # [s] simulated time
     slope_deg: float = Field(0.0, ge=-MAX_SLOPE_DEG, le=MAX_SLOPE_DEG)  # [deg], + rises toward +x
@@ -160,6 +162,15 @@ class Scenario(_Settings):
     success: Success = Success()
     physics: Physics = Physics()
     hardware: Hardware = Hardware()
+
+    @field_validator("model")
+    @classmethod
+    def _a_robot(cls, model: str) -> str:
+        """`model` names a robot of `robots.ROBOTS` (those shipped and any registered)."""
+        if model not in ROBOTS:
+            names = " or ".join(repr(name) for name in ROBOTS)
+            raise PydanticCustomError("robot", names)
+        return model
 
 
 RUN_FLAGS = {

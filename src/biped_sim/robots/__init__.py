@@ -46,7 +46,15 @@ ROBOTS = {
         "torso", "biped_sim.robots.biped.plant:BipedPlant", "biped_sim.robots.biped.judge"
     ),
 }
-"""Every robot, by the scenario's `model`."""
+"""Every robot, by the scenario's `model` (which is checked against it): the shipped ones and
+any `register_robot` adds."""
+
+
+def register_robot(name: str, kind: RobotKind) -> None:
+    """Add robot `name` (a scenario's `model = name`) with its parts."""
+    ROBOTS[name] = kind
+    plant_class.cache_clear()
+    robot_judge.cache_clear()
 
 
 @functools.cache
