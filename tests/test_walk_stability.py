@@ -232,19 +232,39 @@ def test_tuning_leaves_a_walk_bit_identical_where_kf_is_inside() -> None:
 
 
 FALLS = [  # docs, Frontier: (cell, (the first and last fall of its 8 replicas within 12 s [s]))
-    ({"payload_kg": 0.82, "slope_deg": -5.0}, (4.8, 5.5)),
     ({"slope_deg": -8.0}, (4.6, 10.9)),
     ({"slope_deg": 16.0}, (3.2, 4.1)),
+    ({"payload_kg": 0.82, "slope_deg": -5.0}, (4.8, 5.5)),
     (
         {"push.impulse_ns": [0.0, -1.5, 0.0], "push.start_s": 5.5, "push.duration_s": 0.1},
         (6.2, 6.2),
     ),
 ]
+HEAVY_FALLS = ((False, (3.4, 9.7)), (True, (3.4, 5.7)))
+"""1.0 kg on -5 degrees: (tuned, (the first and last fall of its 8 replicas within 12 s [s]))."""
+REPLICA_ROWS = [  # docs, the same numbers: its table's rows, FALLS's and HEAVY_FALLS's
+    "-8 degrees",
+    "+16 degrees",
+    "0.82 kg on -5 degrees",
+    "1.5 N s to the right at 5.5 s",
+    "1.0 kg on -5 degrees",
+    "the same, the walk's gain keeping on",
+]
+
+
+def test_the_reproducibility_page_states_the_falls_held_here() -> None:
+    """Its replicas' table (`replica-falls`) is FALLS and HEAVY_FALLS, which the tests below run."""
+    rows = [line.strip("|").split("|") for line in pages.block("replica-falls").splitlines()[2:]]
+    spans = [span for _, span in FALLS] + [span for _, span in HEAVY_FALLS]
+    assert [[c.strip() for c in row] for row in rows] == [
+        [label, f"fall at {a}-{b} s" if a != b else f"fall at {a} s"]
+        for label, (a, b) in zip(REPLICA_ROWS, spans, strict=True)
+    ]
 
 
 def test_tuning_changes_none_of_the_frontiers_falls() -> None:
     """docs, Frontier: the tuned default ends as the untuned one at the frontier's cells that
-    fall early (0.82 kg on -5 degrees, slopes -8 and +16, 1.5 N s to the right at 5.5 s): each
+    fall early (slopes -8 and +16, 0.82 kg on -5 degrees, 1.5 N s to the right at 5.5 s): each
     of 8 replicas falls within 12 s, the first and last fall within 0.5 s of the docs', and
     tuned bit for bit as untuned."""
     jobs = [
@@ -281,7 +301,7 @@ def test_tuning_on_a_payload_as_the_readme_measures() -> None:
     untuned (5 fall, at 5.0-12.5 s) and in 2 of 8 tuned (3 fall, at 14.2-51.6 s); counts +-1,
     the falls' ends +-0.5 s untuned, +-5 s tuned."""
     heavy = {"payload_kg": 1.0, "slope_deg": -5.0, "seconds": 12.0}
-    for tuned, (first, last) in ((False, (3.4, 9.7)), (True, (3.4, 5.7))):
+    for tuned, (first, last) in HEAVY_FALLS:
         falls = spread(("flat", heavy | {"tuning.enabled": tuned}, None)).falls
         assert len(falls) == 8, (tuned, falls)
         assert falls[0] == pytest.approx(first, abs=0.5), (tuned, falls)
