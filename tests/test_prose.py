@@ -36,7 +36,17 @@ HELD = sorted(
     )
 )
 """The pages held so far; every results page joins as its prose is made to follow its tables."""
-STATED = sorted(pages.DOCS / name for name in ("model/departures.md", "model/robot.md"))
+STATED = sorted(
+    pages.DOCS / name
+    for name in (
+        "install.md",
+        "model/controller.md",
+        "model/departures.md",
+        "model/hardware.md",
+        "model/robot.md",
+        "reproducibility.md",
+    )
+)
 """The other pages held to the numbers rule (a guide or a model page has no word limit); each
 joins as its prose states only its tables' numbers, code, and links to the results."""
 WORDS = 1500
