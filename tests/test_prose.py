@@ -15,30 +15,19 @@ import pages
 import pytest
 
 RESULTS = pages.DOCS / "results"
-HELD = sorted(
-    RESULTS / name
-    for name in (
-        "ablation.md",
-        "attribution.md",
-        "attribution_paper.md",
-        "attribution_tuned.md",
-        "claims.md",
-        "contacts.md",
-        "convergence.md",
-        "figures.md",
-        "frontier.md",
-        "performance.md",
-        "phases.md",
-        "robustness.md",
-        "sagittal.md",
-        "scaling.md",
-        "walking.md",
-    )
-)
-"""The pages held so far; every results page joins as its prose is made to follow its tables."""
+HELD = sorted(RESULTS.glob("*.md"))
+"""Every results page (a data page of tables, the frontier's cells, is a reference page)."""
 STATED = sorted(
     pages.DOCS / name
     for name in (
+        "guide/controllers.md",
+        "guide/gymnasium.md",
+        "guide/judging.md",
+        "guide/recordings.md",
+        "guide/report.md",
+        "guide/scenarios.md",
+        "guide/sweeps.md",
+        "guide/tuning.md",
         "install.md",
         "model/controller.md",
         "model/departures.md",
