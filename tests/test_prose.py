@@ -20,10 +20,11 @@ HELD = sorted(RESULTS.glob("*.md"))
 """Every results page (a data page of tables, the frontier's cells, is a reference page)."""
 STATED = sorted(
     [*pages.DOCS.glob("guide/*.md"), *pages.DOCS.glob("reference/*.md")]
-    + [pages.DOCS / n for n in ("index.md", "gallery.md", "model/departures.md", "model/robot.md")]
+    + [*pages.DOCS.glob("model/*.md")]
+    + [pages.DOCS / n for n in ("index.md", "gallery.md", "install.md", "reproducibility.md")]
 )
-"""The other pages held to the numbers rule, without the word limit: every guide and reference
-page, the landing page and the gallery, and the model pages as they join."""
+"""The other user pages held to the numbers rule, without the word limit: every guide,
+reference and model page, the landing page, the gallery, install and reproducibility."""
 WORDS = 1500
 GENERATED = re.compile(r"<!-- ([\w-]+):start -->\n(.*?)\n<!-- \1:end -->", re.DOTALL)
 NOT_PROSE = [
