@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
+from test_video import needs_gl
 
 import biped_sim
 from biped_sim.control.walk.controller import WalkBalance
@@ -116,3 +118,20 @@ def test_the_environment_card_lists_every_index() -> None:
         == 1
     )
     assert "| 5 | `hip_sway` | +-8 |" in lines and "| FALL_PENALTY | -1 |" in lines
+
+
+@needs_gl
+def test_a_rendered_environment_left_open_exits_silently() -> None:
+    """The renderer is released at the interpreter's exit even without `close()`: nothing is
+    printed (MuJoCo's own `__del__` would run after the GL library is gone)."""
+    script = (
+        "import gymnasium, biped_sim\n"
+        "env = gymnasium.make('biped_sim/Walk-v0', render_mode='rgb_array',"
+        " overrides={'seconds': 0.1})\n"
+        "env.reset(seed=0)\nenv.step(env.action_space.sample())\nprint(env.render().shape)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=False
+    )
+    assert done.returncode == 0 and done.stdout.strip() == "(240, 320, 3)"
+    assert done.stderr == ""

@@ -13,6 +13,7 @@ offscreen view, the video's tracking camera.
 from __future__ import annotations
 
 import math
+import weakref
 from typing import Any
 
 import gymnasium
@@ -157,11 +158,14 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if self._renderer is None:
             model = self.plant.model
             self._renderer = renderer(model, VideoSettings(25.0, *self.size))
+            # Closed at the interpreter's exit if not before, while the GL library is still
+            # loaded: MuJoCo's own `__del__` runs too late and prints an ignored traceback.
+            self._release = weakref.finalize(self, self._renderer.close)
             self._camera = tracking_camera(model, model.body(ROBOTS[self.scenario.model].body).id)
         self._renderer.update_scene(self.plant.data, self._camera)
         return self._renderer.render()
 
     def close(self) -> None:
         if self._renderer is not None:
-            self._renderer.close()
+            self._release()
             self._renderer = None
