@@ -80,15 +80,15 @@ def cache_root() -> Path:
     if os.environ.get(CACHE_ENV):
         return Path(os.environ[CACHE_ENV])
     if writable(SHIPPED):
-        return fresh(SHIPPED / cache_key())
+        return without_stale_siblings(SHIPPED / cache_key())
     root = Path(AppDirs(appname="biped_sim", appauthor=False).user_cache_dir) / cache_key()
     shipped = SHIPPED / cache_key()
     if shipped.is_dir() and not root.exists():
         shutil.copytree(shipped, root, dirs_exist_ok=True)
-    return fresh(root)
+    return without_stale_siblings(root)
 
 
-def fresh(root: Path) -> Path:
+def without_stale_siblings(root: Path) -> Path:
     """`root`, its stale siblings deleted: the folders of other sources under the same numba
     and Python (a changed source leaves them unused)."""
     suffix = root.name.partition("-")[2]

@@ -67,21 +67,21 @@ def check_output(
         ) from None
 
 
-def defined(value: Any) -> Any:
+def nan_as_null(value: Any) -> Any:
     """`value` with every NaN and infinity in it, at any depth, as None (JSON's null)."""
     if isinstance(value, float):
         return value if math.isfinite(value) else None
     if isinstance(value, dict):
-        return {k: defined(v) for k, v in value.items()}
+        return {k: nan_as_null(v) for k, v in value.items()}
     if isinstance(value, list | tuple):
-        return [defined(v) for v in value]
+        return [nan_as_null(v) for v in value]
     return value
 
 
 def write_json(path: str | Path, payload: dict[str, Any]) -> None:
     """Strict JSON (RFC 8259): an undefined number is null, never NaN or Infinity. To standard
     output for `-`."""
-    text = json.dumps(defined(payload), indent=2, allow_nan=False) + "\n"
+    text = json.dumps(nan_as_null(payload), indent=2, allow_nan=False) + "\n"
     if str(path) == STDOUT:
         sys.stdout.write(text)
         sys.stdout.flush()

@@ -42,12 +42,12 @@ def main(argv: list[str] | None = None) -> int:
 
     for scenario, overrides in WARM_UP:
         simulate(*load_settings(scenario, overrides)[:2])
-    drive()
+    compile_driven()
     print(f"biped_sim.precompile: compiled into {jit.cache_root()}")
     return 0
 
 
-def drive() -> None:
+def compile_driven() -> None:
     """A few periods driven by torques (the Gymnasium environment's step), float32 (its
     action space's) and float64."""
     from biped_sim.settings import load_settings
@@ -58,13 +58,13 @@ def drive() -> None:
     stepper = Stepper(plant, robot.rate_hz)
     plant.start_recording(0)
     empty = np.empty((0, 0))
-    periods = stepper.periods(Recording(np.empty(4), empty, empty, plant.flat, empty))
+    periods = stepper.period_arrays(Recording(np.empty(4), empty, empty, plant.flat, empty))
     if periods is None:
         return
     boxed = Boxed(periods)
     time = observed(boxed, 0)
     for dtype in (np.float32, np.float64):
-        time = stepper.drive(boxed, np.zeros(plant.model.nu, dtype), robot.torque_limits, time)
+        time = stepper.step_with(boxed, np.zeros(plant.model.nu, dtype), robot.torque_limits, time)
 
 
 if __name__ == "__main__":

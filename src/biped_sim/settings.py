@@ -34,7 +34,7 @@ def load_settings(
     check_scenario(scenario, str(scenario_path))
     controller_path = resolve(scenario.controller, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_controller(controller_path), theirs, str(controller_path))
-    controller = checked(controller_settings(data, str(controller_path)), controller_path)
+    controller = with_class_found(controller_settings(data, str(controller_path)), controller_path)
     if controller.type not in fitting(scenario.model):
         kinds = " or ".join(map(repr, fitting(scenario.model)))
         raise ConfigError(
@@ -90,10 +90,10 @@ def controller_file(name: str, overrides: dict[str, Any]) -> tuple[Any, Path]:
     """Read and validate a controller file alone, with dotted-key overrides applied."""
     path = resolve(name, CONTROLLER_DIR, "controller")
     data = apply_overrides(read_controller(path), overrides, str(path))
-    return checked(controller_settings(data, str(path)), path), path
+    return with_class_found(controller_settings(data, str(path)), path), path
 
 
-def checked(controller: Any, path: Path) -> Any:
+def with_class_found(controller: Any, path: Path) -> Any:
     """A `python` controller's class found now (one line if not), its file made absolute."""
     if controller.type != "python":
         return controller

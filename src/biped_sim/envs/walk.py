@@ -114,7 +114,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             plant.flat,
             np.empty((0, 0)),
         )
-        periods = self.stepper.periods(recording)
+        periods = self.stepper.period_arrays(recording)
         if periods is None:
             return None
         self.sensed = (periods.q, periods.qd, periods.load)  # rewritten by each period
@@ -129,7 +129,7 @@ class WalkEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         else:
             if stepper.k >= self.nsteps:
                 raise RuntimeError("biped_sim/Walk-v0: the episode was truncated; reset() it")
-            self.time = stepper.drive(self.boxed, np.asarray(action), limits, self.time)
+            self.time = stepper.step_with(self.boxed, np.asarray(action), limits, self.time)
             outcome = stepper.outcome
             obs, info = self._observation(), {"time": self.time}
         x, self.x = self.x, self._forward()

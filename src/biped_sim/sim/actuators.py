@@ -37,7 +37,9 @@ DRIVE = (
 """The actuator fields the geared drive sets; the others stay the actuator's own."""
 
 
-def drive(spec: mujoco.MjSpec, hardware: Hardware, latency_steps: int, timestep_s: float) -> None:
+def apply_drives(
+    spec: mujoco.MjSpec, hardware: Hardware, latency_steps: int, timestep_s: float
+) -> None:
     """Set the scene's drives from `hardware`: geared or ideal, the armature scaled, and each
     command read `latency_steps` physics steps of `timestep_s` late."""
     if hardware.actuators == GEARED:

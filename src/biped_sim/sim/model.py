@@ -17,7 +17,7 @@ from biped_sim.arith import mat_mat
 from biped_sim.paths import ROBOT_DIR
 from biped_sim.robots import ROBOTS, plant_class
 from biped_sim.scenario import Hardware, latency_steps
-from biped_sim.sim.actuators import drive
+from biped_sim.sim.actuators import apply_drives
 
 G = 9.81  # [m/s^2], the models' default gravity (checked at load)
 IDEAL = Hardware()
@@ -58,7 +58,7 @@ def load_scene(
     the drives of `hardware` (`actuators.drive`) for a timestep of `timestep_s` (None: the MJCF's)."""
     spec = mujoco.MjSpec.from_file(str(ROBOT_DIR / kind / "scene.xml"))
     step = timestep_s or spec.option.timestep
-    drive(spec, hardware, latency_steps(hardware, step, kind), step)
+    apply_drives(spec, hardware, latency_steps(hardware, step, kind), step)
     floor = spec.geom("floor")
     floor.quat = slope_quat(slope_deg, cross_slope_deg)
     if friction is not None:

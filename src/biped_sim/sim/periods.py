@@ -32,7 +32,7 @@ writes the torques into `u` and the probes' row into `probe`."""
 FALLS: dict[type, Callable[..., bool]] = {}
 """The compiled fall tests by their arrays' type: `fallen(test)`."""
 OK, DIVERGED, FELL = range(3)
-"""A chunk's outcome: `periods`' status."""
+"""A chunk's outcome: `run_periods`' status."""
 
 
 def compiled_step(state: type) -> Callable[[Callable[..., None]], Callable[..., None]]:
@@ -134,7 +134,7 @@ class Recording(NamedTuple):
     probes: np.ndarray
 
 
-class Periods(NamedTuple):
+class PeriodArrays(NamedTuple):
     """Everything one compiled period reads and writes but the controller's state."""
 
     functions: tuple[int, ...]  # `native.functions()`
@@ -203,7 +203,7 @@ def record(r: Recording, k: int, time: float, applied: np.ndarray, load: np.ndar
 
 
 @njit
-def observe(p: Periods, k: int) -> float:
+def observe(p: PeriodArrays, k: int) -> float:
     """`Stepper.observe` of period `k` into `p.q`, `p.qd` and `p.load`; returns the time."""
     time = native.read_float(p.time_at)
     apply_forces(p.forces, k, time)
@@ -212,7 +212,7 @@ def observe(p: Periods, k: int) -> float:
 
 
 @njit
-def advance(p: Periods) -> int:
+def advance(p: PeriodArrays) -> int:
     """`Stepper.advance`: a period of physics, then `OK`, `DIVERGED` or `FELL`."""
     mj_step = p.functions[native.MJ_STEP]
     for _ in range(p.substeps):
@@ -224,7 +224,7 @@ def advance(p: Periods) -> int:
 
 
 @njit_nogil
-def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
+def run_periods(p: PeriodArrays, control: Any, start: int, stop: int) -> tuple[int, int]:
     """Control periods `start` to `stop` (exclusive); returns the last one run and `OK`, or
     `DIVERGED` (MuJoCo warned) or `FELL` (the plant's fall test) where the run ends."""
     r = p.recording
@@ -240,23 +240,23 @@ def periods(p: Periods, control: Any, start: int, stop: int) -> tuple[int, int]:
     return stop - 1, OK
 
 
-periods_uncached = numba.njit(nogil=True)(periods.py_func)  # type: ignore[attr-defined]
-"""`periods` compiled without the cache, for a controller state of a type from outside this
+run_periods_uncached = numba.njit(nogil=True)(run_periods.py_func)  # type: ignore[attr-defined]
+"""`run_periods` compiled without the cache, for a controller state of a type from outside this
 package: the cache's index would then name that type, and every later process reading the
 index would have to import its module."""
 
 
-def periods_for(state: Any) -> Any:
-    """`periods`, or `periods_uncached` for a state type of another package's."""
+def periods_function(state: Any) -> Any:
+    """`run_periods`, or `run_periods_uncached` for a state type of another package's."""
     own = type(state).__module__.partition(".")[0] == __name__.partition(".")[0]
-    return periods if own else periods_uncached
+    return run_periods if own else run_periods_uncached
 
 
 @njit_nogil
 def driven(boxed: Boxed, k: int, torques: np.ndarray, limits: np.ndarray) -> tuple[int, float]:
     """Period `k` driven by `torques` clipped to +-`limits` (as `np.clip`): the command, the
     physics, and period k + 1's observation; returns the outcome and its time. `boxed` holds
-    the `Periods`."""
+    the `PeriodArrays`."""
     p = boxed.value
     for i in range(len(torques)):
         u = torques[i]
@@ -267,7 +267,7 @@ def driven(boxed: Boxed, k: int, torques: np.ndarray, limits: np.ndarray) -> tup
 
 @njit
 def observed(boxed: Boxed, k: int) -> float:
-    """`observe` of period `k` on the `Periods` `boxed` holds."""
+    """`observe` of period `k` on the `PeriodArrays` `boxed` holds."""
     return observe(boxed.value, k)
 
 
@@ -279,7 +279,7 @@ class BoxedType(types.StructRef):
 
 class Boxed(structref.StructRefProxy):  # type: ignore[misc]
     """One value held for compiled code by reference: a call passes a pointer, where a tuple of
-    arrays is unboxed array by array (some 35 us for `Periods` and a walk's state)."""
+    arrays is unboxed array by array (some 35 us for `PeriodArrays` and a walk's state)."""
 
     @property
     def value(self) -> Any:

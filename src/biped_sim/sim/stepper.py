@@ -23,10 +23,10 @@ from biped_sim.sim.periods import (
     FELL,
     STEPS,
     Boxed,
-    Periods,
+    PeriodArrays,
     Recording,
     driven,
-    periods_for,
+    periods_function,
     sensing_of,
 )
 from biped_sim.sim.plant import Plant
@@ -71,17 +71,19 @@ class Stepper:
             self.outcome, self.fell_at = "fell", self.data.time
         return self.outcome
 
-    def compile(self, controller: Controller, recording: Recording) -> tuple[Periods, Any] | None:
-        """The compiled periods' arrays (`periods`) and the controller's state for `run`; None
+    def compile(
+        self, controller: Controller, recording: Recording
+    ) -> tuple[PeriodArrays, Any] | None:
+        """The compiled periods' arrays (`period_arrays`) and the controller's state for `run`; None
         where the controller's state has no compiled step (`sim.periods`): the Python loop."""
         state_of = getattr(controller, "compiled_state", None)
         state = state_of() if state_of else None
         if type(state) not in STEPS:
             return None
-        p = self.periods(recording)
+        p = self.period_arrays(recording)
         return None if p is None else (p, state)
 
-    def periods(self, recording: Recording) -> Periods | None:
+    def period_arrays(self, recording: Recording) -> PeriodArrays | None:
         """The arrays of compiled periods, filling `recording` (one row a period, for as many
         periods as it has rows); None where the plant's fall test has no compiled form
         (`sim.periods.compiled_fall`) or a cell is faulty."""
@@ -93,7 +95,7 @@ class Stepper:
         if sensing is None:
             return None
         at = native.address(data)
-        return Periods(
+        return PeriodArrays(
             native.functions(),
             native.address(plant.model),
             at,
@@ -112,19 +114,21 @@ class Stepper:
             np.empty(plant.model.nu),
         )
 
-    def run(self, compiled: tuple[Periods, Any], start: int, stop: int) -> int:
+    def run(self, compiled: tuple[PeriodArrays, Any], start: int, stop: int) -> int:
         """Control periods `start` to `stop` (exclusive) in compiled code (`compile`), each as
         `observe`, `act`, `advance` and the recorded row; returns the last one run (where the
         outcome left "ok", the run ends)."""
         p, state = compiled
-        k, status = periods_for(state)(p, state, start, stop)
+        k, status = periods_function(state)(p, state, start, stop)
         self.k = k + 1
         self.judged(status, float(p.recording.times[k]))
         return int(k)
 
-    def drive(self, boxed: Boxed, torques: np.ndarray, limits: np.ndarray, start: float) -> float:
+    def step_with(
+        self, boxed: Boxed, torques: np.ndarray, limits: np.ndarray, start: float
+    ) -> float:
         """`act` (`torques` clipped to +-`limits`), `advance` and the next `observe`, compiled
-        (`sim.periods.driven`, on the `periods` `boxed` holds), the period having begun at
+        (`sim.periods.driven`, on the `period_arrays` `boxed` holds), the period having begun at
         `start` [s]; returns the next observation's time."""
         status, time = driven(boxed, self.k, torques, limits)
         self.k += 1
