@@ -33,7 +33,7 @@ from pathlib import Path
 
 def measure(runs: int, seconds: float, workers: int) -> dict[str, float]:
     """One measurement in this process, with whichever biped_sim is importable."""
-    from biped_sim.experiments.pool import Failed, run_each, run_figures
+    from biped_sim.sweeping.pool import Failed, run_each, run_figures
 
     jobs = [("flat", {"seconds": seconds, "seed": k, "noise_n": 1.0}, None) for k in range(runs)]
     start = time.perf_counter()
@@ -64,14 +64,14 @@ def measure_in(src: str | None, args: argparse.Namespace, workers: int) -> dict[
 
 def reference_realtime(seconds: float = 5.0) -> float:
     """The reference's simulated seconds per wall second (`biped-sim bench`'s raw)."""
-    from biped_sim.experiments.bench import raw_seconds, reference_model
+    from biped_sim.studies.bench import raw_seconds, reference_model
 
     wall, simulated = raw_seconds(reference_model(), seconds)
     return simulated / wall
 
 
 def main() -> None:
-    from biped_sim.experiments.markers import machine, write_between_markers
+    from biped_sim.sweeping.markers import machine, write_between_markers
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=8, help="walking runs per measurement")

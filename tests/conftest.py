@@ -6,10 +6,11 @@ from typing import Any
 
 import pytest
 
+import biped_sim.studies  # noqa: F401  (every analysis and study registered, as in the CLI)
 from biped_sim.cli import main
-from biped_sim.experiments.pool import run_job
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import run_job
 
 
 def run_scenario(name: str, controller: str | None = None, **overrides: Any) -> RunResult:

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim.experiments.pool import run_job
+from biped_sim.sweeping.pool import run_job
 
 EXAMPLE = str(Path(__file__).parents[1] / "examples" / "cop_stepper.toml")
 RUNS: dict[str, tuple[str, dict[str, Any], str | None]] = {

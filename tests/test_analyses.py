@@ -1,5 +1,5 @@
-"""Named analyses: every one serves a shipped spec, a spec names only those, and an analysis
-that the runs cannot give is one line and exit 1, the runs kept."""
+"""Named analyses: every one serves a shipped spec, a spec names only those, a name is added
+once, and an analysis that the runs cannot give is one line and exit 1, the runs kept."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ import pytest
 
 from biped_sim.cli import main
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.analyses import ANALYSES, STUDIES
-from biped_sim.experiments.study_spec import is_study, load_study
-from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.sweeping.registry import ANALYSES, STUDIES, Analysis, Registry
+from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.study_spec import is_study, load_study
 
 
 def test_every_analysis_serves_a_shipped_spec() -> None:
@@ -25,9 +25,18 @@ def test_a_spec_names_a_known_analysis(tmp_path: Path) -> None:
     spec = tmp_path / "s.toml"
     spec.write_text('scenario = "pendulum"\nanalysis = "nope"\n[grid]\n"balance.kp" = [5.0]\n')
     with pytest.raises(
-        ConfigError, match="analysis: expected one of ablation, attribution, contacts, walks"
+        ConfigError,
+        match="analysis: expected one of ablation, attribution, contacts, convergence, ",
     ):
         load_spec(spec)
+
+
+def test_a_name_is_added_once() -> None:
+    registry: Registry[Analysis] = Registry()
+    analysis = registry.add("mine", ANALYSES["walks"])
+    assert dict(registry) == {"mine": analysis}
+    with pytest.raises(ValueError, match="'mine' is registered already"):
+        registry.add("mine", analysis)
 
 
 def test_an_analysis_the_runs_cannot_give_is_one_line_and_keeps_the_runs(

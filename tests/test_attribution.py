@@ -12,11 +12,11 @@ import pages
 import pytest
 
 from biped_sim.errors import AnalysisError
-from biped_sim.experiments.attribution import figure, tabulate, terse
-from biped_sim.experiments.pool import figures, run_many
-from biped_sim.experiments.replicas import replicas
-from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.studies.attribution import figure, tabulate, terse
+from biped_sim.sweeping.pool import figures, run_many
+from biped_sim.sweeping.replicas import replicas
+from biped_sim.sweeping.spec import load_spec
 
 SPEC = """
 scenario = "pendulum"

@@ -163,8 +163,8 @@ def test_bench_writes_its_scenarios_row_on_the_page(tmp_path: Path) -> None:
 def test_bench_reference_keeps_its_physics_whatever_the_scene_says(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    from biped_sim.experiments import bench
     from biped_sim.sim.model import load_scene
+    from biped_sim.studies import bench
 
     def cheaper(kind: str) -> mujoco.MjModel:
         model = load_scene(kind)

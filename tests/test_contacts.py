@@ -12,11 +12,11 @@ from typing import Any
 import pages
 import pytest
 
-from biped_sim.experiments.analyses import ANALYSES
-from biped_sim.experiments.pool import figures, run_many
-from biped_sim.experiments.sweep_spec import load_spec
-from biped_sim.experiments.sweeps import analysed, asked, spec_row
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.sweeping.pool import figures, run_many
+from biped_sim.sweeping.registry import ANALYSES
+from biped_sim.sweeping.runner import analyse, kept_for, spec_row
+from biped_sim.sweeping.spec import load_spec
 
 pytestmark = pytest.mark.slow
 
@@ -30,8 +30,8 @@ def table() -> Any:
     spec = load_spec(SWEEP_DIR / "contacts.toml")
     runs = spec.runs()
     results = run_many([spec.job(r.overrides) for r in runs])
-    keep = asked(ANALYSES["contacts"])
-    return analysed(
+    keep = kept_for(ANALYSES["contacts"])
+    return analyse(
         spec, [spec_row(spec, r, figures(x, **keep)) for r, x in zip(runs, results, strict=True)]
     )
 

@@ -12,15 +12,15 @@ import pytest
 
 from biped_sim.api import load_scenario, simulate
 from biped_sim.cli import main
-from biped_sim.experiments.convergence import (
+from biped_sim.sim.model import load_scene, physics_of
+from biped_sim.studies.convergence import (
     REFERENCE,
     TOLERANCES,
     compare,
     judge_candidates,
     noise_floor,
 )
-from biped_sim.experiments.convergence_table import study_table
-from biped_sim.sim.model import load_scene, physics_of
+from biped_sim.studies.convergence_table import study_table
 
 pytestmark = (
     pytest.mark.slow

@@ -8,10 +8,10 @@ import pages
 import pytest
 from conftest import run_scenario
 
-from biped_sim.experiments.pool import run_job
-from biped_sim.experiments.two_link import posture_job, posture_row
-from biped_sim.experiments.two_link_studies import posture_line
 from biped_sim.sim.model import G, PendulumParams
+from biped_sim.studies.two_link import posture_job, posture_row
+from biped_sim.studies.two_link_studies import posture_line
+from biped_sim.sweeping.pool import run_job
 
 pytestmark = (
     pytest.mark.slow

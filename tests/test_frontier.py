@@ -20,11 +20,11 @@ import pages
 import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
-from biped_sim.experiments.frontier import cell, label, layouts
-from biped_sim.experiments.pool import figures, run_many
-from biped_sim.experiments.replicas import Spread, replicas
-from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
+from biped_sim.studies.frontier import cell, label, layouts
+from biped_sim.sweeping.pool import figures, run_many
+from biped_sim.sweeping.replicas import Spread, replicas
+from biped_sim.sweeping.spec import VARIANT
 
 pytestmark = (
     pytest.mark.slow
@@ -294,7 +294,7 @@ def test_the_sagittal_law_finds_the_slope_over_tens_of_seconds() -> None:
 
 
 def test_a_target_is_held_when_every_run_of_every_cell_meets_the_criterion() -> None:
-    from biped_sim.experiments.frontier import held
+    from biped_sim.studies.frontier import held
 
     def row(slope: float, ok: bool, replica: int = 0) -> dict[str, Any]:
         overrides = {"slope_deg": slope} | ({"replica": replica} if replica else {})

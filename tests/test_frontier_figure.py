@@ -6,8 +6,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from biped_sim.experiments.frontier import VERDICTS, verdict_grids
 from biped_sim.show.verdicts import plot_verdicts
+from biped_sim.studies.frontier import VERDICTS, verdict_grids
 
 
 def run(controller: str, slope: float, cross: float, verdict: str, replica: int = 0) -> dict:

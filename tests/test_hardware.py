@@ -16,16 +16,16 @@ import pytest
 from test_readme import NUMBER, table, within
 
 from biped_sim.api import load_scenario
-from biped_sim.experiments import real
-from biped_sim.experiments.frontier import cell
-from biped_sim.experiments.pool import figures, run_job, run_many
-from biped_sim.experiments.sweep_spec import Run, SweepSpec, load_spec
 from biped_sim.paths import ROBOT_DIR, SWEEP_DIR
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.scenario import Hardware
 from biped_sim.sim.actuators import driven_joints
 from biped_sim.sim.model import load_scene
 from biped_sim.sim.sensing import Encoders, LoadCellADC
+from biped_sim.studies import real
+from biped_sim.studies.frontier import cell
+from biped_sim.sweeping.pool import figures, run_job, run_many
+from biped_sim.sweeping.spec import Run, SweepSpec, load_spec
 
 pytestmark = (
     pytest.mark.slow

@@ -18,8 +18,8 @@ import pytest
 from conftest import Started, error
 
 from biped_sim.cli import main
-from biped_sim.experiments.pool import PARENT_POLL_S
 from biped_sim.outputs import plot_suffixes
+from biped_sim.sweeping.pool import PARENT_POLL_S
 
 PLOT_TYPES = ", ".join(plot_suffixes()[:-1]) + f" or {plot_suffixes()[-1]}"
 
@@ -31,11 +31,12 @@ def no_run(monkeypatch: pytest.MonkeyPatch) -> None:
     def started(*args: object, **kwargs: object) -> None:
         raise Started
 
-    from biped_sim.experiments import bench, report, sweeps
     from biped_sim.sim import run
+    from biped_sim.studies import bench, report
+    from biped_sim.sweeping import runner
 
     monkeypatch.setattr(run, "simulate", started)
-    monkeypatch.setattr(sweeps, "run_each", started)
+    monkeypatch.setattr(runner, "run_each", started)
     monkeypatch.setattr(bench, "bench", started)
     monkeypatch.setattr(report, "write_report", started)
 

@@ -1,5 +1,6 @@
-"""The house's shape: no module over 400 lines, no function over 60, no import cycle at module
-level, and no test of a robot's name outside its own folder (`robots/<name>/`)."""
+"""The house's shape: no module over 400 lines, no function over 60, no import cycle (counting
+every import statement, inside functions too, `if TYPE_CHECKING:` aside), and no test of a
+robot's name outside its own folder (`robots/<name>/`)."""
 
 from __future__ import annotations
 
@@ -30,10 +31,23 @@ def test_a_module_and_its_functions_are_short(path: Path) -> None:
             assert length <= MAX_FUNCTION, f"{name(path)}: {node.name} is {length} lines"
 
 
-def module_imports(path: Path) -> set[str]:
-    """The package's modules that `path` imports at its top level."""
-    out = set()
-    for node in ast.parse(path.read_text()).body:
+def type_checking_only(tree: ast.Module) -> set[int]:
+    """The nodes inside an `if TYPE_CHECKING:` block: imports that never run."""
+    skipped = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            skipped |= {id(inner) for child in node.body for inner in ast.walk(child)}
+    return skipped
+
+
+def module_imports(text: str) -> set[str]:
+    """The package's modules that the module `text` imports, at its top level or inside a
+    function (a deferred import closes a cycle as surely)."""
+    tree = ast.parse(text)
+    skipped, out = type_checking_only(tree), set()
+    for node in ast.walk(tree):
+        if id(node) in skipped:
+            continue
         if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("biped_sim"):
             out.add(node.module)
             out |= {f"{node.module}.{a.name}" for a in node.names}
@@ -42,24 +56,43 @@ def module_imports(path: Path) -> set[str]:
     return out
 
 
+def cycle(graph: dict[str, set[str]]) -> list[str]:
+    """An import cycle of `graph` (module -> the modules it imports), or []."""
+    state: dict[str, int] = {}
+
+    def visit(module: str, path: list[str]) -> list[str]:
+        state[module] = 1
+        for other in sorted(graph[module]):
+            if state.get(other) == 1:
+                return [*path, module, other]
+            if other not in state and (found := visit(other, [*path, module])):
+                return found
+        state[module] = 2
+        return []
+
+    for module in sorted(graph):
+        if module not in state and (found := visit(module, [])):
+            return found
+    return []
+
+
 def test_no_import_runs_in_a_circle() -> None:
     dotted = {p: "biped_sim." + name(p).removesuffix(".py").replace("/", ".") for p in MODULES}
     dotted = {p: d.removesuffix(".__init__") for p, d in dotted.items()}
     known = set(dotted.values())
-    graph = {dotted[p]: module_imports(p) & known - {dotted[p]} for p in MODULES}
-    state: dict[str, int] = {}
+    graph = {dotted[p]: module_imports(p.read_text()) & known - {dotted[p]} for p in MODULES}
+    assert cycle(graph) == [], " -> ".join(cycle(graph))
 
-    def visit(module: str, path: list[str]) -> None:
-        state[module] = 1
-        for other in sorted(graph[module]):
-            assert state.get(other) != 1, " -> ".join([*path, module, other])
-            if other not in state:
-                visit(other, [*path, module])
-        state[module] = 2
 
-    for module in sorted(graph):
-        if module not in state:
-            visit(module, [])
+def test_an_import_inside_a_function_closes_a_cycle() -> None:
+    """The rule reads deferred imports; `TYPE_CHECKING` imports never run."""
+    a = "from biped_sim.b import f\n"
+    b = "def f():\n    from biped_sim.a import g\n    return g\n"
+    assert module_imports(b) == {"biped_sim.a", "biped_sim.a.g"}
+    graph = {"biped_sim.a": module_imports(a) - {"biped_sim.b.f"}, "biped_sim.b": {"biped_sim.a"}}
+    assert cycle(graph) == ["biped_sim.a", "biped_sim.b", "biped_sim.a"]
+    hinted = "from typing import TYPE_CHECKING\nif TYPE_CHECKING:\n    from biped_sim.a import g\n"
+    assert module_imports(hinted) == set()
 
 
 def test_a_robots_name_is_tested_in_its_own_folder_only() -> None:

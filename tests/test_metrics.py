@@ -7,8 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from biped_sim.experiments.ablation import ablation_table
-from biped_sim.experiments.markers import write_between_markers, write_row
 from biped_sim.robots.biped.metrics import (
     DOUBLE,
     LEFT,
@@ -20,6 +18,8 @@ from biped_sim.robots.biped.metrics import (
     support,
     tracking,
 )
+from biped_sim.studies.ablation import ablation_table
+from biped_sim.sweeping.markers import write_between_markers, write_row
 
 DT = 0.001
 

@@ -21,18 +21,18 @@ import pages
 import pytest
 
 from biped_sim.control.kinematics import HINGES
-from biped_sim.experiments.analyses import ANALYSES
-from biped_sim.experiments.departures import DEPARTURES, measured
-from biped_sim.experiments.invariance import invariance
-from biped_sim.experiments.pool import figures, run_job, run_many
-from biped_sim.experiments.replicas import spread
-from biped_sim.experiments.sweep_spec import SweepSpec, load_spec
-from biped_sim.experiments.sweeps import analysed, asked, spec_row
-from biped_sim.experiments.transients import FIGURES as TRANSIENTS
-from biped_sim.experiments.walks import WALK_KEYS
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
 from biped_sim.sim.model import MOTORS
+from biped_sim.studies.departures import DEPARTURES, measured
+from biped_sim.studies.invariance import invariance
+from biped_sim.studies.transients import FIGURES as TRANSIENTS
+from biped_sim.studies.walks import WALK_KEYS
+from biped_sim.sweeping.pool import figures, run_job, run_many
+from biped_sim.sweeping.registry import ANALYSES
+from biped_sim.sweeping.replicas import spread
+from biped_sim.sweeping.runner import analyse, kept_for, spec_row
+from biped_sim.sweeping.spec import SweepSpec, load_spec
 
 pytestmark = (
     pytest.mark.slow
@@ -64,14 +64,14 @@ def study(name: str) -> SweepSpec:
     return load_spec(SWEEP_DIR / f"{spec}.toml", None, sets)
 
 
-def analysed_rows(name: str, results: list[Any]) -> Any:
+def tabulated_rows(name: str, results: list[Any]) -> Any:
     """The study's analysis of its runs' `results` as `biped-sim sweep` makes it."""
     spec = study(name)
-    keep = asked(ANALYSES[spec.analysis])  # type: ignore[index]
+    keep = kept_for(ANALYSES[spec.analysis])  # type: ignore[index]
     rows = [
         spec_row(spec, run, figures(r, **keep)) for run, r in zip(spec.runs(), results, strict=True)
     ]
-    return analysed(spec, rows)
+    return analyse(spec, rows)
 
 
 def plain_walks(runs: dict[str, Any], mode: str) -> dict[float, Any]:
@@ -122,7 +122,7 @@ def within(readme: str, value: float | None, band: float, rel: bool = False) -> 
 @pytest.mark.parametrize("mode, marker", [("square", "walks"), ("cop", "walks-sagittal")])
 def test_the_walks_table_holds(runs: dict[str, Any], mode: str, marker: str) -> None:
     rows = table(marker)
-    made = analysed_rows(f"walks-{mode}", runs[f"walks-{mode}"]).data["rows"]
+    made = tabulated_rows(f"walks-{mode}", runs[f"walks-{mode}"]).data["rows"]
     assert len(rows) == len(made)
     for cells, r in zip(rows, made, strict=True):
         assert (float(cells[0]), cells[1]) == (r["slope_deg"], r["sensing"]), cells
@@ -188,7 +188,7 @@ def test_the_pages_table_is_what_the_command_writes(
         ["biped-sim sweep", spec, *(f"--set {k}={v}" for k, v in sets.items()), "--page"]
         + ([] if marker == spec else ["--marker", marker])
     )
-    assert pages.block(marker) == analysed_rows(name, runs[name]).table, (
+    assert pages.block(marker) == tabulated_rows(name, runs[name]).table, (
         f"the {marker} table differs from its runs: regenerate it with `{command}`"
     )
 
@@ -265,7 +265,7 @@ def test_the_departures_table_holds(runs: dict[str, Any]) -> None:
     within 5 % and its clearance +-1 mm, for a fall its moment within 0.5 s."""
     rows = table("departures")
     assert [cells[0] for cells in rows] == [d.topic for d in DEPARTURES]
-    made = analysed_rows("departures", runs["departures"]).data["rows"]
+    made = tabulated_rows("departures", runs["departures"]).data["rows"]
     for row, cells in zip(made, rows, strict=True):
         if not row["switch"]:
             assert cells[-2] == "", row["topic"]

@@ -10,11 +10,11 @@ import pages
 import pytest
 
 import biped_sim
-from biped_sim.experiments.invariance import invariance
-from biped_sim.experiments.pool import run_many
-from biped_sim.experiments.replay import Replay
 from biped_sim.sim.plant import describe
 from biped_sim.sim.sensing import Observation
+from biped_sim.studies.invariance import invariance
+from biped_sim.studies.replay import Replay
+from biped_sim.sweeping.pool import run_many
 
 SLOPES = (-5.0, 0.0, 5.0)
 

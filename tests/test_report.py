@@ -12,8 +12,8 @@ from typing import Any
 import pytest
 
 from biped_sim.cli import main
-from biped_sim.experiments import report
-from biped_sim.experiments.report import FIGURES, ReportPlan, write_report
+from biped_sim.studies import report
+from biped_sim.studies.report import FIGURES, ReportPlan, write_report
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
 
@@ -112,7 +112,7 @@ def test_a_bad_report_or_ablation_controller_is_one_line_and_exit_2_before_any_r
         raise AssertionError("a run started")
 
     monkeypatch.setattr(report, "run_many", started)
-    monkeypatch.setattr("biped_sim.experiments.sweeps.run_each", started)
+    monkeypatch.setattr("biped_sim.sweeping.runner.run_each", started)
     assert main([*argv, "--out" if argv[0] == "report" else "--json", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err
     assert err.startswith("biped-sim: error: ") and expected in err, err

@@ -7,9 +7,9 @@ from __future__ import annotations
 import pages
 import pytest
 
-from biped_sim.experiments.pool import run_many
-from biped_sim.experiments.sweep_spec import load_spec
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.sweeping.pool import run_many
+from biped_sim.sweeping.spec import load_spec
 
 
 @pytest.mark.slow

@@ -19,9 +19,9 @@ from biped_sim.control.stability import (
     linearisation,
     routh_hurwitz,
 )
-from biped_sim.experiments.pool import run_job, run_many
-from biped_sim.experiments.two_link import RH_FRACTIONS, rh_job, rh_point, rh_row
-from biped_sim.experiments.two_link_studies import (
+from biped_sim.sim.model import G, PendulumParams, load_scene
+from biped_sim.studies.two_link import RH_FRACTIONS, rh_job, rh_point, rh_row
+from biped_sim.studies.two_link_studies import (
     FORMS,
     Load,
     form_line,
@@ -31,7 +31,7 @@ from biped_sim.experiments.two_link_studies import (
     tuning_line,
     tuning_row,
 )
-from biped_sim.sim.model import G, PendulumParams, load_scene
+from biped_sim.sweeping.pool import run_job, run_many
 
 pytestmark = (
     pytest.mark.slow

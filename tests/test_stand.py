@@ -9,7 +9,7 @@ import pages
 import pytest
 from conftest import run_scenario
 
-from biped_sim.experiments.standing import line, row
+from biped_sim.studies.standing import line, row
 
 pytestmark = (
     pytest.mark.slow

@@ -10,9 +10,9 @@ import pytest
 
 from biped_sim.cli import main
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.convergence import Library
-from biped_sim.experiments.study_spec import is_study, load_study, saved_study
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.studies.convergence import ConvergencePlan
+from biped_sim.sweeping.study_spec import is_study, load_study, saved_study
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = SWEEP_DIR / "convergence.toml"
@@ -23,7 +23,7 @@ def test_the_shipped_spec_is_the_saved_studys() -> None:
     convergence --out docs` judges it again rather than running it."""
     spec = load_study(SPEC)
     assert is_study(SPEC) and not is_study(SWEEP_DIR / "ablation.toml")
-    assert isinstance(spec.plan, Library) and len(spec.plan.walks) == 13
+    assert isinstance(spec.plan, ConvergencePlan) and len(spec.plan.walks) == 13
     saved = saved_study(ROOT / "docs" / "convergence.json", spec)
     assert len(saved["rows"]) == 1 + 11 + 5  # the reference, the grid's others, stage two
 

@@ -7,12 +7,12 @@ import dataclasses
 import json
 
 from biped_sim.api import load_scenario, simulate
-from biped_sim.experiments.results import FIGURES
-from biped_sim.experiments.walks import WALK_KEYS
 from biped_sim.robots import ROBOTS, robot_judge
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.robots.pendulum.judge import PendulumSummary
 from biped_sim.sim.summary import Summary
+from biped_sim.studies.walks import WALK_KEYS
+from biped_sim.sweeping.results_file import FIGURES
 
 KINDS = (BipedSummary, PendulumSummary)
 

@@ -15,18 +15,18 @@ import pytest
 
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.analyses import STUDIES
-from biped_sim.experiments.edges import at_edges, own, verdicts
-from biped_sim.experiments.frontier import replicated
-from biped_sim.experiments.pool import Failed, run_each
-from biped_sim.experiments.results import ResultsFile, read_rows
-from biped_sim.experiments.study_spec import is_study, load_study
-from biped_sim.experiments.sweep_spec import load_spec
-from biped_sim.experiments.sweeps import run_sweep, stability_boundary
 from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
 from biped_sim.settings import load_settings
 from biped_sim.show.heatmap import axis, facet_grids, success_grid
 from biped_sim.show.plots import plot_success, plot_success_facets
+from biped_sim.studies.frontier import replicated
+from biped_sim.sweeping.edge_replicas import at_edges, own, verdicts
+from biped_sim.sweeping.pool import Failed, run_each
+from biped_sim.sweeping.registry import STUDIES
+from biped_sim.sweeping.results_file import ResultsFile, read_rows
+from biped_sim.sweeping.runner import run_sweep, stability_boundary
+from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.study_spec import is_study, load_study
 
 # kf -0.2 falls (outside the Routh-Hurwitz window, a slow lean), 0.14 stands; 2.5 s runs with
 # the settling criterion off, so that standing is "ok".

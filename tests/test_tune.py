@@ -20,10 +20,10 @@ from conftest import Started, error
 from optuna.trial import TrialState, create_trial
 
 from biped_sim.cli import main
-from biped_sim.experiments.pool import run_many
 from biped_sim.paths import TUNE_DIR
 from biped_sim.scenario import Success
 from biped_sim.settings import load_settings
+from biped_sim.sweeping.pool import run_many
 from biped_sim.tune import study as tune_study
 from biped_sim.tune import tuner
 from biped_sim.tune.report import verdict

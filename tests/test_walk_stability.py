@@ -23,13 +23,13 @@ from biped_sim.control.walk.operating_point import (
 )
 from biped_sim.control.walk.stability import analyse, characteristic
 from biped_sim.control.walk.sway import sway_direction
-from biped_sim.experiments.held_phases import GRID_PAIRS, grid, held_line, held_row
-from biped_sim.experiments.phase_tables import tables
-from biped_sim.experiments.pool import run_job, run_many
-from biped_sim.experiments.replicas import Spread, replicas, spread
 from biped_sim.robots import load_robot
 from biped_sim.settings import controller_file
 from biped_sim.sim.model import G
+from biped_sim.studies.held_phases import GRID_PAIRS, grid, held_line, held_row
+from biped_sim.studies.phase_tables import tables
+from biped_sim.sweeping.pool import run_job, run_many
+from biped_sim.sweeping.replicas import Spread, replicas, spread
 
 pytestmark = (
     pytest.mark.slow

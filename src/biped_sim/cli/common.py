@@ -97,11 +97,11 @@ def check_outputs(args: argparse.Namespace) -> None:
         if args.command == "sweep":
             names = []  # its spec's markers, checked once the spec is loaded (`spec_markers`)
         if args.command == "stability":
-            from biped_sim.experiments.phase_tables import MARKERS
+            from biped_sim.studies.phase_tables import MARKERS
 
             names = list(MARKERS)
         if args.command == "frontier":
-            from biped_sim.experiments.frontier import REACHES, SUMMARIES, layouts
+            from biped_sim.studies.frontier import REACHES, SUMMARIES, layouts
 
             names = [*layouts(), *SUMMARIES, *REACHES]
         check_pages(args, names)
@@ -122,7 +122,7 @@ def add_page(sp: argparse.ArgumentParser, what: str) -> None:
 def page_for(args: argparse.Namespace, name: str) -> Path:
     """The page a table's markers are written in: --page FILE, or with --page alone the
     marker's own page under ./docs (`markers.home`)."""
-    from biped_sim.experiments.markers import home
+    from biped_sim.sweeping.markers import home
 
     return Path(args.page) if args.page else home(name, Path("docs"))
 
@@ -143,7 +143,7 @@ def spec_markers(args: argparse.Namespace, spec: Any) -> list[str]:
 
 def check_pages(args: argparse.Namespace, names: list[str]) -> None:
     """Before the runs: with --page, each marker of `names` stands on its page (`page_for`)."""
-    from biped_sim.experiments.markers import check_markers
+    from biped_sim.sweeping.markers import check_markers
 
     if args.page is not None:
         for name in names:
@@ -152,7 +152,7 @@ def check_pages(args: argparse.Namespace, names: list[str]) -> None:
 
 def write_table(args: argparse.Namespace, name: str, table: str) -> None:
     """Print `table`; with `--page`, write it between the `name` (or `--marker`) markers."""
-    from biped_sim.experiments.markers import write_between_markers
+    from biped_sim.sweeping.markers import write_between_markers
 
     if args.page is not None:
         page = page_for(args, args.marker or name)

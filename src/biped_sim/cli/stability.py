@@ -86,8 +86,8 @@ def cmd_stability(args: argparse.Namespace) -> int:
 def phase_tables(args: argparse.Namespace) -> int:
     """`biped-sim stability --page`: both walking phases' tables between their markers."""
     from biped_sim.control.walk.settings import WalkController
-    from biped_sim.experiments.phase_tables import tables
     from biped_sim.robots import load_robot
+    from biped_sim.studies.phase_tables import tables
 
     for flag in ("phase", "kp", "kd", "kf", "gravity", "force", "payload", "json"):
         if getattr(args, flag) is not None:

@@ -22,8 +22,8 @@ from biped_sim.settings import load_settings
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.bench import TABLE_HEAD, bench, page_row, report
-    from biped_sim.experiments.markers import write_row
+    from biped_sim.studies.bench import TABLE_HEAD, bench, page_row, report
+    from biped_sim.sweeping.markers import write_row
 
     rate_hz = load_settings(args.scenario, {"seconds": args.seconds})[1].rate_hz
     if args.seconds * rate_hz < 1.0:
@@ -43,7 +43,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_frontier(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.frontier import tables, verdict_figures
+    from biped_sim.studies.frontier import tables, verdict_figures
 
     for marker, table in tables(Path(args.out)).items():
         say(args, f"{marker}:")
@@ -59,7 +59,7 @@ def cmd_frontier(args: argparse.Namespace) -> int:
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from biped_sim.experiments.report import write_report
+    from biped_sim.studies.report import write_report
 
     n = write_report(Path(args.out), workers=args.workers, controller=args.controller)
     print(f"wrote {Path(args.out) / 'report.md'}: {n['runs']} runs in {n['wall_s']:.0f} s wall")
@@ -67,15 +67,16 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    import biped_sim.studies  # noqa: F401  (every analysis and study a spec may name)
     from biped_sim.config import resolve
-    from biped_sim.experiments.analyses import analysis_of
-    from biped_sim.experiments.edges import own
-    from biped_sim.experiments.results import read_rows
-    from biped_sim.experiments.study_spec import is_study
-    from biped_sim.experiments.sweep_spec import load_spec
-    from biped_sim.experiments.sweeps import run_sweep
     from biped_sim.paths import SWEEP_DIR
     from biped_sim.sim.run import OUTCOMES
+    from biped_sim.sweeping.edge_replicas import own
+    from biped_sim.sweeping.registry import analysis_of
+    from biped_sim.sweeping.results_file import read_rows
+    from biped_sim.sweeping.runner import run_sweep
+    from biped_sim.sweeping.spec import load_spec
+    from biped_sim.sweeping.study_spec import is_study
 
     found = resolve(args.spec, SWEEP_DIR, "sweep spec")
     if is_study(found):
@@ -107,8 +108,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace, path: Path) -> int:
     """A study spec: its stages run (or its saved study at `--out` judged again), its table
     printed and with --page written between its markers."""
-    from biped_sim.experiments.analyses import STUDIES
-    from biped_sim.experiments.study_spec import load_study, saved_study
+    from biped_sim.sweeping.registry import STUDIES
+    from biped_sim.sweeping.study_spec import load_study, saved_study
 
     spec = load_study(path, sets(args.set))
     for flag in ("samples", "scheduler", "plot", "axes", "measure", "facet"):
@@ -173,9 +174,9 @@ def _heat_map(
     args: argparse.Namespace, spec: Any, rows: list[dict[str, Any]], axes: list[str], measure: str
 ) -> None:
     """The runs' heat map at --plot (one panel per --facet value)."""
-    from biped_sim.experiments.sweeps import stability_boundary
     from biped_sim.show.heatmap import facet_grids, success_grid
     from biped_sim.show.plots import plot_success, plot_success_facets
+    from biped_sim.sweeping.runner import stability_boundary
 
     title = f"{spec.path.stem}: {spec.scenario}"
     if args.facet is not None:
@@ -193,9 +194,9 @@ def _write_analysis(
 ) -> Any:
     """The spec's analysis of its rows: its table beside the results file (`<spec>.md`), printed,
     and with --page between its markers; its data with --json."""
-    from biped_sim.experiments.sweeps import analysed
+    from biped_sim.sweeping.runner import analyse
 
-    done = analysed(spec, rows)
+    done = analyse(spec, rows)
     path.with_suffix(".md").write_text(done.table + "\n")
     if args.json:
         write_json(args.json, done.data)

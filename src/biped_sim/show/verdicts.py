@@ -15,7 +15,7 @@ import matplotlib.patches
 import matplotlib.pyplot as plt
 import numpy as np
 
-from biped_sim.experiments.frontier import VERDICTS, VerdictGrid
+from biped_sim.studies.frontier import VERDICTS, VerdictGrid
 
 COLOURS = ("#66bd63", "#fee08b", "#f46d43")
 """Each verdict's colour, in the order of VERDICTS: green, amber, red."""

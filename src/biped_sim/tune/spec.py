@@ -37,11 +37,11 @@ from pydantic import Field
 
 from biped_sim.config import _Settings, is_number, read_layered, validate
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.pool import Job
-from biped_sim.experiments.sweep_spec import REPLICA, checked, controller_from, override_key
 from biped_sim.paths import TUNE_DIR
 from biped_sim.scenario import Scenario, Success
 from biped_sim.settings import load_settings
+from biped_sim.sweeping.pool import Job
+from biped_sim.sweeping.spec import REPLICA, checked, controller_from, override_key
 
 KINDS = ("float", "log", "int", "choice")
 """How a key of the search space is drawn: uniform, log-uniform, an integer, one of a list."""

@@ -36,7 +36,7 @@ from optuna.trial import FrozenTrial, TrialState
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.pool import Job, abandon, pool_size, run_figures, worker_start
+from biped_sim.sweeping.pool import Job, abandon, pool_size, run_figures, worker_start
 from biped_sim.tune.score import MORE, CellResult, cell_result, trial_value
 from biped_sim.tune.spec import Cell, Key, Score, TuneSpec
 

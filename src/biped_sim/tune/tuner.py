@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from biped_sim.errors import Interrupted
-from biped_sim.experiments.pool import cluster
+from biped_sim.sweeping.pool import cluster
 from biped_sim.tune.report import write_outputs
 from biped_sim.tune.spec import TuneSpec
 from biped_sim.tune.study import STORAGE, finished, open_study, search

@@ -17,14 +17,15 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.edges import own
-from biped_sim.experiments.results import read_rows
-from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.sweeping.edge_replicas import in_order, own
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.results_file import read_rows
+from biped_sim.sweeping.spec import VARIANT, load_spec
+from biped_sim.sweeping.study_spec import is_study
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 UNMET = (
     ("speed", "speed"),
@@ -145,9 +146,6 @@ def _value(key: Any) -> Any:
 def layouts() -> dict[str, tuple[SweepSpec, str]]:
     """Every shipped spec laid out by the frontier analysis: each table's marker, with its spec
     and its variant (the ideal robot's where the spec has no variants)."""
-    from biped_sim.experiments.study_spec import is_study
-    from biped_sim.experiments.sweep_spec import load_spec
-
     out: dict[str, tuple[SweepSpec, str]] = {}
     for path in sorted(p for p in SWEEP_DIR.glob("*.toml") if not is_study(p)):
         spec = load_spec(path)
@@ -156,11 +154,9 @@ def layouts() -> dict[str, tuple[SweepSpec, str]]:
     return out
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """A spec's runs as a frontier `table` per variant, laid out by its `[table]` (lines by
     `across`, columns by `down`), each cell its run or its replicas."""
-    from biped_sim.experiments.analyses import Analysed
-
     layout = spec.table
     assert layout is not None, f"{spec.path}: no [table]"
     parts = {
@@ -168,7 +164,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
         for variant, marker in layout.markers.items()
     }
     text = "\n\n".join(f"{marker}:\n\n{t}" for marker, t in parts.items())
-    return Analysed(text, {"tables": parts}, parts)
+    return Tabulated(text, {"tables": parts}, parts)
 
 
 def _variant(rows: list[dict[str, Any]], variant: str) -> list[dict[str, Any]]:
@@ -223,8 +219,6 @@ def summary(results: Path, variant: str, specs: dict[str, SweepSpec]) -> str:
 def _rows(results: Path, spec: SweepSpec) -> list[dict[str, Any]]:
     """A spec's own rows in the folder `results`, in its order; a missing file or one of
     another spec is a one-line `ConfigError`."""
-    from biped_sim.experiments.analyses import in_order
-
     name = spec.path.stem
     path = results / f"{name}.csv"
     if not path.is_file():
@@ -356,3 +350,6 @@ def verdict_figures(results: Path) -> dict[str, tuple[str, list[VerdictGrid]]]:
         title = f"{marker}: the runs of each cell by verdict (sweeps/{spec.path.stem}.toml)"
         out[marker] = (title, verdict_grids(rows, spec.table.across, spec.table.down))
     return out
+
+
+ANALYSES.add("frontier", Analysis(tabulate, laid_out=True))

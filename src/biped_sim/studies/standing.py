@@ -10,9 +10,10 @@ from typing import Any
 from pydantic import Field
 
 from biped_sim.config import _Settings
-from biped_sim.experiments.pool import Job, run_many
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import Job, run_many
+from biped_sim.sweeping.registry import STUDIES, Study
 
 
 class StandingPlan(_Settings):
@@ -71,3 +72,6 @@ def table(out: dict[str, Any]) -> str:
         "| drift after 5 s [mm] | CoP [mm] | torso tilt [deg] |\n|---|---|---|---|---|---|---|"
     )
     return "\n".join([head, *map(line, out["rows"])])
+
+
+STUDIES.add("standing", Study(StandingPlan, study, table))

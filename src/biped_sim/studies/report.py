@@ -19,7 +19,12 @@ import numpy as np
 
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_window
-from biped_sim.experiments.ablation import (
+from biped_sim.paths import ROOT
+from biped_sim.settings import load_settings
+from biped_sim.show import plots
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.run import RunResult
+from biped_sim.studies.ablation import (
     ablation_jobs,
     ablation_row,
     ablation_table,
@@ -27,9 +32,8 @@ from biped_sim.experiments.ablation import (
     gravity_variants,
     missing_gravity_keys,
 )
-from biped_sim.experiments.invariance import cycle_starts, invariance, invariance_table
-from biped_sim.experiments.pool import pool_size, run_many
-from biped_sim.experiments.two_link import (
+from biped_sim.studies.invariance import cycle_starts, invariance, invariance_table
+from biped_sim.studies.two_link import (
     POSTURE_S,
     RH_FRACTIONS,
     RH_LEAN_DEG,
@@ -39,12 +43,8 @@ from biped_sim.experiments.two_link import (
     rh_point,
     rh_row,
 )
-from biped_sim.experiments.walks import sensing_label, walk_row, walks_table
-from biped_sim.paths import ROOT
-from biped_sim.settings import load_settings
-from biped_sim.show import plots
-from biped_sim.sim.model import PendulumParams, load_scene
-from biped_sim.sim.run import RunResult
+from biped_sim.studies.walks import sensing_label, walk_row, walks_table
+from biped_sim.sweeping.pool import pool_size, run_many
 
 FIGURES = {
     "fig5": "fig5.png",

@@ -1,12 +1,13 @@
 """The convergence study as a Markdown table: the reference's noise floor, each candidate's largest
-deviations, the timings and the choice."""
+deviations, the timings and the choice; and the study registered (`convergence` runs it)."""
 
 from __future__ import annotations
 
 from typing import Any
 
-from biped_sim.experiments.convergence import PUSH_S, SAVING
-from biped_sim.experiments.two_link import RH_FRACTIONS
+from biped_sim.studies.convergence import PUSH_S, SAVING, ConvergencePlan, rejudge, study
+from biped_sim.studies.two_link import RH_FRACTIONS
+from biped_sim.sweeping.registry import STUDIES, Study
 
 
 def physics_label(p: dict[str, Any]) -> str:
@@ -97,3 +98,6 @@ def study_table(out: dict[str, Any]) -> str:
         f"{physics_label(out['chosen'])}."
     )
     return "\n".join(lines)
+
+
+STUDIES.add("convergence", Study(ConvergencePlan, study, study_table, rejudge))

@@ -12,13 +12,13 @@ import numpy as np
 
 from biped_sim.control.kinematics import HINGES
 from biped_sim.errors import AnalysisError
-from biped_sim.experiments.results import KEPT
 from biped_sim.robots.biped.metrics import LEFT
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.results_file import KEPT
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 SKIP_S = 10.0  # [s] the gait cycles averaged start after this
 
@@ -126,11 +126,9 @@ def _whole(
     return {slope: p for slope, p in profiles.items() if p is not None}
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The invariance table (and its data, the figure's) from the spec's walks at -5, 0 and +5
     degrees, their profiles kept by each run."""
-    from biped_sim.experiments.analyses import Analysed
-
     slopes = [spec.settings(r["overrides"])[0].slope_deg for r in rows]
     if sorted(slopes) != [-5.0, 0.0, 5.0]:
         raise AnalysisError(f"{spec.path}: expected walks at -5, 0 and +5 deg (got {slopes})")
@@ -138,7 +136,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     out = compare(_whole(profiles, {s: f"{spec.path.stem} run" for s in slopes}))
     walked = dict(zip(slopes, rows, strict=True))
     grounds = grounds_table(walked, out["profiles"], spec.fixed["seconds"])
-    return Analysed(f"{invariance_table(out)}\n\n{grounds}", out)
+    return Tabulated(f"{invariance_table(out)}\n\n{grounds}", out)
 
 
 def grounds_table(
@@ -185,3 +183,6 @@ def invariance_table(inv: dict[str, Any]) -> str:
     return "\n".join(
         [f"| RMS difference from flat | {head} |", "|---" * (len(names) + 1) + "|", *rows]
     )
+
+
+ANALYSES.add("invariance", Analysis(tabulate, keep=keep, figure=figure))

@@ -8,24 +8,22 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.frontier import cell
-from biped_sim.experiments.sweep_spec import VARIANT
-from biped_sim.experiments.walks import num
 from biped_sim.robots.biped.metrics import TRANSIENTS
+from biped_sim.studies.frontier import cell
+from biped_sim.studies.walks import num
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.spec import VARIANT
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 FIGURES = TRANSIENTS
 """The summary's transient figures [mm] each run keeps."""
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """A line per variant in the spec's order, a column per slope: each run's verdict and its
     four figures."""
-    from biped_sim.experiments.analyses import Analysed
-
     data = [
         {"variant": r[VARIANT], "slope_deg": r["slope"], "verdict": cell(r)}
         | {k: r[k] for k in FIGURES}
@@ -39,10 +37,13 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     for variant in spec.variants:
         cells = [cell_text(by[(variant, s)]) for s in slopes]
         lines.append(f"| {variant} | {' | '.join(cells)} |")
-    return Analysed("\n".join(lines), {"rows": data})
+    return Tabulated("\n".join(lines), {"rows": data})
 
 
 def cell_text(d: dict[str, Any]) -> str:
     """A run's cell: its verdict; single support's first 0.1 s and rest, double support's [mm]."""
     ss, ss_rest, ds, ds_rest = (num(d[k], ".1f") for k in FIGURES)
     return f"{d['verdict']}; {ss}, {ss_rest}; {ds}, {ds_rest}"
+
+
+ANALYSES.add("transients", Analysis(tabulate, figures=FIGURES))

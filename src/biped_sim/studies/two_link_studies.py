@@ -1,4 +1,4 @@
-"""The two-link claims' tables (docs: the claims), each a study spec's (`analyses.STUDIES`):
+"""The two-link claims' tables (docs: the claims), each a study spec's (`STUDIES`):
 eq. (15)'s posture under forces (`sweeps/posture.toml`), the Routh-Hurwitz grid of eqs.
 (19)-(22) and the three gravity forms at the paper's gains (`sweeps/routh_hurwitz.toml`), and
 online gain tuning under loads that fixed gains fall under (`sweeps/tuning.toml`)."""
@@ -12,8 +12,9 @@ from pydantic import Field
 from biped_sim.config import _Settings
 from biped_sim.control.settings import GravityTerm
 from biped_sim.control.stability import cop_gain_scale, kf_window
-from biped_sim.experiments.pool import Job, run_many
-from biped_sim.experiments.two_link import (
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sim.run import RunResult
+from biped_sim.studies.two_link import (
     RH_LEAN_DEG,
     posture_job,
     posture_row,
@@ -21,8 +22,8 @@ from biped_sim.experiments.two_link import (
     rh_point,
     rh_row,
 )
-from biped_sim.sim.model import PendulumParams, load_scene
-from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import Job, run_many
+from biped_sim.sweeping.registry import STUDIES, Study
 
 PAPER = (10.0, 1.0, 0.14)
 """The paper's gains (kp, kd, kf), controllers/pendulum.toml's."""
@@ -38,11 +39,6 @@ Pair = Annotated[list[float], Field(min_length=2, max_length=2)]
 def params() -> PendulumParams:
     """The two-link model's parameters."""
     return PendulumParams.from_model(load_scene("pendulum"))
-
-
-def saved(out: dict[str, Any]) -> dict[str, Any]:
-    """A saved study as it is: each row judged when it ran."""
-    return out
 
 
 class PosturePlan(_Settings):
@@ -235,3 +231,8 @@ def tuning_table(out: dict[str, Any]) -> str:
         f"({out['plan']['seconds']:g} s) | tuned |\n|---|---|---|---|"
     )
     return "\n".join([head, *map(tuning_line, out["rows"])])
+
+
+STUDIES.add("posture", Study(PosturePlan, posture_study, posture_table))
+STUDIES.add("routh_hurwitz", Study(RouthHurwitzPlan, rh_study, rh_table))
+STUDIES.add("tuning", Study(TuningPlan, tuning_study, tuning_table))

@@ -8,11 +8,11 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import AnalysisError
-from biped_sim.experiments.ablation import unmet
+from biped_sim.studies.ablation import unmet
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 
 @dataclass(frozen=True)
@@ -254,11 +254,9 @@ DEPARTURES = (
 )
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The departures table from the spec's runs: each DEPARTURES row with, where the spec has a
     variant of its topic (the switch), that variant's runs on the spec's grounds."""
-    from biped_sim.experiments.analyses import Analysed
-
     topics = {d.topic for d in DEPARTURES}
     unknown = sorted(set(spec.variants) - topics)
     if unknown:
@@ -276,7 +274,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
                 ],
             }
         )
-    return Analysed(departures_table(out, spec.fixed["seconds"]), {"rows": out})
+    return Tabulated(departures_table(out, spec.fixed["seconds"]), {"rows": out})
 
 
 def outcome_row(row: dict[str, Any]) -> dict[str, Any]:
@@ -329,3 +327,6 @@ def typed(value: Any) -> str:
     if isinstance(value, list):
         return f"[{','.join(map(typed, value))}]"
     return value if isinstance(value, str) else f"{value:g}"
+
+
+ANALYSES.add("departures", Analysis(tabulate))

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.sweep_spec import run_key
+from biped_sim.sweeping.spec import run_key
 
 FIGURES = (
     "outcome",  # run.OUTCOMES, or failed (the run raised, or its worker died)
@@ -44,7 +44,7 @@ FIGURES = (
 
 
 KEPT = "kept"
-"""The column of what a spec's analysis keeps of each whole run (`analyses.Analysis.keep`)."""
+"""The column of what a spec's analysis keeps of each whole run (`registry.Analysis.keep`)."""
 
 
 def columns(axes: list[str], more: tuple[str, ...] = (), kept: bool = False) -> list[str]:

@@ -7,8 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from biped_sim.experiments.pool import Job, run_many
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import Job, run_many
 
 REPLICAS = 8
 """Replicas of an edge's run, unless a claim says otherwise."""

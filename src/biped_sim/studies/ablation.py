@@ -7,13 +7,14 @@ from __future__ import annotations
 import functools
 from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.pool import Job
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import Job
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.spec import load_spec
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 SPEC = SWEEP_DIR / "ablation.toml"
 
@@ -21,8 +22,6 @@ SPEC = SWEEP_DIR / "ablation.toml"
 @functools.cache
 def gravity_variants() -> tuple[tuple[str, dict[str, Any]], ...]:
     """The ablation's gravity terms, (label, settings), as its spec's `[variants]` give them."""
-    from biped_sim.experiments.sweep_spec import load_spec
-
     return tuple(load_spec(SPEC).variants.items())
 
 
@@ -70,11 +69,9 @@ def unmet(cell: str | None) -> list[str]:
     return cell.split("; ") if cell else []
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The ablation's table from the spec's runs: each run's slope, its variant as the gravity
     term, its outcome, steps, distance and the criterion's verdict."""
-    from biped_sim.experiments.analyses import Analysed
-
     table = []
     for r in rows:
         scenario = spec.settings(r["overrides"])[0]
@@ -84,7 +81,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
             | {k: r[k] for k in keys}
             | {"unmet": unmet(r["unmet"])}
         )
-    return Analysed(ablation_table(table, spec.fixed["seconds"]), {"rows": table})
+    return Tabulated(ablation_table(table, spec.fixed["seconds"]), {"rows": table})
 
 
 def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:
@@ -102,3 +99,6 @@ def ablation_table(rows: list[dict[str, Any]], seconds: float) -> str:
             f"| {r['slope_deg']:+.0f} | {r['gravity']} | {outcome} | {steps} | {dist} | {verdict} |"
         )
     return "\n".join(lines)
+
+
+ANALYSES.add("ablation", Analysis(tabulate))

@@ -6,12 +6,12 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.results import FIGURES
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.results_file import FIGURES
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 
 def sensing_label(noise: str, cutoff_hz: float) -> str:
@@ -26,11 +26,9 @@ def walk_row(slope_deg: float, sensing: str, result: RunResult) -> dict[str, Any
     }
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The walks table from the spec's runs: each run's slope and load cells (its noise and
     its controller's filter, from its settings) and its WALK_KEYS."""
-    from biped_sim.experiments.analyses import Analysed
-
     table = []
     for r in rows:
         scenario, controller = spec.settings(r["overrides"])
@@ -39,7 +37,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
         table.append(
             {"slope_deg": scenario.slope_deg, "sensing": sensing} | {k: r[k] for k in WALK_KEYS}
         )
-    return Analysed(walks_table(table, spec.fixed["seconds"]), {"rows": table})
+    return Tabulated(walks_table(table, spec.fixed["seconds"]), {"rows": table})
 
 
 WALK_KEYS = (
@@ -56,7 +54,7 @@ WALK_KEYS = (
 )
 """The summary fields a walks table shows."""
 MORE_FIGURES = tuple(k for k in WALK_KEYS if k not in FIGURES)
-"""Those a results file does not hold already (`results.FIGURES`)."""
+"""Those a results file does not hold already (`results_file.FIGURES`)."""
 
 
 def num(v: Any, fmt: str) -> str:
@@ -86,3 +84,6 @@ def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:
             f"| {num(100 * r['saturation'], '.2f')} | {num(r['cop_ds_rms_mm'], '.1f')} | {num(r['cop_ds_lag_ms'], '+.0f')} |"
         )
     return "\n".join(lines)
+
+
+ANALYSES.add("walks", Analysis(tabulate, figures=MORE_FIGURES))

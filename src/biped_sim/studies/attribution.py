@@ -14,20 +14,18 @@ import re
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.errors import AnalysisError
-from biped_sim.experiments.departures import typed
-from biped_sim.experiments.frontier import cells as stated
-from biped_sim.experiments.frontier import missed, replicated, verdict
-from biped_sim.experiments.sweep_spec import CELL, VARIANT
+from biped_sim.studies.departures import typed
+from biped_sim.studies.frontier import cells as stated
+from biped_sim.studies.frontier import missed, replicated, verdict
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.spec import CELL, VARIANT
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The attribution table of the spec's runs and their replicas, in the spec's order."""
-    from biped_sim.experiments.analyses import Analysed
-
     if not spec.cells or len(spec.variants) < 2 or next(iter(spec.variants.values())):
         raise AnalysisError(
             f"{spec.path}: expected [cells] and [variants], the first variant empty (as it is)"
@@ -53,7 +51,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
     for row in data[1:]:
         row["needed"] = [c for c in spec.cells if all(base[c]) and not all(row["walks"][c])]
         row["in_the_way"] = [c for c in spec.cells if not all(base[c]) and all(row["walks"][c])]
-    return Analysed(attribution_table(spec, data, first), {"rows": data})
+    return Tabulated(attribution_table(spec, data, first), {"rows": data})
 
 
 def terse(rows: list[dict[str, Any]]) -> str:
@@ -107,3 +105,6 @@ def attribution_table(spec: SweepSpec, data: list[dict[str, Any]], first: str) -
                 where += f"; in the way in {len(row['in_the_way'])}"
         lines.append(f"| {row['element']} | {switch} | {texts} | {where} |")
     return "\n".join(lines)
+
+
+ANALYSES.add("attribution", Analysis(tabulate, figure=figure))

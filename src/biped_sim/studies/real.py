@@ -9,13 +9,13 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.frontier import cell
-from biped_sim.experiments.walks import num
+from biped_sim.studies.frontier import cell
+from biped_sim.studies.walks import num
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
     from biped_sim.scenario import Hardware
+    from biped_sim.sweeping.spec import SweepSpec
 
 Rows = list[dict[str, Any]]
 
@@ -90,10 +90,8 @@ def key_line(key: str | None, hardware: Hardware, runs: list[tuple[str, dict[str
     return f"| {key_cell(key, hardware)} | {values} | {' | '.join(ranges)} | {others} |"
 
 
-def tabulate_alone(spec: SweepSpec, rows: Rows) -> Analysed:
+def tabulate_alone(spec: SweepSpec, rows: Rows) -> Tabulated:
     """The table of each key alone: a line per key in the spec's order, the ideal robot first."""
-    from biped_sim.experiments.analyses import Analysed
-
     by_key: dict[str | None, list[tuple[str, dict[str, Any]]]] = {}
     for r in rows:
         hardware = spec.settings(r["overrides"])[0].hardware
@@ -111,7 +109,7 @@ def tabulate_alone(spec: SweepSpec, rows: Rows) -> Analysed:
         *(key_line(key, hardware, runs) for key, runs in by_key.items()),
     ]
     data = {str(key): [r for _, r in runs] for key, runs in by_key.items()}
-    return Analysed("\n".join(lines), data)
+    return Tabulated("\n".join(lines), data)
 
 
 def ground(slope_deg: float, noise_n: float) -> str:
@@ -120,11 +118,9 @@ def ground(slope_deg: float, noise_n: float) -> str:
     return f"{slope} deg" + (f", {noise_n:g} N noise" if noise_n else "")
 
 
-def tabulate_geared(spec: SweepSpec, rows: Rows) -> Analysed:
+def tabulate_geared(spec: SweepSpec, rows: Rows) -> Tabulated:
     """The table of the keys together on the spec's drives and latency: a line per variant in
     the spec's order, a column per ground in its run order, each cell one run."""
-    from biped_sim.experiments.analyses import Analysed
-
     found: dict[str, dict[str, str]] = {}
     for r in rows:
         scenario = spec.settings(r["overrides"])[0]
@@ -136,4 +132,8 @@ def tabulate_geared(spec: SweepSpec, rows: Rows) -> Analysed:
     for variant in spec.variants:
         texts = [column.get(variant, "") for column in found.values()]
         lines.append(f"| {variant} | {' | '.join(texts)} |")
-    return Analysed("\n".join(lines), {"rows": rows})
+    return Tabulated("\n".join(lines), {"rows": rows})
+
+
+ANALYSES.add("real", Analysis(tabulate_alone))
+ANALYSES.add("real_geared", Analysis(tabulate_geared))

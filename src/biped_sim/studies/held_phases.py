@@ -32,7 +32,6 @@ from biped_sim.control.walk.params import plain
 from biped_sim.control.walk.phases import switching
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import WalkStabilityReport, analyse
-from biped_sim.experiments.two_link import RH_FRACTIONS
 from biped_sim.robots import load_robot
 from biped_sim.robots.biped.metrics import CONTACT_N
 from biped_sim.settings import controller_file, load_settings
@@ -40,6 +39,8 @@ from biped_sim.sim.controller import Robot
 from biped_sim.sim.model import MOTORS
 from biped_sim.sim.run import RunResult, simulate
 from biped_sim.sim.sensing import Observation
+from biped_sim.studies.two_link import RH_FRACTIONS
+from biped_sim.sweeping.registry import STUDIES, Study
 
 SINGLE_STEP = 3  # the held single support: the walk's third (left support, about 2.3 s in)
 PUSH_NS = 0.1  # [N s] lateral, over 0.1 s
@@ -268,3 +269,6 @@ def held_table(out: dict[str, Any]) -> str:
         agree = sum(r["settled"] is r["predicted"] for r in mine)
         lines.append(f"| {phase} | all |{' |' * n} {agree} of {len(mine)} |")
     return "\n".join(lines)
+
+
+STUDIES.add("held_phases", Study(HeldPlan, study, held_table))

@@ -19,9 +19,9 @@ from typing import Any
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError
-from biped_sim.experiments.results import FIGURES, KEPT
 from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult, simulate
+from biped_sim.sweeping.results_file import FIGURES, KEPT
 
 Job = tuple[str, dict[str, Any], str | None]
 """A run: scenario name or path, dotted-key overrides, controller (None: the scenario's)."""

@@ -7,13 +7,13 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from biped_sim.experiments.walks import num
 from biped_sim.robots.biped.metrics import chatter
 from biped_sim.sim.run import RunResult
+from biped_sim.studies.walks import num
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 FIGURES = ("cop_ds_rms_mm",)
 """The summary's fields the table shows beyond a results file's."""
@@ -24,10 +24,8 @@ def keep(result: RunResult) -> dict[str, float]:
     return chatter(result.series)
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The table: a line per contact model (variant) and slope."""
-    from biped_sim.experiments.analyses import Analysed
-
     lines = [
         (
             f"| contacts | slope [deg] | outcome ({spec.fixed['seconds']:g} s) | steps "
@@ -51,4 +49,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
             f"| {num(row['cop_jump_p95_mm'], '.1f')} | {num(row['cop_chatter_rms_mm'], '.1f')} "
             f"| {num(row['max_slip_mm'], '.2f')} |"
         )
-    return Analysed("\n".join(lines), {"rows": data})
+    return Tabulated("\n".join(lines), {"rows": data})
+
+
+ANALYSES.add("contacts", Analysis(tabulate, figures=FIGURES, keep=keep))

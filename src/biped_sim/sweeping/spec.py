@@ -32,7 +32,7 @@ its plain run and its replicas. With `[cells]` a variant may be empty (the contr
 it is), and a run's neighbours are also the first variant's run in its cell (and of that, every
 other variant's): a variant is replicated where it changes the first's verdict.
 
-`analysis = "ablation"` names what `biped-sim sweep` makes of the runs (`analyses.ANALYSES`):
+`analysis = "ablation"` names what `biped-sim sweep` makes of the runs (`registry.ANALYSES`):
 a table, written beside the results file and with `--page` into a Markdown file.
 
 `base = "base/frontier"` lays the spec on another (a name in sweeps/ or a `.toml` path from the
@@ -81,7 +81,7 @@ class SpecFile(_Settings):
     cells: dict[str, dict[str, Any]] = Field(default_factory=dict)
     replicas: int = Field(0, ge=0, le=100)  # 0: each run as it is; n: its replicas 1 to n
     edge_replicas: int = Field(0, ge=0, le=100)  # n: the runs at an edge also as replicas 1 to n
-    analysis: str | None = None  # a name in `analyses.ANALYSES`: the table made of the runs
+    analysis: str | None = None  # a name in `registry.ANALYSES`: the table made of the runs
     table: TableLayout | None = None  # the frontier analysis's layout
 
 
@@ -150,7 +150,7 @@ class SweepSpec:
     cells: dict[str, dict[str, Any]] = field(default_factory=dict)  # name -> settings keys
     replicas: int = 0  # each run's replicas 1 to this; 0: the runs as they are
     edge_replicas: int = 0  # the replicas 1 to this of each run at an edge of success
-    analysis: str | None = None  # the table made of the runs (`analyses.ANALYSES`)
+    analysis: str | None = None  # the table made of the runs (`registry.ANALYSES`)
     table: TableLayout | None = None  # the frontier analysis's layout of the runs
 
     def job(self, overrides: dict[str, Any]) -> tuple[str, dict[str, Any], str | None]:
@@ -242,7 +242,7 @@ def load_spec(
     """Read and check a spec: its structure, then each swept key and value against the
     scenario's settings (each error one line naming the spec, its key and what was expected).
     `samples` overrides the `[random]` table's count; `sets` (`--set`) join its `[set]` table."""
-    from biped_sim.experiments.analyses import check_name  # which imports the studies
+    from biped_sim.sweeping.registry import check_name  # which imports the studies
 
     source = str(path)
     data: SpecFile = validate(SpecFile, read_layered(path, SWEEP_DIR, "sweep spec"), source)

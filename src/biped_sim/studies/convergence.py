@@ -24,8 +24,11 @@ from typing import Any
 from pydantic import Field
 
 from biped_sim.config import _Settings
-from biped_sim.experiments.pool import Job, run_many
-from biped_sim.experiments.two_link import (
+from biped_sim.robots.biped.judge import BipedSummary
+from biped_sim.settings import load_settings
+from biped_sim.sim.model import PendulumParams, load_scene, physics_of
+from biped_sim.sim.run import RunResult
+from biped_sim.studies.two_link import (
     RH_FRACTIONS,
     posture_job,
     posture_row,
@@ -33,10 +36,7 @@ from biped_sim.experiments.two_link import (
     rh_point,
     rh_row,
 )
-from biped_sim.robots.biped.judge import BipedSummary
-from biped_sim.settings import load_settings
-from biped_sim.sim.model import PendulumParams, load_scene, physics_of
-from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import Job, run_many
 
 REFERENCE = {"timestep_s": 0.00025, "cone": "elliptic", "impratio": 100.0}
 """The fine physics every candidate is judged against."""
@@ -94,7 +94,7 @@ class Posture(_Settings):
     force_z_n: float
 
 
-class Library(_Settings):
+class ConvergencePlan(_Settings):
     """The cases and the candidates the study runs: the spec's `[study]` table (sweeps/convergence.toml)."""
 
     walk_s: float = Field(gt=0.0)  # [s] each walk
@@ -112,7 +112,7 @@ class Library(_Settings):
     solver: list[dict[str, Any]]  # stage two's, each over stage one's choice
 
 
-def cases(plan: Library) -> list[tuple[str, str, Job]]:
+def cases(plan: ConvergencePlan) -> list[tuple[str, str, Job]]:
     """(name, kind, job) of every case: kind `walk`, `stand`, `posture` or `rh`."""
     out: list[tuple[str, str, Job]] = [
         (w.name, "walk", (w.scenario, {"seconds": plan.walk_s} | w.set, None)) for w in plan.walks
@@ -250,7 +250,7 @@ def compare(
     }
 
 
-def study(plan: Library, workers: int | None = None) -> dict[str, Any]:
+def study(plan: ConvergencePlan, workers: int | None = None) -> dict[str, Any]:
     """Run the library under the reference, its perturbed replicas and every candidate of both
     stages (the second around the first's cheapest within tolerance); return the runs judged and
     the physics chosen (`rejudge`)."""
@@ -309,7 +309,7 @@ def judge_candidates(out: dict[str, Any]) -> dict[str, Any]:
 
 
 TIMED: tuple[tuple[str, dict[str, Any]], ...] = (("flat", {}), ("flat", {"friction": 0.5}))
-"""The walks (`Library.timed_s` each) timed again, one after another in this process, to compare the candidates within
+"""The walks (`ConvergencePlan.timed_s` each) timed again, one after another in this process, to compare the candidates within
 tolerance: the library's physics times come from runs side by side under the machine's load."""
 TIMED_REPEATS = 3
 SAVING = 0.10

@@ -8,10 +8,10 @@ from typing import Any
 
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import analyse, equilibrium_angle, kf_window
-from biped_sim.experiments.pool import Job
 from biped_sim.robots.pendulum.judge import PendulumSummary
 from biped_sim.sim.model import PendulumParams
 from biped_sim.sim.run import RunResult
+from biped_sim.sweeping.pool import Job
 
 POSTURE_S = 20.0  # [s] long enough to settle after the force's step at 1 s
 

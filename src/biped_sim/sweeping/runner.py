@@ -16,9 +16,9 @@ from tqdm import tqdm
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import Interrupted
-from biped_sim.experiments.analyses import Analysed, Analysis, analysis_of, in_order
-from biped_sim.experiments.edges import at_edges
-from biped_sim.experiments.pool import (
+from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sweeping.edge_replicas import at_edges, in_order
+from biped_sim.sweeping.pool import (
     Failed,
     cluster,
     pool_size,
@@ -26,9 +26,9 @@ from biped_sim.experiments.pool import (
     run_figures,
     sigint_held,
 )
-from biped_sim.experiments.results import ResultsFile, read_rows
-from biped_sim.experiments.sweep_spec import Run, SweepSpec
-from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sweeping.registry import Analysis, Tabulated, analysis_of
+from biped_sim.sweeping.results_file import ResultsFile, read_rows
+from biped_sim.sweeping.spec import Run, SweepSpec
 
 
 def run_sweep(
@@ -80,7 +80,7 @@ def _run_rows(
     jobs = [spec.job(r.overrides) for r in todo]
     made = 0
     analysis = analysis_of(spec)
-    run = run_figures if analysis is None else partial(run_figures, **asked(analysis))
+    run = run_figures if analysis is None else partial(run_figures, **kept_for(analysis))
     each = run_each(run, jobs, pool_size(jobs, workers), executor)
     bar = tqdm(total=len(jobs), desc=desc, unit="run", disable=not progress)
     interrupted = False
@@ -101,7 +101,7 @@ def _run_rows(
     return made, len(jobs), interrupted
 
 
-def asked(analysis: Analysis) -> dict[str, Any]:
+def kept_for(analysis: Analysis) -> dict[str, Any]:
     """What `pool.figures` keeps of each run for `analysis`."""
     return {"more": analysis.figures, "keep": analysis.keep}
 
@@ -113,7 +113,7 @@ def spec_row(spec: SweepSpec, run: Run, figures: dict[str, Any]) -> dict[str, An
     return identity | run.params | figures | {"overrides": run.overrides}
 
 
-def analysed(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def analyse(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """The spec's analysis of a results file's `rows` (those of its own runs, in its order)."""
     analysis = analysis_of(spec)
     assert analysis is not None, f"{spec.path}: no analysis"

@@ -9,22 +9,20 @@ from typing import TYPE_CHECKING, Any
 
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import AnalysisError
-from biped_sim.experiments.sweep_spec import VARIANT
 from biped_sim.sim.model import PendulumParams, load_scene
+from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
+from biped_sim.sweeping.spec import VARIANT
 
 if TYPE_CHECKING:
-    from biped_sim.experiments.analyses import Analysed
-    from biped_sim.experiments.sweep_spec import SweepSpec
+    from biped_sim.sweeping.spec import SweepSpec
 
 PAPER = (10.0, 1.0, 0.14)
 """The paper's gains (kp, kd, kf) of controllers/pendulum.toml, the claim's first comparison."""
 GAINS = ("balance.kp", "balance.kd", "balance.kf")
 
 
-def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
+def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     """A line per form (variant) and case: its fastest settled run and the paper's gains' run."""
-    from biped_sim.experiments.analyses import Analysed
-
     scenario, _ = spec.settings(spec.fixed)
     params = PendulumParams.from_model(load_scene("pendulum", payload_kg=scenario.payload_kg))
     fx, _, fz = scenario.force_n
@@ -43,7 +41,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Analysed:
                 {"form": variant, "case": case, "kp": kp, "kd": kd, "kf": kf}
                 | {"settling_s": r["settling_s"] if r["success"] else None, "window": window}
             )
-    return Analysed(speedup_table(data, len(rows), spec.fixed["seconds"]), {"rows": data})
+    return Tabulated(speedup_table(data, len(rows), spec.fixed["seconds"]), {"rows": data})
 
 
 def speedup_table(data: list[dict[str, Any]], runs: int, seconds: float) -> str:
@@ -61,3 +59,6 @@ def speedup_table(data: list[dict[str, Any]], runs: int, seconds: float) -> str:
             f"| {lo:.3g} to {hi:.3g} | {settled} |"
         )
     return "\n".join(lines)
+
+
+ANALYSES.add("speedup", Analysis(tabulate))

@@ -1,13 +1,13 @@
 """The runs at an edge of success, for a spec's `edge_replicas`: each run's verdict over its
 replicas, the runs whose verdict differs from a grid neighbour's, and the rows that are a spec's
-own runs or their replicas."""
+own runs or their replicas, in the spec's order."""
 
 from __future__ import annotations
 
 from typing import Any
 
 from biped_sim.config import is_number
-from biped_sim.experiments.sweep_spec import REPLICA, VARIANT, Run, SweepSpec, run_key
+from biped_sim.sweeping.spec import REPLICA, VARIANT, Run, SweepSpec, run_key
 
 
 def verdicts(
@@ -85,3 +85,16 @@ def own(spec: SweepSpec, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
         return run_key(overrides)
 
     return [r for r in rows if base(r) in keys]
+
+
+def in_order(spec: SweepSpec, rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The rows of the spec's own runs in the order the spec lists them, each followed by its
+    edge replicas (`edge_replicas`) in their order."""
+    by_run: dict[str, list[tuple[int, dict[str, Any]]]] = {}
+    for r in rows:
+        overrides = dict(r["overrides"])
+        k = overrides.pop(REPLICA, 0) if spec.edge_replicas else 0
+        by_run.setdefault(run_key(overrides), []).append((k, r))
+    return [
+        r for run in spec.runs() for _, r in sorted(by_run.get(run.key, []), key=lambda x: x[0])
+    ]

@@ -1,4 +1,4 @@
-"""Study specs: a spec whose analysis runs its own stages (`analyses.STUDIES`) from the spec's
+"""Study specs: a spec whose analysis runs its own stages (`registry.STUDIES`) from the spec's
 `[study]` table, typed by the analysis, in place of a grid's runs:
 
     analysis = "convergence"
@@ -38,8 +38,8 @@ class StudySpec:
 
 
 def is_study(path: Path) -> bool:
-    """The spec at `path` names a study (`analyses.STUDIES`) as its analysis."""
-    from biped_sim.experiments.analyses import STUDIES
+    """The spec at `path` names a study (`registry.STUDIES`) as its analysis."""
+    from biped_sim.sweeping.registry import STUDIES
 
     return read_layered(path, SWEEP_DIR, "sweep spec").get("analysis") in STUDIES
 
@@ -47,7 +47,7 @@ def is_study(path: Path) -> bool:
 def load_study(path: Path, sets: dict[str, Any] | None = None) -> StudySpec:
     """Read and check a study spec; `sets` (`--set KEY=VALUE`) replace keys of its `[study]`
     table. Each error is one line naming the spec or flag, the key and what was expected."""
-    from biped_sim.experiments.analyses import STUDIES
+    from biped_sim.sweeping.registry import STUDIES
 
     source = str(path)
     data: StudyFile = validate(StudyFile, read_layered(path, SWEEP_DIR, "sweep spec"), source)

@@ -1,1 +1,0 @@
-"""Experiments over many runs: sweeps, the report, the benchmark, the departures table."""
