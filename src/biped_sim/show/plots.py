@@ -353,7 +353,7 @@ def plot_rh_window(
 
 
 def plot_attribution(data: dict, path: str | Path) -> None:
-    """What carries the walk (`experiments.attribution`): a row per element switched off, a
+    """What carries the walk (`studies.attribution`): a row per element switched off, a
     column per cell, coloured by the share of its runs that meet the criterion; each cell its
     table text (a part of the criterion missed a line) and the range of its plain run's verdict
     over its runs, the distances [m] or fall moments."""
