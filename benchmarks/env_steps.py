@@ -27,7 +27,7 @@ import mujoco
 from gymnasium.utils.performance import benchmark_step
 
 import biped_sim  # noqa: F401 (registers biped_sim/Walk-v0)
-from biped_sim.sweeping.markers import machine, write_between_markers
+from biped_sim.markers import machine, write_between_markers
 
 
 class PhysicsTimer(gymnasium.Wrapper):  # type: ignore[type-arg]

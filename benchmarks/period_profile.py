@@ -302,7 +302,7 @@ def main() -> None:
     if args.page:
         from pathlib import Path
 
-        from biped_sim.sweeping.markers import write_between_markers
+        from biped_sim.markers import write_between_markers
 
         write_between_markers(Path(args.page), "period-profile", text)
     print(text)

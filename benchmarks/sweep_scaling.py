@@ -71,7 +71,7 @@ def reference_realtime(seconds: float = 5.0) -> float:
 
 
 def main() -> None:
-    from biped_sim.sweeping.markers import machine, write_between_markers
+    from biped_sim.markers import machine, write_between_markers
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=8, help="walking runs per measurement")

@@ -19,7 +19,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from biped_sim.sweeping.markers import write_between_markers
+from biped_sim.markers import write_between_markers
 
 ROOT = Path(__file__).resolve().parents[1]
 LOCK = ROOT / "requirements" / "lock.txt"

@@ -6,7 +6,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from biped_sim.sweeping.markers import home
+from biped_sim.markers import home
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"

@@ -16,9 +16,9 @@ import pytest
 from biped_sim.cli import main, parser
 from biped_sim.control.registry import REGISTRY
 from biped_sim.errors import ConfigError
+from biped_sim.markers import home
 from biped_sim.scenario import Scenario
 from biped_sim.settings_reference import keys
-from biped_sim.sweeping.markers import home
 
 ROOT = pages.ROOT
 TITLE = "Biped balance control based on the feedback of ground reaction forces with gravity compensation"

@@ -17,10 +17,10 @@ import pytest
 import test_series_reference
 
 import biped_sim
-from biped_sim import jit
+from biped_sim import display, jit
 from biped_sim.cli import main, parser
 from biped_sim.robots import ROBOTS, RobotKind, robot_judge
-from biped_sim.show import display, rerun_viewer
+from biped_sim.show import rerun_viewer
 from biped_sim.sim import run
 from biped_sim.sim.plant import Plant
 

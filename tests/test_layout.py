@@ -1,6 +1,7 @@
 """The house's shape: no module over 400 lines, no function over 60, no import cycle (counting
-every import statement, inside functions too, `if TYPE_CHECKING:` aside), and no test of a
-robot's name outside its own folder (`robots/<name>/`)."""
+every import statement, inside functions too, `if TYPE_CHECKING:` aside), no import from a layer
+above (the layers the development page draws), the page's layout naming every module, and no
+test of a robot's name outside its own folder (`robots/<name>/`)."""
 
 from __future__ import annotations
 
@@ -82,6 +83,52 @@ def test_no_import_runs_in_a_circle() -> None:
     known = set(dotted.values())
     graph = {dotted[p]: module_imports(p.read_text()) & known - {dotted[p]} for p in MODULES}
     assert cycle(graph) == [], " -> ".join(cycle(graph))
+
+
+DEVELOPMENT = PACKAGE.parents[1] / "docs" / "development.md"
+EXAMPLES = "examples"  # a user's controller, shipped as data: no layer of the package
+
+
+def layers() -> dict[str, int]:
+    """The development page's layers: each top-level module or package of biped_sim, its rank."""
+    block = (
+        DEVELOPMENT.read_text().split("<!-- layers:start -->", 1)[1].split("<!-- layers:end -->")[0]
+    )
+    return {
+        part: rank
+        for rank, line in enumerate(l for l in block.splitlines() if l.strip())
+        for part in re.findall(r"`(\w+)`", line)
+    }
+
+
+def part_of(module: str) -> str:
+    """`biped_sim.sim.run` -> `sim`: the top-level module or package a module is in."""
+    return module.split(".")[1] if "." in module else ""
+
+
+def test_no_module_imports_from_a_layer_above_its_own() -> None:
+    rank = layers()
+    tops = {name(p).split("/")[0].removesuffix(".py") for p in MODULES} - {"__init__", EXAMPLES}
+    assert tops == set(rank), f"in the package but not the layers: {tops - set(rank)}; " + (
+        f"in the layers but not the package: {set(rank) - tops}"
+    )
+    for path in MODULES:
+        mine = name(path).split("/")[0].removesuffix(".py")
+        for imported in module_imports(path.read_text()):
+            theirs = part_of(imported)
+            if mine in rank and theirs in rank:
+                assert rank[theirs] <= rank[mine], f"{name(path)} imports {imported}"
+
+
+def test_the_development_pages_layout_names_every_module() -> None:
+    """Every module file of the package is named in the page's layout block (by file name,
+    `__init__.py` aside), and every `.py` the block names exists."""
+    page = DEVELOPMENT.read_text()
+    block = page.split("## Layout", 1)[1].split("```", 2)[1].split("\nsrc/biped_sim/\n", 1)[1]
+    named = set(re.findall(r"\b(\w+\.py)\b", block))
+    files = {p.name for p in MODULES if p.name != "__init__.py"}
+    assert files - named == set(), f"not in the layout: {sorted(files - named)}"
+    assert named - files - {"__init__.py"} == set(), f"no such module: {sorted(named - files)}"
 
 
 def test_an_import_inside_a_function_closes_a_cycle() -> None:

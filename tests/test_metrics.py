@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from biped_sim.markers import write_between_markers, write_row
 from biped_sim.robots.biped.metrics import (
     DOUBLE,
     LEFT,
@@ -19,7 +20,6 @@ from biped_sim.robots.biped.metrics import (
     tracking,
 )
 from biped_sim.studies.ablation import ablation_table
-from biped_sim.sweeping.markers import write_between_markers, write_row
 
 DT = 0.001
 

@@ -17,8 +17,8 @@ import pytest
 from OpenGL.error import NullFunctionError
 
 from biped_sim.cli import main
+from biped_sim.display import gl_backend
 from biped_sim.errors import DisplayError
-from biped_sim.show.display import gl_backend
 from biped_sim.show.video import VideoSettings, frame_rows, renderer
 from biped_sim.sim.model import load_scene
 

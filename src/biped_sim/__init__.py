@@ -18,7 +18,7 @@ import importlib
 import importlib.util
 from typing import TYPE_CHECKING, Any
 
-from biped_sim.show.display import choose_gl
+from biped_sim.display import choose_gl
 
 choose_gl()  # before anything imports mujoco, which fixes its OpenGL backend then
 

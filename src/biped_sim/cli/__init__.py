@@ -25,8 +25,8 @@ from biped_sim.cli.studies import (
     add_sweep,
 )
 from biped_sim.cli.tune import add_tune
+from biped_sim.display import check_gl, skip_gl
 from biped_sim.errors import AnalysisError, BipedSimError, Interrupted
-from biped_sim.show.display import check_gl, skip_gl
 
 
 class _Parser(argparse.ArgumentParser):

@@ -122,7 +122,7 @@ def add_page(sp: argparse.ArgumentParser, what: str) -> None:
 def page_for(args: argparse.Namespace, name: str) -> Path:
     """The page a table's markers are written in: --page FILE, or with --page alone the
     marker's own page under ./docs (`markers.home`)."""
-    from biped_sim.sweeping.markers import home
+    from biped_sim.markers import home
 
     return Path(args.page) if args.page else home(name, Path("docs"))
 
@@ -143,7 +143,7 @@ def spec_markers(args: argparse.Namespace, spec: Any) -> list[str]:
 
 def check_pages(args: argparse.Namespace, names: list[str]) -> None:
     """Before the runs: with --page, each marker of `names` stands on its page (`page_for`)."""
-    from biped_sim.sweeping.markers import check_markers
+    from biped_sim.markers import check_markers
 
     if args.page is not None:
         for name in names:
@@ -152,7 +152,7 @@ def check_pages(args: argparse.Namespace, names: list[str]) -> None:
 
 def write_table(args: argparse.Namespace, name: str, table: str) -> None:
     """Print `table`; with `--page`, write it between the `name` (or `--marker`) markers."""
-    from biped_sim.sweeping.markers import write_between_markers
+    from biped_sim.markers import write_between_markers
 
     if args.page is not None:
         page = page_for(args, args.marker or name)

@@ -22,8 +22,8 @@ from biped_sim.settings import load_settings
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
+    from biped_sim.markers import write_row
     from biped_sim.studies.bench import TABLE_HEAD, bench, page_row, report
-    from biped_sim.sweeping.markers import write_row
 
     rate_hz = load_settings(args.scenario, {"seconds": args.seconds})[1].rate_hz
     if args.seconds * rate_hz < 1.0:

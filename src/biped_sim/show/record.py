@@ -18,10 +18,10 @@ import rerun.blueprint as rrb
 
 from biped_sim import arith
 from biped_sim.control.walk.gait import Phase
+from biped_sim.display import has_display
 from biped_sim.errors import DisplayError
 from biped_sim.robots import plant_class
 from biped_sim.scenario import Scenario
-from biped_sim.show.display import has_display
 from biped_sim.show.scene import BLUE, GREY, ORANGE, log_geometry
 from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult

@@ -15,8 +15,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from biped_sim.display import has_display
 from biped_sim.errors import ConfigError
-from biped_sim.show.display import has_display
 
 HOST = "127.0.0.1"
 """The web viewer's address: this machine only (rerun's default is every interface)."""

@@ -21,11 +21,11 @@ from OpenGL.error import NullFunctionError  # after mujoco, which picks PyOpenGL
 from PIL import Image, ImageDraw, ImageFont
 from tqdm import tqdm
 
+from biped_sim.display import INSTALL_HINT, glfw_reason
 from biped_sim.errors import ConfigError, DisplayError
 from biped_sim.outputs import check_output
 from biped_sim.robots import ROBOTS, plant_class
 from biped_sim.scenario import Scenario
-from biped_sim.show.display import INSTALL_HINT, glfw_reason
 from biped_sim.show.overlay import (
     COLOURS,
     EVERY_MARK,

@@ -21,9 +21,9 @@ import mujoco
 import mujoco.viewer
 import numpy as np
 
+from biped_sim.display import glfw_reason, has_display
 from biped_sim.errors import DisplayError
 from biped_sim.scenario import Scenario
-from biped_sim.show.display import glfw_reason, has_display
 from biped_sim.show.overlay import EVERY_MARK, Overlay, Painter, marks_at, viewer_texts
 from biped_sim.show.video import tracking_camera
 from biped_sim.sim.controller import probes as probes_of

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import mujoco
 
+from biped_sim.markers import write_between_markers
 from biped_sim.paths import ROBOT_DIR
 from biped_sim.sim.actuators import GEARED
-from biped_sim.sweeping.markers import write_between_markers
 
 MARKER = "gearmotor"
 PAGE = Path("docs") / "model" / "hardware.md"
