@@ -92,7 +92,7 @@ def test_any_object_with_the_interface_runs_and_is_judged_as_the_papers() -> Non
     still = Still()
     result = biped_sim.simulate(biped_sim.load_scenario("flat", seconds=2.0), still)
     robot = still.robot
-    assert robot.motors == biped_sim.sim.model.MOTORS and robot.rate_hz == 1000.0
+    assert robot.motors == biped_sim.robots.biped.MOTORS and robot.rate_hz == 1000.0
     assert robot.torque_limits.tolist() == [4.0, 4.0, 4.0, 4.0, 8.0, 8.0]
     assert robot.cell_positions.shape == (8, 3)
     assert mujoco.mjtGeom.mjGEOM_PLANE not in robot.model.geom_type  # the robot alone, no floor

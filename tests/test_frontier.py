@@ -20,7 +20,7 @@ import pages
 import pytest
 
 from biped_sim.api import load_controller, load_scenario, simulate
-from biped_sim.robots.biped.metrics import DOUBLE, LEFT, RIGHT
+from biped_sim.robots.biped import DOUBLE, LEFT_SUPPORT, RIGHT_SUPPORT
 from biped_sim.studies.frontier import cell, label, layouts
 from biped_sim.sweeping.pool import figures, run_many
 from biped_sim.sweeping.replicas import Spread, replicas
@@ -272,7 +272,7 @@ def test_the_cross_slope_drift_is_the_uphill_sole_pivoting_on_one_cell() -> None
     yaw = np.degrees(np.unwrap(np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))))
     turn = np.diff(yaw, prepend=yaw[0])
     support = d["support"]  # the true support, from the soles' true cells
-    left, right = support == LEFT, support == RIGHT
+    left, right = support == LEFT_SUPPORT, support == RIGHT_SUPPORT
     cells = d["load_raw"] > 0.5
     one_cell, right_one = cells[:, :4].sum(axis=1) == 1, cells[:, 4:].sum(axis=1) == 1
     assert yaw[np.searchsorted(d["time"], 18.0)] == pytest.approx(-12.2, abs=1.5)

@@ -8,8 +8,6 @@ import numpy as np
 import pytest
 
 from biped_sim.control.kinematics import (
-    HINGES,
-    SIDES,
     Kinematics,
     com,
     com_rate,
@@ -21,6 +19,7 @@ from biped_sim.control.kinematics import (
 )
 from biped_sim.control.walk.sway import ROLLS, frontal_closure
 from biped_sim.robots import load_robot
+from biped_sim.robots.biped import HINGES, SIDES
 from biped_sim.sim.model import G
 
 POSES = [

@@ -8,10 +8,8 @@ import numpy as np
 import pytest
 
 from biped_sim.markers import write_between_markers, write_row
+from biped_sim.robots.biped import DOUBLE, LEFT_SUPPORT, RIGHT_SUPPORT
 from biped_sim.robots.biped.metrics import (
-    DOUBLE,
-    LEFT,
-    RIGHT,
     flights,
     frame_sole,
     on_floor,
@@ -43,7 +41,7 @@ def test_steps_are_touchdowns_of_the_true_soles_and_bounces_are_not() -> None:
     got = flights(floor, DT)
     assert got == [(1, 100, 300), (0, 400, 600), (0, 700, 730)]
     assert floor[320:330, 1].all()  # the bounce is not a flight
-    assert support(floor)[[50, 150, 450]].tolist() == [DOUBLE, LEFT, RIGHT]
+    assert support(floor)[[50, 150, 450]].tolist() == [DOUBLE, LEFT_SUPPORT, RIGHT_SUPPORT]
     # The judged frame: the support sole in single support, the next sole to lift (the one the
     # CoP leaves) in double support.
     frame = frame_sole(floor, DT)

@@ -7,7 +7,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from biped_sim.sim.model import CELLS, MOTORS, home_state, load_scene
+from biped_sim.robots.biped import CELLS, MOTORS
+from biped_sim.sim.model import home_state, load_scene
 
 
 def step_random(model: mujoco.MjModel, data: mujoco.MjData, seconds: float, seed: int) -> None:

@@ -16,7 +16,7 @@ from test_video import needs_gl
 
 from biped_sim.cli import main
 from biped_sim.errors import ConfigError
-from biped_sim.robots.biped.metrics import DOUBLE, LEFT
+from biped_sim.robots.biped import CELLS, DOUBLE, LEFT_SUPPORT
 from biped_sim.settings import load_settings
 from biped_sim.show.overlay import (
     ARROW_M_PER_N,
@@ -31,7 +31,6 @@ from biped_sim.show.overlay import (
 )
 from biped_sim.show.video import VideoSettings, renderer, tracking_camera
 from biped_sim.show.view import _mark
-from biped_sim.sim.model import CELLS
 from biped_sim.sim.plant import scene_model
 from biped_sim.sim.run import RunResult, simulate
 from biped_sim.sim.stepper import Stepper, build
@@ -72,7 +71,7 @@ def test_a_bad_overlay_is_one_line_before_any_run(capsys: pytest.CaptureFixture[
 def test_the_caption_names_the_phase_and_the_true_support_where_it_differs() -> None:
     loads = np.zeros(8)
     assert caption(Marks(loads, phase=DOUBLE, support=DOUBLE)) == "double support"
-    assert caption(Marks(loads, phase=LEFT, support=DOUBLE)) == (
+    assert caption(Marks(loads, phase=LEFT_SUPPORT, support=DOUBLE)) == (
         "single support on the left foot (both feet down)"
     )
     assert caption(Marks(loads, phase=2)) == "single support on the right foot"
@@ -95,7 +94,7 @@ def _in_sole(data: mujoco.MjData, sole: int, point: np.ndarray) -> np.ndarray:
     return (point - data.site_xpos[sole]) @ data.site_xmat[sole].reshape(3, 3)
 
 
-@pytest.mark.parametrize("support", [DOUBLE, LEFT])
+@pytest.mark.parametrize("support", [DOUBLE, LEFT_SUPPORT])
 def test_the_marks_stand_where_the_judge_and_the_controller_put_them(
     walk: RunResult, support: int
 ) -> None:

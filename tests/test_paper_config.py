@@ -9,7 +9,7 @@ from conftest import run_scenario
 
 import biped_sim
 from biped_sim.cli import main
-from biped_sim.control.kinematics import LEFT, RIGHT, cells, sole_frame
+from biped_sim.control.kinematics import cells, sole_frame
 from biped_sim.control.walk.controller import WalkBalance
 from biped_sim.control.walk.gait import Phase
 from biped_sim.control.walk.joints import U_ROLL, U_SWAY
@@ -18,7 +18,7 @@ from biped_sim.control.walk.phases import cop_in, force_across
 from biped_sim.control.walk.settings import THETA_D
 from biped_sim.control.walk.stability import analyse, kf_window
 from biped_sim.robots import load_robot
-from biped_sim.sim.model import CELLS
+from biped_sim.robots.biped import CELLS, LEFT, RIGHT
 from biped_sim.sim.plant import describe
 from biped_sim.sim.sensing import Observation
 

@@ -11,9 +11,10 @@ import numpy as np
 import pytest
 
 from biped_sim.api import load_scenario, simulate
+from biped_sim.robots.biped import CELLS
 from biped_sim.robots.biped.plant import BipedPlant
 from biped_sim.settings import load_settings
-from biped_sim.sim.model import CELLS, PendulumParams, load_scene
+from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.stepper import build
 
 

@@ -20,10 +20,9 @@ import numpy as np
 import pages
 import pytest
 
-from biped_sim.control.kinematics import HINGES
 from biped_sim.paths import SWEEP_DIR
-from biped_sim.robots.biped.metrics import LEFT, RIGHT, flights
-from biped_sim.sim.model import MOTORS
+from biped_sim.robots.biped import HINGES, LEFT_SUPPORT, MOTORS, RIGHT_SUPPORT
+from biped_sim.robots.biped.metrics import flights
 from biped_sim.studies.departures import DEPARTURES, measured
 from biped_sim.studies.invariance import invariance
 from biped_sim.studies.transients import FIGURES as TRANSIENTS
@@ -301,7 +300,7 @@ def test_the_papers_slope_form_feeds_the_ankle_torque_back() -> None:
         (0, "filtered"): 0.57,
         (1, "filtered"): 0.50,
     }
-    for foot, support in ((0, LEFT), (1, RIGHT)):
+    for foot, support in ((0, LEFT_SUPPORT), (1, RIGHT_SUPPORT)):
         single = (s["support"] == support) & (s["phase"] == support)
         tau = -s["ctrl"][single, MOTORS.index(f"{('left', 'right')[foot]}_ankle_roll")]
         for cells, p_y, (slope, r2) in (

@@ -9,7 +9,7 @@ import pytest
 from biped_sim.control.kinematics import Kinematics, point_in, sole_frame
 from biped_sim.control.walk.sway import ROLLS, sway_actuators, sway_jacobian, sway_torques
 from biped_sim.robots import load_robot
-from biped_sim.sim.model import MOTORS
+from biped_sim.robots.biped import MOTORS
 
 POSES = [
     np.zeros(6),

@@ -10,7 +10,7 @@ import numpy as np
 import pages
 import pytest
 
-from biped_sim.control.kinematics import LEFT, Kinematics, ankle, com, point_in, sole_frame
+from biped_sim.control.kinematics import Kinematics, ankle, com, point_in, sole_frame
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_interval
 from biped_sim.control.walk.keeping import kept_kf, window_table
@@ -24,6 +24,7 @@ from biped_sim.control.walk.operating_point import (
 from biped_sim.control.walk.stability import analyse, characteristic
 from biped_sim.control.walk.sway import sway_direction
 from biped_sim.robots import load_robot
+from biped_sim.robots.biped import LEFT
 from biped_sim.settings import controller_file
 from biped_sim.sim.model import G
 from biped_sim.studies.held_phases import GRID_PAIRS, grid, held_line, held_row

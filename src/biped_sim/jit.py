@@ -37,6 +37,7 @@ SOURCES = (
     "arith.py",
     "sim/model.py",
     "robots/__init__.py",
+    "robots/biped/__init__.py",
     "robots/biped/biped.xml",
     "sim/sensing.py",
     "sim/native.py",

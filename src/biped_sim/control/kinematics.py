@@ -22,25 +22,11 @@ import mujoco
 import numpy as np
 
 from biped_sim.jit import njit
+from biped_sim.robots.biped import CELLS, HINGES, SIDES
 from biped_sim.sim import native
-from biped_sim.sim.model import CELLS
 
 Vec = tuple[float, float, float]
 
-HINGES = (
-    "left_hip_roll",
-    "left_hip_pitch",
-    "left_ankle_pitch",
-    "left_ankle_roll",
-    "right_hip_roll",
-    "right_hip_pitch",
-    "right_ankle_pitch",
-    "right_ankle_roll",
-)
-"""The eight hinges in qpos order (after the free joint)."""
-SIDES = ("left", "right")
-"""A side's index in the compiled functions: 0 left, 1 right."""
-LEFT, RIGHT = range(len(SIDES))
 POSE = ("site_xpos", "site_xmat", "xpos", "xipos", "xaxis", "xanchor", "subtree_com")
 """The `MjData` arrays of `Kinematics.pose`, by the indices below."""
 SITE_XPOS, SITE_XMAT, XPOS, XIPOS, XAXIS, XANCHOR, SUBTREE_COM = range(len(POSE))

@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 
 from biped_sim.errors import ConfigError
+from biped_sim.robots.biped import SIDES
 
 ARROW_M_PER_N = 0.006  # [m/N] a load cell's arrow
 ARROW_MAX_N = 30.0  # [N] longer loads (the landing's spikes) are drawn at this length
@@ -21,7 +22,7 @@ LIFT_M = 0.010  # [m] the markers' height over the floor, just above the soles' 
 COP_RADIUS_M = 0.015
 LINE_M = 0.003  # [m] the P_d line's and the arrows' width
 P_D_HALF_M = 0.08  # [m] half the P_d line: the sole's half-length
-SOLE_SITES = ("left_sole", "right_sole")  # P_d's frames, by `p_d_sole` (0 left, 1 right)
+SOLE_SITES = tuple(f"{side}_sole" for side in SIDES)  # P_d's frames, by `p_d_sole`
 COLOURS = {  # RGB, 0-255
     "cop": (255, 127, 14),
     "p_d": (44, 200, 44),

@@ -16,8 +16,9 @@ import matplotlib.ticker
 import numpy as np
 
 from biped_sim.robots import plant_class
+from biped_sim.robots.biped import DOUBLE
 from biped_sim.robots.biped.judge import BipedSummary
-from biped_sim.robots.biped.metrics import DOUBLE, at_reference
+from biped_sim.robots.biped.metrics import at_reference
 from biped_sim.show.heatmap import CATEGORIES, SuccessGrid
 from biped_sim.sim.run import RunResult
 

@@ -23,12 +23,6 @@ G = 9.81  # [m/s^2], the models' default gravity (checked at load)
 IDEAL = Hardware()
 """The MJCF's own robot: ideal torque sources, exact sensors, no latency."""
 
-_BIPED = mujoco.MjSpec.from_file(str(ROBOT_DIR / "biped" / "biped.xml"))  # parsed, not compiled
-MOTORS = tuple(a.name for a in _BIPED.actuators)
-"""The biped's six motors, in actuator order; their encoders are the controller's joint angles."""
-CELLS = tuple(s.name for s in _BIPED.sensors if s.type == mujoco.mjtSensor.mjSENS_TOUCH)
-"""The biped's eight load cells (its `touch` sensors), left foot first."""
-
 
 def slope_quat(slope_deg: float, cross_slope_deg: float = 0.0) -> np.ndarray:
     """MuJoCo (w, x, y, z) rotation of the floor: about +y by -slope, so + rises toward +x, then

@@ -10,9 +10,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from biped_sim.control.kinematics import HINGES
 from biped_sim.errors import AnalysisError
-from biped_sim.robots.biped.metrics import LEFT
+from biped_sim.robots.biped import HINGES, LEFT_SUPPORT
 from biped_sim.sim.run import RunResult
 from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
 from biped_sim.sweeping.results_file import KEPT
@@ -38,7 +37,7 @@ def cycle_starts(result: RunResult, skip_s: float) -> np.ndarray:
     """The samples at which a gait cycle starts (the right sole's lift-off, the true left single
     support) after `skip_s`: a whole cycle between each two."""
     t, support = result.series["time"], result.series["support"]
-    starts = np.nonzero((support[1:] == LEFT) & (support[:-1] != LEFT))[0] + 1
+    starts = np.nonzero((support[1:] == LEFT_SUPPORT) & (support[:-1] != LEFT_SUPPORT))[0] + 1
     return starts[t[starts] >= skip_s]
 
 

@@ -34,8 +34,8 @@ from biped_sim.control.laws import (
 )
 from biped_sim.control.stand.settings import StandController
 from biped_sim.jit import njit
+from biped_sim.robots.biped import MOTORS
 from biped_sim.sim.controller import Probe, Robot
-from biped_sim.sim.model import MOTORS
 from biped_sim.sim.sensing import Observation, cop
 
 PITCH = (MOTORS.index("left_ankle_pitch"), MOTORS.index("right_ankle_pitch"))

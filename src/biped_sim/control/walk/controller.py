@@ -33,7 +33,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from biped_sim.control.kinematics import LEFT, RIGHT, Kinematics, Native, forward
+from biped_sim.control.kinematics import Kinematics, Native, forward
 from biped_sim.control.walk import gait
 from biped_sim.control.walk.gait import DOUBLE, FALLEN, LEFT_SUPPORT, Machine, PhaseMachine
 from biped_sim.control.walk.joints import U_ROLL, U_SWING
@@ -44,8 +44,9 @@ from biped_sim.control.walk.phases import double_support, single_support, switch
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.slope import lean_of, swung
 from biped_sim.jit import njit
+from biped_sim.robots.biped import LEFT, MOTORS, RIGHT
 from biped_sim.sim.controller import Probe, Robot
-from biped_sim.sim.model import MOTORS, G
+from biped_sim.sim.model import G
 from biped_sim.sim.periods import compiled_step
 from biped_sim.sim.sensing import Observation, first_order
 

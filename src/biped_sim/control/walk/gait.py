@@ -19,19 +19,21 @@ import numpy as np
 
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.jit import njit
+from biped_sim.robots import biped
+from biped_sim.robots.biped import SIDES
 
 
 class Phase(IntEnum):
-    """The gait's phases; recorded as their integer values."""
+    """The gait's phases, recorded as their integer values: the biped's support codes
+    (`robots.biped.SUPPORTS`), fallen in the place of no support."""
 
-    DOUBLE_SUPPORT = 0
-    LEFT_SUPPORT = 1  # single support on the left foot, the right foot swinging
-    RIGHT_SUPPORT = 2
-    FALLEN = 3
+    DOUBLE_SUPPORT = biped.DOUBLE
+    LEFT_SUPPORT = biped.LEFT_SUPPORT  # single support on the left foot, the right foot swinging
+    RIGHT_SUPPORT = biped.RIGHT_SUPPORT
+    FALLEN = biped.NO_SUPPORT
 
 
 DOUBLE, LEFT_SUPPORT, RIGHT_SUPPORT, FALLEN = (int(p) for p in Phase)
-SIDES = ("left", "right")  # `Machine.target`'s values, by index
 # The machine's state, `Machine.f` [s] and `Machine.i`, by these indices:
 ENTERED_S, LIGHT_SINCE = range(2)  # when the phase began; since when the load is light (NaN: not)
 PHASE, TARGET, ARMED = range(

@@ -3,7 +3,7 @@ motors, by side (0 left, 1 right), for its compiled laws."""
 
 from __future__ import annotations
 
-from biped_sim.sim.model import MOTORS
+from biped_sim.robots.biped import MOTORS
 
 HIP_ROLL = (0, 4)
 HIP_PITCH = (1, 5)

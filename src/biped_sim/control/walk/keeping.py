@@ -8,9 +8,6 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from biped_sim.control.kinematics import (
-    RIGHT,
-)
 from biped_sim.control.stability import kept_in_window
 from biped_sim.control.walk.operating_point import (
     WalkPhase,
@@ -21,6 +18,7 @@ from biped_sim.control.walk.operating_point import (
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.control.walk.stability import kf_window, phase_gains, phase_law
 from biped_sim.jit import njit
+from biped_sim.robots.biped import RIGHT
 
 TABLE_Q = {"double": np.linspace(-0.5, 0.5, 11), "single": np.linspace(0.0, 0.6, 7)}
 """[rad] each phase's coordinate on the left sole (the right's mirrors single support's)."""

@@ -13,20 +13,13 @@ import mujoco
 import numpy as np
 
 from biped_sim.arith import dot, mat_vec, solve
-from biped_sim.control.kinematics import (
-    HINGES,
-    LEFT,
-    RIGHT,
-    Kinematics,
-    com_rate,
-    sole_frame,
-    vector_in,
-)
+from biped_sim.control.kinematics import Kinematics, com_rate, sole_frame, vector_in
 from biped_sim.control.references import blend, lift_bump
 from biped_sim.control.settings import GravityTerm
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.robots import ROBOTS
-from biped_sim.sim.model import CELLS, G
+from biped_sim.robots.biped import CELLS, HINGES, LEFT, RIGHT
+from biped_sim.sim.model import G
 
 WalkPhase = Literal["double", "single"]
 PHASES: tuple[WalkPhase, ...] = ("double", "single")

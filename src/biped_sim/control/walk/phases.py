@@ -13,8 +13,6 @@ from typing import Any
 import numpy as np
 
 from biped_sim.control.kinematics import (
-    LEFT,
-    RIGHT,
     TOTAL_MASS,
     ankle,
     cells,
@@ -66,7 +64,8 @@ from biped_sim.control.walk.sway import (
     sway_torques,
 )
 from biped_sim.jit import njit
-from biped_sim.sim.model import MOTORS, G
+from biped_sim.robots.biped import LEFT, MOTORS, RIGHT
+from biped_sim.sim.model import G
 from biped_sim.sim.sensing import cop, lowpass
 
 FIXED, STATIC_COP = THETA_D.index("fixed"), THETA_D.index("static_cop")

@@ -12,9 +12,9 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim.control.kinematics import LEFT, RIGHT
 from biped_sim.control.walk.joints import U_PITCH, U_SWING
 from biped_sim.jit import njit
+from biped_sim.robots.biped import LEFT, RIGHT
 
 SWING_S_RANGE = (0.5, 2.0)
 """The swing's duration a slope may give, as fractions of `hips.swing_s`."""

@@ -51,7 +51,6 @@ from dataclasses import asdict, dataclass
 
 import mujoco
 
-from biped_sim.control.kinematics import LEFT
 from biped_sim.control.settings import Feedback, Gains, GravityTerm
 from biped_sim.control.stability import cubic_roots, kf_interval, routh_hurwitz
 from biped_sim.control.walk.operating_point import (
@@ -64,6 +63,7 @@ from biped_sim.control.walk.operating_point import (
     with_payload,
 )
 from biped_sim.control.walk.settings import GravityTable, WalkController
+from biped_sim.robots.biped import LEFT
 
 TABLES: dict[WalkPhase, GravityTable] = {"double": "double_support", "single": "single_support"}
 

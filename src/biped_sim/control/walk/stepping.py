@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim.control.kinematics import LEFT, RIGHT, TOTAL_MASS, com_rate, vector_in
+from biped_sim.control.kinematics import TOTAL_MASS, com_rate, vector_in
 from biped_sim.control.references import blend, lift_bump
 from biped_sim.control.walk.joints import (
     ANKLE_PITCH,
@@ -20,6 +20,7 @@ from biped_sim.control.walk.joints import (
 )
 from biped_sim.control.walk.params import HipsLaw, Sensed, SwingAnkleLaw
 from biped_sim.jit import njit
+from biped_sim.robots.biped import LEFT, RIGHT
 from biped_sim.sim.model import G
 
 

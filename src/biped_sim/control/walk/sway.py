@@ -16,7 +16,6 @@ import numpy as np
 
 from biped_sim.control.kinematics import (
     HINGE_JOINTS,
-    HINGES,
     SIGNS,
     SOLE_BODIES,
     XANCHOR,
@@ -25,7 +24,7 @@ from biped_sim.control.kinematics import (
     sole_frame,
 )
 from biped_sim.jit import njit
-from biped_sim.sim.model import MOTORS
+from biped_sim.robots.biped import HINGES, MOTORS
 
 ROLLS = ("left_hip_roll", "right_hip_roll", "left_ankle_roll", "right_ankle_roll")
 """Theta of eq. (25), in this order."""

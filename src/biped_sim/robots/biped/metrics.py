@@ -15,14 +15,21 @@ from typing import Any
 import numpy as np
 from scipy.ndimage import uniform_filter1d
 
+from biped_sim.robots.biped import (
+    DOUBLE,
+    LEFT,
+    LEFT_SUPPORT,
+    NO_SUPPORT,
+    RIGHT,
+    RIGHT_SUPPORT,
+)
+
 END_WINDOW_S = 2.0  # [s] the torso's final position: its mean over this window
 CONTACT_N = 0.1  # [N] a sole is on the floor when its four cells (before noise) carry more
 MIN_FLIGHT_S = 0.05  # [s] a sole off the floor for less (a bounce at landing) took no step
 EDGE_MM = 2.0  # [mm] a CoP this close to a row of cells is on it: the sole's margin used up
 ROW_X_MM, ROW_Y_MM = 70.0, 55.0  # [mm] the cells' rows in a sole's frame (toe/heel, sides)
 END_EDGE_S = 0.5  # [s] the run's last window for the CoP's edge shares
-DOUBLE, LEFT, RIGHT, NONE = 0, 1, 2, 3
-"""Values of the `support` series: both soles, the left only, the right only, neither."""
 
 
 def stretches(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -56,9 +63,13 @@ def on_floor(load_raw: np.ndarray, dt: float) -> np.ndarray:
 
 
 def support(floor: np.ndarray) -> np.ndarray:
-    """The true support per row (DOUBLE, LEFT, RIGHT or NONE) from `on_floor`."""
+    """The true support per row (a code of `robots.biped.SUPPORTS`) from `on_floor`."""
     left, right = floor[:, 0], floor[:, 1]
-    return np.where(left & right, DOUBLE, np.where(left, LEFT, np.where(right, RIGHT, NONE)))
+    return np.where(
+        left & right,
+        DOUBLE,
+        np.where(left, LEFT_SUPPORT, np.where(right, RIGHT_SUPPORT, NO_SUPPORT)),
+    )
 
 
 def frame_sole(floor: np.ndarray, dt: float) -> np.ndarray:
@@ -72,8 +83,8 @@ def frame_sole(floor: np.ndarray, dt: float) -> np.ndarray:
     nxt = np.searchsorted(starts, np.arange(n), side="right")
     out = feet[nxt]
     now = support(floor)
-    out[now == LEFT] = 0
-    out[now == RIGHT] = 1
+    out[now == LEFT_SUPPORT] = LEFT
+    out[now == RIGHT_SUPPORT] = RIGHT
     return out
 
 
@@ -131,7 +142,7 @@ def transients(series: dict[str, np.ndarray]) -> dict[str, float]:
     error = 1000.0 * (at_reference(series, "cop_in_sole") - series["p_d"])
     n = max(1, round(START_S / dt))
     out = {}
-    single = (support_now == LEFT) | (support_now == RIGHT)
+    single = (support_now == LEFT_SUPPORT) | (support_now == RIGHT_SUPPORT)
     for name, mask in (("ss", single), ("ds", support_now == DOUBLE)):
         starts, rests = [], []
         for a, b in stretches(mask):
@@ -189,13 +200,13 @@ def cop_edges(series: dict[str, np.ndarray], window: np.ndarray | None = None) -
     sole's true CoP was on its heel row, its toe row (within EDGE_MM of x = -+70 mm) or on a side
     row (|y| within EDGE_MM of 55 mm): the sole's margin used up. NaN without single support."""
     now = series["support"]
-    single = (now == LEFT) | (now == RIGHT)
+    single = (now == LEFT_SUPPORT) | (now == RIGHT_SUPPORT)
     if window is not None:
         single &= window
     rows = np.flatnonzero(single)
     if not rows.size:
         return {"heel": float("nan"), "toe": float("nan"), "side": float("nan")}
-    cop = 1000.0 * series["cop_in_sole"][rows, np.where(now[rows] == LEFT, 0, 1)]
+    cop = 1000.0 * series["cop_in_sole"][rows, np.where(now[rows] == LEFT_SUPPORT, LEFT, RIGHT)]
     x, y = cop[:, 0], cop[:, 1]
     return {
         "heel": 100.0 * float(np.mean(x <= -ROW_X_MM + EDGE_MM)),

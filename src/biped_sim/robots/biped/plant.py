@@ -12,9 +12,10 @@ import numpy as np
 
 from biped_sim.arith import arccos, arctan2, rotated, rows_times, times
 from biped_sim.jit import njit
+from biped_sim.robots.biped import CELLS, MOTORS, SIDES
 from biped_sim.robots.biped.metrics import frame_sole, on_floor, support
 from biped_sim.scenario import Scenario
-from biped_sim.sim.model import CELLS, MOTORS, G, slope_quat
+from biped_sim.sim.model import G, slope_quat
 from biped_sim.sim.periods import compiled_fall
 from biped_sim.sim.plant import FALLEN_RAD, Plant
 
@@ -106,7 +107,7 @@ class BipedPlant(Plant):
         )
         self.sole_radius = float(self.model.geom_size[self.sole_geoms[0, 0], 0])
         self.foot_bodies = [int(self.model.geom_bodyid[g[0]]) for g in self.sole_geoms]
-        soles = [self.model.site(f"{side}_sole") for side in ("left", "right")]
+        soles = [self.model.site(f"{side}_sole") for side in SIDES]
         self.sole_pos = np.array([s.pos for s in soles])  # in each foot body
         self.sole_rot = np.empty((2, 9))
         for rot, site in zip(self.sole_rot, soles, strict=True):
