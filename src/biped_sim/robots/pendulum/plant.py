@@ -8,6 +8,7 @@ import math
 import mujoco
 import numpy as np
 
+from biped_sim.robots.pendulum import CELLS, MOTORS
 from biped_sim.scenario import Scenario
 from biped_sim.sim.model import PendulumParams
 from biped_sim.sim.plant import FALLEN_RAD, Plant
@@ -20,8 +21,8 @@ class PendulumPlant(Plant):
     """The two-link model of Fig. 2."""
 
     kind = "pendulum"
-    joints = ("ankle",)
-    cells = ("F_H", "F_T")
+    joints = MOTORS
+    cells = CELLS
     truth_series = (
         ("theta", "[rad] (n,) the body's angle from upright, eq. (3)"),
         ("ankle_torque", "[N m] (n,) the torque the ankle motor applied"),
