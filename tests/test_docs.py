@@ -87,7 +87,7 @@ def test_every_figure_has_the_command_that_makes_it() -> None:
     """The gallery's rule (`docs/_ext/figure_gallery.py`): under each figure a caption whose
     command names its file, writes a folder of figures, or is the script that makes it."""
     sys.path.insert(0, str(pages.DOCS / "_ext"))
-    from figure_gallery import figures
+    from figures import figures
 
     found = figures(pages.DOCS)
     assert len(found) >= 25

@@ -109,6 +109,7 @@ def test_a_reset_reuses_the_scene_with_the_numbers_of_a_new_environment() -> Non
 
 def test_the_environment_card_lists_every_index() -> None:
     """docs, the environment card: a row per observation and action index, made from the env."""
+    pytest.importorskip("docutils", reason="the docs extra: pip install -e '.[docs]'")
     sys.path.insert(0, str(Path(__file__).parents[1] / "docs" / "_ext"))
     from env_card import card
 
