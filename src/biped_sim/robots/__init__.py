@@ -11,13 +11,13 @@ from dataclasses import dataclass
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-import mujoco
-
 from biped_sim.paths import ROBOT_DIR
 from biped_sim.plugins import load_class
 
 if TYPE_CHECKING:
     from collections.abc import Callable
+
+    import mujoco
 
     from biped_sim.scenario import Scenario
     from biped_sim.sim.plant import Plant
@@ -78,6 +78,8 @@ def robot_check(kind: str) -> Callable[[Scenario, str], None]:
 
 def load_robot(kind: str = "biped") -> mujoco.MjModel:
     """The robot alone (`robots/<kind>/<kind>.xml`): no floor, no slope, no payload."""
+    import mujoco  # not at import: a scenario's check of its robot's name loads no MuJoCo
+
     return mujoco.MjModel.from_xml_path(str(ROBOT_DIR / kind / f"{kind}.xml"))
 
 
@@ -88,6 +90,8 @@ def motor_names(model: mujoco.MjModel) -> tuple[str, ...]:
 
 def cell_names(model: mujoco.MjModel) -> tuple[str, ...]:
     """The load cells (the `touch` sensors) in sensor order."""
+    import mujoco
+
     touch = mujoco.mjtSensor.mjSENS_TOUCH
     return tuple(
         model.sensor(i).name for i in range(model.nsensor) if model.sensor_type[i] == touch
