@@ -24,11 +24,15 @@ pytestmark = (
 PROJECT = Path(__file__).resolve().parents[1]
 PACKAGE = PROJECT / "src" / "biped_sim"
 DATA = ("robots", "scenarios", "controllers", "sweeps", "examples")
+WHEEL_ENV = "BIPED_SIM_WHEEL"
 
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The wheel, built from a copy of the project's sources (so no stale `build/` leaks in)."""
+    """The wheel, built from a copy of the project's sources (so no stale `build/` leaks in);
+    `BIPED_SIM_WHEEL`, where `.ci/run` has built it so already, is that wheel."""
+    if os.environ.get(WHEEL_ENV):
+        return Path(os.environ[WHEEL_ENV])
     tree = tmp_path_factory.mktemp("project")
     for name in ("pyproject.toml", "setup.py", "README.md"):
         shutil.copy(PROJECT / name, tree)
