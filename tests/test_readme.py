@@ -25,7 +25,7 @@ from biped_sim.robots.biped import HINGES, LEFT_SUPPORT, MOTORS, RIGHT_SUPPORT
 from biped_sim.robots.biped.metrics import flights
 from biped_sim.studies.departures import DEPARTURES, measured
 from biped_sim.studies.invariance import invariance
-from biped_sim.studies.transients import FIGURES as TRANSIENTS
+from biped_sim.studies.transients import COLUMNS as TRANSIENTS
 from biped_sim.studies.walks import WALK_KEYS
 from biped_sim.sweeping.pool import figures, run_job, run_many
 from biped_sim.sweeping.registry import ANALYSES

@@ -13,7 +13,7 @@ import pytest
 
 from biped_sim.cli import main
 from biped_sim.studies import report
-from biped_sim.studies.report import FIGURES, ReportPlan, write_report
+from biped_sim.studies.report import FIGURE_FILES, ReportPlan, write_report
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
 
@@ -44,7 +44,7 @@ def finite(numbers: Any) -> bool:
 @pytest.mark.slow
 def test_report_writes_every_figure_and_a_summary_with_finite_numbers(tmp_path: Path) -> None:
     n = write_report(tmp_path, SMALL, workers=2)
-    for name in FIGURES.values():
+    for name in FIGURE_FILES.values():
         assert (tmp_path / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
     assert n["runs"] == 3 + 2 + 2
     assert [w["outcome"] for w in n["walks"]] == ["ok", "ok", "ok"]
@@ -54,7 +54,7 @@ def test_report_writes_every_figure_and_a_summary_with_finite_numbers(tmp_path: 
     assert all(abs(r["theta_deg"] - r["predicted_deg"]) < 0.3 for r in n["posture"])
     assert [(r["predicted"], r["settled"]) for r in n["rh"]] == [(True, True), (False, False)]
     md = (tmp_path / "report.md").read_text()
-    for name in FIGURES.values():
+    for name in FIGURE_FILES.values():
         assert f"]({name})" in md
     assert "2 of 2 simulations agree" in md
     assert not re.search(r"\bnan\b|\binf\b", md, re.IGNORECASE)
@@ -80,7 +80,10 @@ def test_a_controller_without_the_gravity_keys_walks_and_the_report_says_why_no_
     )
     # no P_d, no steps: Fig. 5 and Fig. 1 say why they are not drawn; the two-link ones are
     assert "Not drawn: the flat walk has no P_d" in md and "has no whole gait cycle" in md
-    assert sorted(p.name for p in tmp_path.glob("*.png")) == [FIGURES["posture"], FIGURES["rh"]]
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == [
+        FIGURE_FILES["posture"],
+        FIGURE_FILES["rh"],
+    ]
     assert not re.search(r"\bnan\b|\binf\b", md, re.IGNORECASE)
 
 

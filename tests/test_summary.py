@@ -9,10 +9,12 @@ import json
 from biped_sim.api import load_scenario, simulate
 from biped_sim.robots import ROBOTS, robot_judge
 from biped_sim.robots.biped.judge import BipedSummary
+from biped_sim.robots.biped.metrics import TRANSIENTS
 from biped_sim.robots.pendulum.judge import PendulumSummary
 from biped_sim.sim.summary import Summary
 from biped_sim.studies.walks import WALK_KEYS
-from biped_sim.sweeping.results_file import FIGURES
+from biped_sim.sweeping.registry import ANALYSES
+from biped_sim.sweeping.results_file import SUMMARY_COLUMNS
 
 KINDS = (BipedSummary, PendulumSummary)
 
@@ -28,10 +30,15 @@ def test_every_robots_judge_extends_the_summary() -> None:
         assert type(summary.summary).__module__ == robot_judge(name).__name__
 
 
-def test_a_results_file_and_the_walks_table_hold_summary_fields() -> None:
+def test_every_list_of_summary_columns_names_summary_fields() -> None:
+    """The dataclasses are the one source: a results file's columns, the walks table's, the
+    analyses' own, and the transients' are each a selection of their fields."""
     fields = set().union(*(names(k) for k in KINDS))
-    assert set(FIGURES) - fields == {"error"}  # a run that raised has no summary
+    assert set(SUMMARY_COLUMNS) - fields == {"error"}  # a run that raised has no summary
     assert set(WALK_KEYS) <= names(BipedSummary)
+    for analysis in ANALYSES.values():
+        assert set(analysis.figures) <= fields, analysis
+    assert set(TRANSIENTS) <= names(BipedSummary)
 
 
 def test_the_summary_is_json_and_get_is_none_for_another_robots_field() -> None:

@@ -15,7 +15,7 @@ from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
 if TYPE_CHECKING:
     from biped_sim.sweeping.spec import SweepSpec
 
-FIGURES = ("cop_ds_rms_mm",)
+COLUMNS = ("cop_ds_rms_mm",)
 """The summary's fields the table shows beyond a results file's."""
 
 
@@ -52,4 +52,4 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     return Tabulated("\n".join(lines), {"rows": data})
 
 
-ANALYSES.add("contacts", Analysis(tabulate, figures=FIGURES, keep=keep))
+ANALYSES.add("contacts", Analysis(tabulate, figures=COLUMNS, keep=keep))

@@ -46,7 +46,7 @@ from biped_sim.studies.two_link import (
 from biped_sim.studies.walks import sensing_label, walk_row, walks_table
 from biped_sim.sweeping.pool import pool_size, run_many
 
-FIGURES = {
+FIGURE_FILES = {
     "fig5": "fig5.png",
     "fig1": "fig1_invariance.png",
     "posture": "eq15_posture.png",
@@ -155,7 +155,7 @@ def _figures(
     out.mkdir(parents=True, exist_ok=True)
     flat = walked[0.0]
     if math.isfinite(flat.summary.get("cop_ds_rms_mm")):
-        plots.plot_cop_tracking(flat, out / FIGURES["fig5"], plan.fig5_window_s)
+        plots.plot_cop_tracking(flat, out / FIGURE_FILES["fig5"], plan.fig5_window_s)
     unfit = {
         slope: r
         for slope, r in walked.items()
@@ -163,12 +163,12 @@ def _figures(
     }
     profiles = None if unfit else invariance(walked, plan.cycle_skip_s)
     if profiles is not None:
-        plots.plot_invariance(profiles, out / FIGURES["fig1"])
-    plots.plot_posture(posture, out / FIGURES["posture"])
+        plots.plot_invariance(profiles, out / FIGURE_FILES["fig1"])
+    plots.plot_posture(posture, out / FIGURE_FILES["posture"])
     kp = np.geomspace(min(plan.rh_kp) / 2, max(plan.rh_kp) * 2, 200)
     window = np.array([kf_window(params, k, gains.kd, 0.0, 0.0) for k in kp])
     plots.plot_rh_window(
-        kp, window[:, 0], window[:, 1], rh, out / FIGURES["rh"], gains.kd, (gains.kp, gains.kf)
+        kp, window[:, 0], window[:, 1], rh, out / FIGURE_FILES["rh"], gains.kd, (gains.kp, gains.kf)
     )
     return profiles, unfit
 
@@ -262,7 +262,7 @@ def _posture(posture: list[dict[str, Any]]) -> list[str]:
     return [
         "## Eq. (15): the stationary posture",
         "",
-        f"![Eq. (15)]({FIGURES['posture']})",
+        f"![Eq. (15)]({FIGURE_FILES['posture']})",
         "",
         f"{len(posture)} runs; the largest |simulated - predicted| is {err:.2g} deg.",
         "",
@@ -289,7 +289,7 @@ def _routh_hurwitz(
     return [
         "## The Routh-Hurwitz window",
         "",
-        f"![Routh-Hurwitz window]({FIGURES['rh']})",
+        f"![Routh-Hurwitz window]({FIGURE_FILES['rh']})",
         "",
         (
             f"{agree} of {len(rh)} simulations agree with the Routh-Hurwitz verdict. The controller "
@@ -311,7 +311,7 @@ def _fig5(walks: dict[float, dict[str, Any]]) -> list[str]:
     if not math.isfinite(flat["cop_ds_rms_mm"]):
         return ["Not drawn: the flat walk has no P_d in double support to follow."]
     return [
-        f"![Fig. 5]({FIGURES['fig5']})",
+        f"![Fig. 5]({FIGURE_FILES['fig5']})",
         "",
         f"Flat ground: double-support CoP error {flat['cop_ds_rms_mm']:.1f} mm RMS, lag "
         f"{flat['cop_ds_lag_ms']:+.0f} ms (negative: the CoP leads P_d); on the slopes "
@@ -339,7 +339,7 @@ def _invariance(
             + "."
         ]
     return [
-        f"![Fig. 1]({FIGURES['fig1']})",
+        f"![Fig. 1]({FIGURE_FILES['fig1']})",
         "",
         "RMS difference of the cycle-averaged profiles from flat ground's (in % of its range):",
         "",

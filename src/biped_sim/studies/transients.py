@@ -17,7 +17,7 @@ from biped_sim.sweeping.spec import VARIANT
 if TYPE_CHECKING:
     from biped_sim.sweeping.spec import SweepSpec
 
-FIGURES = TRANSIENTS
+COLUMNS = TRANSIENTS
 """The summary's transient figures [mm] each run keeps."""
 
 
@@ -26,7 +26,7 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
     four figures."""
     data = [
         {"variant": r[VARIANT], "slope_deg": r["slope"], "verdict": cell(r)}
-        | {k: r[k] for k in FIGURES}
+        | {k: r[k] for k in COLUMNS}
         for r in rows
     ]
     slopes = sorted({d["slope_deg"] for d in data})
@@ -42,8 +42,8 @@ def tabulate(spec: SweepSpec, rows: list[dict[str, Any]]) -> Tabulated:
 
 def cell_text(d: dict[str, Any]) -> str:
     """A run's cell: its verdict; single support's first 0.1 s and rest, double support's [mm]."""
-    ss, ss_rest, ds, ds_rest = (num(d[k], ".1f") for k in FIGURES)
+    ss, ss_rest, ds, ds_rest = (num(d[k], ".1f") for k in COLUMNS)
     return f"{d['verdict']}; {ss}, {ss_rest}; {ds}, {ds_rest}"
 
 
-ANALYSES.add("transients", Analysis(tabulate, figures=FIGURES))
+ANALYSES.add("transients", Analysis(tabulate, figures=COLUMNS))

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 from biped_sim.sim.run import RunResult
 from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
-from biped_sim.sweeping.results_file import FIGURES
+from biped_sim.sweeping.results_file import SUMMARY_COLUMNS
 
 if TYPE_CHECKING:
     from biped_sim.sweeping.spec import SweepSpec
@@ -53,8 +53,8 @@ WALK_KEYS = (
     "cop_ds_lag_ms",
 )
 """The summary fields a walks table shows."""
-MORE_FIGURES = tuple(k for k in WALK_KEYS if k not in FIGURES)
-"""Those a results file does not hold already (`results_file.FIGURES`)."""
+MORE_COLUMNS = tuple(k for k in WALK_KEYS if k not in SUMMARY_COLUMNS)
+"""Those a results file does not hold already (`results_file.SUMMARY_COLUMNS`)."""
 
 
 def num(v: Any, fmt: str) -> str:
@@ -86,4 +86,4 @@ def walks_table(rows: list[dict[str, Any]], seconds: float) -> str:
     return "\n".join(lines)
 
 
-ANALYSES.add("walks", Analysis(tabulate, figures=MORE_FIGURES))
+ANALYSES.add("walks", Analysis(tabulate, figures=MORE_COLUMNS))

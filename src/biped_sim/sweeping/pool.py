@@ -21,7 +21,7 @@ from tqdm import tqdm
 from biped_sim.errors import ConfigError
 from biped_sim.settings import load_settings
 from biped_sim.sim.run import RunResult, simulate
-from biped_sim.sweeping.results_file import FIGURES, KEPT
+from biped_sim.sweeping.results_file import KEPT, SUMMARY_COLUMNS
 
 Job = tuple[str, dict[str, Any], str | None]
 """A run: scenario name or path, dotted-key overrides, controller (None: the scenario's)."""
@@ -42,10 +42,10 @@ def pool_size(jobs: Sized, workers: int | None) -> int:
 def figures(
     result: RunResult, more: tuple[str, ...] = (), keep: Callable[[RunResult], Any] | None = None
 ) -> dict[str, Any]:
-    """What a sweep's results file holds of a run: its summary's FIGURES and the `more` an
+    """What a sweep's results file holds of a run: its summary's SUMMARY_COLUMNS and the `more` an
     analysis asks for, and with `keep` what that keeps of the whole run (`kept`)."""
     summary = result.summary
-    out = {k: summary.get(k) for k in (*FIGURES, *more)}
+    out = {k: summary.get(k) for k in (*SUMMARY_COLUMNS, *more)}
     out["unmet"] = "; ".join(summary.unmet)
     if summary.warning:
         w = summary.warning

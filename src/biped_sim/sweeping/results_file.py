@@ -17,7 +17,7 @@ from typing import Any
 from biped_sim.errors import ConfigError
 from biped_sim.sweeping.spec import run_key
 
-FIGURES = (
+SUMMARY_COLUMNS = (
     "outcome",  # run.OUTCOMES, or failed (the run raised, or its worker died)
     "success",
     "sim_s",
@@ -52,7 +52,13 @@ def columns(axes: list[str], more: tuple[str, ...] = (), kept: bool = False) -> 
     controller is the identity's column), then those its analysis asks for (`more`, `kept`)."""
     identity = ["scenario", "controller"]
     extra = [*more, *([KEPT] if kept else [])]
-    return [*identity, *(a for a in axes if a not in identity), *FIGURES, *extra, "overrides"]
+    return [
+        *identity,
+        *(a for a in axes if a not in identity),
+        *SUMMARY_COLUMNS,
+        *extra,
+        "overrides",
+    ]
 
 
 def _encode(value: Any) -> str:
