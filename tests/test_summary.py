@@ -6,6 +6,8 @@ from __future__ import annotations
 import dataclasses
 import json
 
+import pytest
+
 from biped_sim.api import load_scenario, simulate
 from biped_sim.robots import ROBOTS, robot_judge
 from biped_sim.robots.biped.judge import BipedSummary
@@ -50,3 +52,7 @@ def test_the_summary_is_json_and_get_is_none_for_another_robots_field() -> None:
     assert s.get("steps") is None and s.get("settling_s") == s.settling_s
     assert s.get("steps", 0) == 0 and s.get("settling_s", 0) == s.settling_s  # a mapping's get
     assert s.get("report") is None  # a method is not a field
+    assert list(s) == list(data) and len(s) == len(data) and "settling_s" in s  # a mapping
+    assert s["outcome"] == "ok" and "steps" not in s
+    with pytest.raises(KeyError):
+        s["steps"]

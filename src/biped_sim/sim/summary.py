@@ -4,13 +4,15 @@ robot's judge with what that robot's runs are measured by (`robots/<name>/judge.
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 
 @dataclass(kw_only=True)
-class Summary:
-    """What every run reports, whatever the robot and the controller."""
+class Summary(Mapping[str, Any]):
+    """What every run reports, whatever the robot and the controller; a read-only mapping of its
+    fields too (`summary["steps"]`, `summary.get("steps", 0)`, `"steps" in summary`)."""
 
     #: the scenario file's name
     scenario: str
@@ -59,11 +61,17 @@ class Summary:
         """The summary as JSON-ready values, fields in order."""
         return dataclasses.asdict(self)
 
-    def get(self, name: str, default: Any = None) -> Any:
-        """Field `name`, as a mapping's `get`: `default` where this robot's summary has no such
-        field (a results file's column of another robot's figure)."""
-        fields = {f.name for f in dataclasses.fields(self)}
-        return getattr(self, name) if name in fields else default
+    def __getitem__(self, name: str) -> Any:
+        """Field `name` (a KeyError where this robot's summary has no such field)."""
+        if name not in {f.name for f in dataclasses.fields(self)}:
+            raise KeyError(name)
+        return getattr(self, name)
+
+    def __iter__(self) -> Iterator[str]:
+        return (f.name for f in dataclasses.fields(self))
+
+    def __len__(self) -> int:
+        return len(dataclasses.fields(self))
 
     def missed(self, criterion: Any) -> list[str]:
         """The parts of the scenario's success criterion a run that did not fall missed."""

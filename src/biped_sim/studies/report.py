@@ -154,7 +154,7 @@ def _figures(
     Fig. 1's profiles (None without it) and the walks unfit for it."""
     out.mkdir(parents=True, exist_ok=True)
     flat = walked[0.0]
-    if math.isfinite(flat.summary.get("cop_ds_rms_mm")):
+    if math.isfinite(flat.summary.get("cop_ds_rms_mm", math.nan)):
         plots.plot_cop_tracking(flat, out / FIGURE_FILES["fig5"], plan.fig5_window_s)
     unfit = {
         slope: r
