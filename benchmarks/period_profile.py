@@ -63,7 +63,7 @@ def phase_of(ctrl: Any) -> str:
 
 def profile(scenario_name: str, seconds: float, overrides: dict[str, Any]) -> dict[str, Any]:
     """One run of the scenario, each part of each control period timed."""
-    from biped_sim.settings import load_settings
+    from biped_sim.run_settings import load_settings
     from biped_sim.sim.stepper import Stepper, build
 
     scenario, controller, _, _ = load_settings(scenario_name, {"seconds": seconds} | overrides)
@@ -187,7 +187,7 @@ def compiled_run(
     scenario_name: str, seconds: float, overrides: dict[str, Any], controller: Any
 ) -> dict[str, Any]:
     """`compiled_profile`'s run, of the scenario's controller or `controller`."""
-    from biped_sim.settings import load_settings
+    from biped_sim.run_settings import load_settings
     from biped_sim.sim.controller import probes
     from biped_sim.sim.periods import Recording
     from biped_sim.sim.run import run_compiled

@@ -21,8 +21,8 @@ from typing import Any
 import optuna
 from optuna.trial import TrialState
 
-from biped_sim.config import resolve
 from biped_sim.paths import TUNE_DIR
+from biped_sim.settings_files import resolve
 from biped_sim.tune.spec import TuneSpec, load_tune_spec
 from biped_sim.tune.study import search
 

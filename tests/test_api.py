@@ -15,7 +15,7 @@ import pytest
 
 import biped_sim
 from biped_sim.cli import main
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "cop_stepper.toml"
 

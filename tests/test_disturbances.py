@@ -15,8 +15,8 @@ from test_record import read
 
 from biped_sim.cli import main
 from biped_sim.robots.biped import CELLS
+from biped_sim.run_settings import load_settings
 from biped_sim.scenario import Fault
-from biped_sim.settings import load_settings
 from biped_sim.sim.model import G, home_state, load_scene, slope_quat
 from biped_sim.sim.sensing import LoadCellFaults
 from biped_sim.sim.stepper import build

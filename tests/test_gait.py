@@ -6,12 +6,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from biped_sim.config import read_toml
 from biped_sim.control.registry import controller_settings
 from biped_sim.control.walk.controller import WalkBalance
 from biped_sim.control.walk.gait import Phase, PhaseMachine
 from biped_sim.paths import CONTROLLER_DIR
 from biped_sim.robots.biped import CELLS, MOTORS
+from biped_sim.settings_files import read_toml
 from biped_sim.sim.plant import describe
 from biped_sim.sim.sensing import Observation
 

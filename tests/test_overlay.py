@@ -17,7 +17,7 @@ from test_video import needs_gl
 from biped_sim.cli import main
 from biped_sim.errors import ConfigError
 from biped_sim.robots.biped import CELLS, DOUBLE, LEFT_SUPPORT
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.show.overlay import (
     ARROW_M_PER_N,
     COLOURS,

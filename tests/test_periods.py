@@ -13,7 +13,7 @@ import pytest
 from biped_sim.control.walk.controller import WalkBalance
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.jit import njit
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.sim.periods import Recording, compiled_step
 from biped_sim.sim.run import simulate
 from biped_sim.sim.sensing import Observation

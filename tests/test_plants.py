@@ -13,7 +13,7 @@ import pytest
 from biped_sim.api import load_scenario, simulate
 from biped_sim.robots.biped import CELLS
 from biped_sim.robots.biped.plant import BipedPlant
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.stepper import build
 

@@ -11,7 +11,7 @@ from conftest import run_scenario
 from rerun.chunk import RrdReader
 
 from biped_sim.cli import main
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.show.plots import plot_run
 from biped_sim.show.record import LIVE_HZ, Recorder, support_polygon, write_rrd
 from biped_sim.sim.run import simulate

@@ -16,7 +16,7 @@ import pytest
 from biped_sim.control.stability import kf_window
 from biped_sim.errors import ConfigError
 from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.show.heatmap import axis, facet_grids, success_grid
 from biped_sim.show.plots import plot_success, plot_success_facets
 from biped_sim.studies.frontier import replicated

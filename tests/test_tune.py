@@ -21,8 +21,8 @@ from optuna.trial import TrialState, create_trial
 
 from biped_sim.cli import main
 from biped_sim.paths import TUNE_DIR
+from biped_sim.run_settings import load_settings
 from biped_sim.scenario import Success
-from biped_sim.settings import load_settings
 from biped_sim.sweeping.pool import run_many
 from biped_sim.tune import study as tune_study
 from biped_sim.tune import tuner

@@ -25,7 +25,7 @@ from biped_sim.control.walk.stability import analyse, characteristic
 from biped_sim.control.walk.sway import sway_direction
 from biped_sim.robots import load_robot
 from biped_sim.robots.biped import LEFT
-from biped_sim.settings import controller_file
+from biped_sim.run_settings import controller_file
 from biped_sim.sim.model import G
 from biped_sim.studies.held_phases import GRID_PAIRS, grid, held_line, held_row
 from biped_sim.studies.phase_tables import tables

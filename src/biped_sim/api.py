@@ -14,10 +14,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from biped_sim.config import apply_overrides, read_toml, resolve, validate
 from biped_sim.paths import SCENARIO_DIR
+from biped_sim.run_settings import check_scenario, controller_file
 from biped_sim.scenario import RUN_FLAGS, Scenario
-from biped_sim.settings import check_scenario, controller_file
+from biped_sim.settings_files import apply_overrides, read_toml, resolve, validate
 from biped_sim.sim.run import RunResult
 from biped_sim.sim.run import simulate as _simulate
 

@@ -37,7 +37,7 @@ def main(argv: list[str] | None = None) -> int:
     os.environ[jit.CACHE_ENV] = str(Path(args[0]) / jit.cache_key())
     jit.cache_root.cache_clear()
     # Only now the compiled modules: numba fixes each function's cache folder when it is defined.
-    from biped_sim.settings import load_settings
+    from biped_sim.run_settings import load_settings
     from biped_sim.sim.run import simulate
 
     for scenario, overrides in WARM_UP:
@@ -50,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
 def compile_driven() -> None:
     """A few periods driven by torques (the Gymnasium environment's step), float32 (its
     action space's) and float64."""
-    from biped_sim.settings import load_settings
+    from biped_sim.run_settings import load_settings
     from biped_sim.sim.periods import Boxed, Recording, observed
     from biped_sim.sim.stepper import Stepper, build
 

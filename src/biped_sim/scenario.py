@@ -9,9 +9,9 @@ from typing import Literal
 from pydantic import Field, field_validator
 from pydantic_core import PydanticCustomError
 
-from biped_sim.config import _Settings
 from biped_sim.errors import ConfigError
 from biped_sim.robots import ROBOTS
+from biped_sim.settings_files import _Settings
 
 MAX_SLOPE_DEG = 30.0  # [deg] beyond what the robot walks (docs: robustness)
 

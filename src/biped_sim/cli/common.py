@@ -9,9 +9,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from biped_sim.config import parse_set_value
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import STDOUT, check_output, plot_suffixes
+from biped_sim.settings_files import parse_set_value
 
 VECTORS = {"force": "FX,FY,FZ in newtons", "push": "IX,IY,IZ in newton seconds"}
 

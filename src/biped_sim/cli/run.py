@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING, Any
 from biped_sim.cli.common import plot_window, say, scenario_command, sets, vector
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import write_json
+from biped_sim.run_settings import load_settings
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
-from biped_sim.settings import load_settings
 
 OVERLAY_HELP = (
     "marks: some of cop,p_d,loads,phase (the true CoP, the controller's P_d, the cells' true "

@@ -11,7 +11,7 @@ from biped_sim.cli.common import say, vector, write_table
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import write_json
-from biped_sim.settings import controller_file
+from biped_sim.run_settings import controller_file
 
 
 def stability_controller(

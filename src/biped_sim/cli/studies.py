@@ -18,7 +18,7 @@ from biped_sim.cli.common import (
 )
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import check_output, write_json
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
@@ -68,8 +68,8 @@ def cmd_report(args: argparse.Namespace) -> int:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     import biped_sim.studies  # noqa: F401  (every analysis and study a spec may name)
-    from biped_sim.config import resolve
     from biped_sim.paths import SWEEP_DIR
+    from biped_sim.settings_files import resolve
     from biped_sim.sim.run import OUTCOMES
     from biped_sim.sweeping.edge_replicas import own
     from biped_sim.sweeping.registry import analysis_of

@@ -9,8 +9,8 @@ from typing import Any
 
 def cmd_tune(args: argparse.Namespace) -> int:
     from biped_sim.cli.common import sets
-    from biped_sim.config import resolve
     from biped_sim.paths import TUNE_DIR
+    from biped_sim.settings_files import resolve
     from biped_sim.tune.spec import load_tune_spec
     from biped_sim.tune.tuner import tune
 

@@ -7,9 +7,9 @@ from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import ConfigDict, Field
 
-from biped_sim.config import _Settings
 from biped_sim.control.settings import Filter
 from biped_sim.plugins import load_class
+from biped_sim.settings_files import _Settings
 
 if TYPE_CHECKING:
     from biped_sim.sim.controller import Controller

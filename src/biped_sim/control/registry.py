@@ -11,13 +11,13 @@ from typing import TYPE_CHECKING, Any
 
 from pydantic import BaseModel
 
-from biped_sim.config import validate
 from biped_sim.control.pendulum.settings import PendulumController
 from biped_sim.control.python import PythonController, python_controller
 from biped_sim.control.stand.settings import StandController
 from biped_sim.control.walk.settings import WalkController
 from biped_sim.errors import ConfigError
 from biped_sim.plugins import load_class
+from biped_sim.settings_files import validate
 
 if TYPE_CHECKING:
     from biped_sim.sim.controller import Controller

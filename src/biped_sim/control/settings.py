@@ -7,7 +7,7 @@ from typing import Literal
 
 from pydantic import Field
 
-from biped_sim.config import _Settings
+from biped_sim.settings_files import _Settings
 
 GravityTerm = Literal["model", "cop", "none"]
 """The gravity-compensation term: `model` is eq. (2)'s M g L sin(theta) from the encoders and the

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from biped_sim.config import is_number
+from biped_sim.settings_files import is_number
 
 
 def axis(name: str, values: list[Any]) -> tuple[str, Callable[[Any], Any], bool]:

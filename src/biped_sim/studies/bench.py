@@ -31,7 +31,7 @@ from typing import Any
 import mujoco
 
 from biped_sim.markers import machine
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.sim.model import home_state, load_scene
 from biped_sim.sim.run import simulate
 from biped_sim.sim.stepper import build

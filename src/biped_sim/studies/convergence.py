@@ -23,9 +23,9 @@ from typing import Any
 
 from pydantic import Field
 
-from biped_sim.config import _Settings
 from biped_sim.robots.biped.judge import BipedSummary
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
+from biped_sim.settings_files import _Settings
 from biped_sim.sim.model import PendulumParams, load_scene, physics_of
 from biped_sim.sim.run import RunResult
 from biped_sim.studies.two_link import (

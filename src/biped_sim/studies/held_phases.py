@@ -21,7 +21,6 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from biped_sim.config import _Settings
 from biped_sim.control.laws import gains_of
 from biped_sim.control.settings import Gains
 from biped_sim.control.walk.controller import NO_START, WalkBalance
@@ -34,7 +33,8 @@ from biped_sim.control.walk.stability import WalkStabilityReport, analyse
 from biped_sim.robots import load_robot
 from biped_sim.robots.biped import HINGES, LEFT, MOTORS, RIGHT, SIDES
 from biped_sim.robots.biped.metrics import CONTACT_N
-from biped_sim.settings import controller_file, load_settings
+from biped_sim.run_settings import controller_file, load_settings
+from biped_sim.settings_files import _Settings
 from biped_sim.sim.controller import Robot
 from biped_sim.sim.run import RunResult, simulate
 from biped_sim.sim.sensing import Observation

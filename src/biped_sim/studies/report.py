@@ -20,7 +20,7 @@ import numpy as np
 from biped_sim.control.settings import Gains
 from biped_sim.control.stability import kf_window
 from biped_sim.paths import ROOT
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.show import plots
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult

@@ -9,8 +9,8 @@ from typing import Any
 
 from pydantic import Field
 
-from biped_sim.config import _Settings
 from biped_sim.robots.biped.judge import BipedSummary
+from biped_sim.settings_files import _Settings
 from biped_sim.sim.run import RunResult
 from biped_sim.sweeping.pool import Job, run_many
 from biped_sim.sweeping.registry import STUDIES, Study

@@ -9,9 +9,9 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field
 
-from biped_sim.config import _Settings
 from biped_sim.control.settings import GravityTerm
 from biped_sim.control.stability import cop_gain_scale, kf_window
+from biped_sim.settings_files import _Settings
 from biped_sim.sim.model import PendulumParams, load_scene
 from biped_sim.sim.run import RunResult
 from biped_sim.studies.two_link import (

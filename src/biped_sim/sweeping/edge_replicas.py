@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from biped_sim.config import is_number
+from biped_sim.settings_files import is_number
 from biped_sim.sweeping.spec import REPLICA, VARIANT, Run, SweepSpec, run_key
 
 

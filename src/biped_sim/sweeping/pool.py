@@ -19,7 +19,7 @@ from typing import Any
 from tqdm import tqdm
 
 from biped_sim.errors import ConfigError
-from biped_sim.settings import load_settings
+from biped_sim.run_settings import load_settings
 from biped_sim.sim.run import RunResult, simulate
 from biped_sim.sweeping.results_file import KEPT, SUMMARY_COLUMNS
 

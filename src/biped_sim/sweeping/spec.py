@@ -52,11 +52,11 @@ from typing import Any
 import numpy as np
 from pydantic import Field
 
-from biped_sim.config import _Settings, is_number, read_layered, validate
 from biped_sim.errors import ConfigError
 from biped_sim.paths import CONTROLLER_DIR, SWEEP_DIR
+from biped_sim.run_settings import load_settings
 from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
-from biped_sim.settings import load_settings
+from biped_sim.settings_files import _Settings, is_number, read_layered, validate
 
 
 class TableLayout(_Settings):
@@ -159,7 +159,7 @@ class SweepSpec:
         return _job(self.path.parent, self.scenario, overrides, self.controller)
 
     def settings(self, overrides: dict[str, Any]) -> tuple[Any, Any]:
-        """The run of `overrides`'s (scenario, controller) settings (`settings.load_settings`)."""
+        """The run of `overrides`'s (scenario, controller) settings (`run_settings.load_settings`)."""
         scenario, controller, _, _ = load_settings(*self.job(overrides))
         return scenario, controller
 

@@ -16,9 +16,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from biped_sim.config import _Settings, read_layered, validate
 from biped_sim.errors import ConfigError
 from biped_sim.paths import SWEEP_DIR
+from biped_sim.settings_files import _Settings, read_layered, validate
 
 
 class StudyFile(_Settings):

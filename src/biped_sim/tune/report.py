@@ -23,9 +23,9 @@ import optuna.visualization.matplotlib as views
 import tomli_w
 from optuna.trial import FrozenTrial, TrialState
 
-from biped_sim.config import apply_overrides
 from biped_sim.outputs import write_json
 from biped_sim.paths import CONTROLLER_DIR
+from biped_sim.settings_files import apply_overrides
 from biped_sim.studies.frontier import cells as cell_text
 from biped_sim.sweeping.pool import Failed, pool_size, run_each, run_figures
 from biped_sim.tune.score import MORE, CellResult, cell_result, trial_value

@@ -35,11 +35,11 @@ from typing import Any, Literal
 
 from pydantic import Field
 
-from biped_sim.config import _Settings, is_number, read_layered, validate
 from biped_sim.errors import ConfigError
 from biped_sim.paths import TUNE_DIR
+from biped_sim.run_settings import load_settings
 from biped_sim.scenario import Scenario, Success
-from biped_sim.settings import load_settings
+from biped_sim.settings_files import _Settings, is_number, read_layered, validate
 from biped_sim.sweeping.pool import Job
 from biped_sim.sweeping.spec import REPLICA, checked, controller_from, override_key
 

@@ -6,8 +6,8 @@ from typing import Literal
 
 from pydantic import Field
 
-from biped_sim.config import _Settings
 from biped_sim.control.settings import Filter, Gains, GravityTerm
+from biped_sim.settings_files import _Settings
 
 
 class StandController(_Settings):

@@ -6,8 +6,8 @@ from typing import Literal, get_args
 
 from pydantic import Field
 
-from biped_sim.config import _Settings
 from biped_sim.control.settings import Feedback, Filter, Gains, GainTuning, GravityTerm
+from biped_sim.settings_files import _Settings
 
 GravityTable = Literal["double_support", "single_support", "sagittal"]
 """The tables that take a gravity term of their own (`WalkController.gravity_of`)."""

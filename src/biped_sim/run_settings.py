@@ -8,12 +8,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from biped_sim.config import apply_overrides, read_controller, read_toml, resolve, validate
 from biped_sim.control.registry import controller_settings, fitting
 from biped_sim.errors import ConfigError
 from biped_sim.paths import CONTROLLER_DIR, SCENARIO_DIR
 from biped_sim.plugins import absolute, load_class
 from biped_sim.scenario import Scenario, latency_steps, load_cell_hold, substeps
+from biped_sim.settings_files import apply_overrides, read_controller, read_toml, resolve, validate
 
 
 def load_settings(
