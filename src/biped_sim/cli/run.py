@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import argparse
 import time
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from biped_sim.cli.common import plot_window, say, scenario_command, sets, vector
 from biped_sim.errors import ConfigError
 from biped_sim.outputs import write_json
 from biped_sim.run_settings import load_settings
-from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS
+from biped_sim.scenario import RUN_FLAGS, VECTOR_FLAGS, Scenario
 
 OVERLAY_HELP = (
     "marks: some of cop,p_d,loads,phase (the true CoP, the controller's P_d, the cells' true "
@@ -24,27 +25,10 @@ if TYPE_CHECKING:
 def cmd_run(args: argparse.Namespace) -> int:
     from biped_sim.sim.run import simulate
 
-    changed = sets(args.set)
-    overrides = dict(changed)
-    for flag, key in RUN_FLAGS.items():
-        if getattr(args, flag) is not None:
-            overrides[key] = getattr(args, flag)
-    for flag, key in VECTOR_FLAGS.items():
-        if getattr(args, flag) is not None:
-            overrides[key] = vector(getattr(args, flag), flag)
-    scenario, controller, spath, cpath = load_settings(args.scenario, overrides, args.controller)
-    if args.plot_window is not None and not args.plot:
-        raise ConfigError("--plot-window", args.plot_window, "expected with --plot FILE")
-    window = plot_window(args.plot_window, scenario.seconds)
-    if args.overlay is not None and not args.video:
-        raise ConfigError("--overlay", args.overlay, "expected with --video FILE")
-    if args.video:
-        from biped_sim.show.overlay import Overlay
-        from biped_sim.show.video import VideoSettings, check_video
-
-        video = VideoSettings.from_flags(args.fps, args.size)
-        overlay = Overlay.from_flag(args.overlay or "all")
-        check_video(args.video, video, scenario)
+    scenario, controller, spath, cpath = load_settings(
+        args.scenario, run_overrides(args), args.controller
+    )
+    outputs = RunOutputs.checked(args, scenario)  # before the run: bad flags are one line
     viewer = None
     if args.spawn:
         from biped_sim.show.record import LIVE_HZ, live
@@ -59,28 +43,70 @@ def cmd_run(args: argparse.Namespace) -> int:
     )
     if viewer is not None:
         viewer.finish(result.summary)
-    if args.json:
-        write_json(args.json, result.summary.as_dict() | {"set": changed})
-    if args.rrd:
-        from biped_sim.show.record import write_rrd
-
-        write_rrd(result, args.rrd, scenario)
-    if args.plot:
-        from biped_sim.show.plots import plot_run
-
-        plot_run(result, args.plot, window, " ".join(args.set))
-    if args.video:
-        from biped_sim.show.video import write_video
-
-        wall0 = time.perf_counter()
-        frames = write_video(result, scenario, args.video, video, not args.quiet, overlay)
-        wall_s = time.perf_counter() - wall0
-        say(
-            args,
-            f"{args.video}: {frames} frames in {wall_s:.1f} s, {1e3 * wall_s / frames:.0f} ms a frame",
-        )
+    outputs.write(args, result, scenario)
     say(args, one_line(result.summary, " ".join(args.set)))
     return 0 if result.summary.success else 1
+
+
+def run_overrides(args: argparse.Namespace) -> dict[str, Any]:
+    """The scenario's and controller's keys the command line sets: `--set`, then the flags."""
+    overrides = sets(args.set)
+    for flag, key in RUN_FLAGS.items():
+        if getattr(args, flag) is not None:
+            overrides[key] = getattr(args, flag)
+    for flag, key in VECTOR_FLAGS.items():
+        if getattr(args, flag) is not None:
+            overrides[key] = vector(getattr(args, flag), flag)
+    return overrides
+
+
+@dataclass(frozen=True)
+class RunOutputs:
+    """What `run` writes beside its line, its flags checked before the run: the plot's window,
+    the video's settings and overlay (None without `--video`)."""
+
+    window: tuple[float, float] | None
+    video: Any = None
+    overlay: Any = None
+
+    @classmethod
+    def checked(cls, args: argparse.Namespace, scenario: Scenario) -> RunOutputs:
+        if args.plot_window is not None and not args.plot:
+            raise ConfigError("--plot-window", args.plot_window, "expected with --plot FILE")
+        window = plot_window(args.plot_window, scenario.seconds)
+        if args.overlay is not None and not args.video:
+            raise ConfigError("--overlay", args.overlay, "expected with --video FILE")
+        if not args.video:
+            return cls(window)
+        from biped_sim.show.overlay import Overlay
+        from biped_sim.show.video import VideoSettings, check_video
+
+        video = VideoSettings.from_flags(args.fps, args.size)
+        check_video(args.video, video, scenario)
+        return cls(window, video, Overlay.from_flag(args.overlay or "all"))
+
+    def write(self, args: argparse.Namespace, result: Any, scenario: Scenario) -> None:
+        """The JSON (with what `--set` changed), the recording, the plot and the video."""
+        if args.json:
+            write_json(args.json, result.summary.as_dict() | {"set": sets(args.set)})
+        if args.rrd:
+            from biped_sim.show.record import write_rrd
+
+            write_rrd(result, args.rrd, scenario)
+        if args.plot:
+            from biped_sim.show.plots import plot_run
+
+            plot_run(result, args.plot, self.window, " ".join(args.set))
+        if args.video:
+            from biped_sim.show.video import write_video
+
+            wall0 = time.perf_counter()
+            frames = write_video(
+                result, scenario, args.video, self.video, not args.quiet, self.overlay
+            )
+            wall_s = time.perf_counter() - wall0
+            rate = f"{1e3 * wall_s / frames:.0f} ms a frame"
+            say(args, f"{args.video}: {frames} frames in {wall_s:.1f} s, {rate}")
 
 
 def cmd_view(args: argparse.Namespace) -> int:
