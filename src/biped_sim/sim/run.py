@@ -74,54 +74,83 @@ def simulate(
     `monitor` (callback, rate [Hz]) is sent the latest row at that rate while the run goes."""
     plant, ctrl, robot = build(scenario, controller)
     rate_hz, spec = robot.rate_hz, probes_of(ctrl)
-    probe = getattr(ctrl, "probe", None) if spec else None
-    model, data = plant.model, plant.data
     stepper = Stepper(plant, rate_hz)
     nsteps = math.ceil(scenario.seconds * rate_hz)
-    # Preallocated rows, filled in place each control step (`k` rows by the end).
-    times = np.empty(nsteps)
-    applied = np.empty((nsteps, model.nu))
-    loads = np.empty((nsteps, len(plant.cells)))
-    probes = np.empty((nsteps, sum(max(1, p.width) for p in spec)))
-    buffers = dict(zip(RECORDED, (times, applied, loads), strict=True))
     plant.start_recording(nsteps)
-    forces_out = data.actuator_force  # a view, read in place
+    recording = preallocated(plant, nsteps, spec)  # the plant's raw rows made just above
+    buffers = dict(
+        zip(RECORDED, (recording.times, recording.applied, recording.loads), strict=True)
+    )
     watch, every = (None, 0) if monitor is None else (monitor[0], round(rate_hz / monitor[1]))
     wall0 = time.perf_counter()
     bar = progress_bar(nsteps, rate_hz, names) if progress else None
     notice = compiling_notice(bar)
-    recording = Recording(times, applied, loads, plant.flat, probes)
     fast = stepper.compile(ctrl, recording) if watch is None else None
-    k, first = (
-        (-1, wall0) if fast is None else run_compiled(stepper, fast, nsteps, bar, notice, wall0)
-    )
-    for k in range(nsteps if fast is None else 0):  # the Python loop
-        obs = stepper.observe()
-        u = stepper.act(ctrl.step(obs))
-        times[k] = data.time
-        applied[k] = forces_out if k else u
-        loads[k] = obs.load
-        plant.record(k)
-        if probe is not None:
-            probes[k] = probe()
-        if watch is not None and k % every == 0:
-            row = slice(k, k + 1)
-            watch(run_series(buffers, probes, spec, row) | {"qpos": plant.rows["qpos"][row]})
-        if stepper.advance() != "ok":
-            break
-        if bar is not None and k % CHUNK == 0:
-            if k == 0:
-                compiled(bar, notice, 0.0)
-            bar.update(min(CHUNK, nsteps - k))
+    if fast is None:
+        first = wall0
+        shown = None if watch is None else (watch, every, buffers, spec)
+        k = python_loop(stepper, ctrl, recording, nsteps, shown, (bar, notice))
+    else:
+        k, first = run_compiled(stepper, fast, nsteps, bar, notice, wall0)
     close(bar, notice)
     n = k + 1
-    series = run_series(buffers, probes, spec, slice(0, n)) | plant.truth(n)
+    series = run_series(buffers, recording.probes, spec, slice(0, n)) | plant.truth(n)
     result = RunResult(
         names[0], names[1], stepper.outcome, stepper.fell_at, series, settings=scenario
     )
     result.summary = summarise(scenario, plant, result, time.perf_counter() - wall0, first - wall0)
     result.summary.warning = stepper.warning
     return result
+
+
+def preallocated(plant: Plant, nsteps: int, spec: tuple[Probe, ...]) -> Recording:
+    """The run's rows, filled in place each control period: the time, the applied torques, the
+    sensed loads, the plant's raw state and the controller's probes."""
+    return Recording(
+        np.empty(nsteps),
+        np.empty((nsteps, plant.model.nu)),
+        np.empty((nsteps, len(plant.cells))),
+        plant.flat,
+        np.empty((nsteps, sum(max(1, p.width) for p in spec))),
+    )
+
+
+def python_loop(
+    stepper: Stepper,
+    ctrl: Any,
+    recording: Recording,
+    nsteps: int,
+    shown: tuple[Monitor, int, dict[str, np.ndarray], tuple[Probe, ...]] | None,
+    progress: tuple[Any, Any],
+) -> int:
+    """The periods in Python (a controller with no compiled step, a faulty cell, or a live
+    viewer sent every `shown`'s rows): returns the last period run."""
+    plant, data, (bar, notice) = stepper.plant, stepper.plant.data, progress
+    probe = getattr(ctrl, "probe", None) if recording.probes.shape[1] else None
+    forces_out = data.actuator_force  # a view, read in place
+    k = -1
+    for k in range(nsteps):
+        obs = stepper.observe()
+        u = stepper.act(ctrl.step(obs))
+        recording.times[k] = data.time
+        recording.applied[k] = forces_out if k else u
+        recording.loads[k] = obs.load
+        plant.record(k)
+        if probe is not None:
+            recording.probes[k] = probe()
+        if shown is not None and k % shown[1] == 0:
+            watch, _, buffers, spec = shown
+            row = slice(k, k + 1)
+            watch(
+                run_series(buffers, recording.probes, spec, row) | {"qpos": plant.rows["qpos"][row]}
+            )
+        if stepper.advance() != "ok":
+            break
+        if bar is not None and k % CHUNK == 0:
+            if k == 0:
+                compiled(bar, notice, 0.0)
+            bar.update(min(CHUNK, nsteps - k))
+    return k
 
 
 def run_compiled(
