@@ -1,9 +1,9 @@
 """`biped-sim report`: the paper's figures redrawn from fresh runs, with a Markdown summary.
 
-Every run of the report (the walks, with the paper's controller or one's own, and their gravity
-ablation, eq. (15)'s posture over forces, the Routh-Hurwitz grid) goes to one process pool, the longest first; the figures and `report.md`
-are drawn from the results. A `ReportPlan` says what runs: its defaults (60 s walks; 106 CPU-s, 54 s
-wall on two idle cores) fit five minutes, and a test shrinks them.
+Every run of the report goes to one process pool, the longest first: the walks, with the paper's
+controller or one's own, and their gravity ablation; eq. (15)'s posture over forces; the
+Routh-Hurwitz grid. The figures and `report.md` are drawn from the results. A `ReportPlan` says
+what runs: 60 s walks by default, shrunk by a test.
 """
 
 from __future__ import annotations
