@@ -11,7 +11,7 @@ from biped_sim.cli import main
 from biped_sim.errors import ConfigError
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.sweeping.registry import ANALYSES, STUDIES, Analysis, Registry
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 from biped_sim.sweeping.study_spec import is_study, load_study
 
 

@@ -16,7 +16,7 @@ from biped_sim.paths import SWEEP_DIR
 from biped_sim.studies.attribution import figure, tabulate, terse
 from biped_sim.sweeping.pool import figures, run_many
 from biped_sim.sweeping.replicas import replicas
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 
 SPEC = """
 scenario = "pendulum"

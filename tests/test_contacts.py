@@ -16,7 +16,7 @@ from biped_sim.paths import SWEEP_DIR
 from biped_sim.sweeping.pool import figures, run_many
 from biped_sim.sweeping.registry import ANALYSES
 from biped_sim.sweeping.runner import analyse, kept_for, spec_row
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 
 pytestmark = pytest.mark.slow
 

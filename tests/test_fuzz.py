@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 from biped_sim.cli import main
 from biped_sim.errors import BipedSimError
 from biped_sim.run_settings import load_settings
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 
 FUZZ = settings(
     max_examples=int(os.environ.get("FUZZ_EXAMPLES", "60")),

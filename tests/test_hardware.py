@@ -25,7 +25,8 @@ from biped_sim.sim.sensing import Encoders, LoadCellADC
 from biped_sim.studies import real
 from biped_sim.studies.frontier import cell
 from biped_sim.sweeping.pool import figures, run_job, run_many
-from biped_sim.sweeping.spec import Run, SweepSpec, load_spec
+from biped_sim.sweeping.spec import Run, SweepSpec
+from biped_sim.sweeping.spec_file import load_spec
 
 pytestmark = (
     pytest.mark.slow

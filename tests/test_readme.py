@@ -31,7 +31,8 @@ from biped_sim.sweeping.pool import figures, run_job, run_many
 from biped_sim.sweeping.registry import ANALYSES
 from biped_sim.sweeping.replicas import spread
 from biped_sim.sweeping.runner import analyse, kept_for, spec_row
-from biped_sim.sweeping.spec import SweepSpec, load_spec
+from biped_sim.sweeping.spec import SweepSpec
+from biped_sim.sweeping.spec_file import load_spec
 
 pytestmark = (
     pytest.mark.slow

@@ -9,7 +9,7 @@ import pytest
 
 from biped_sim.paths import SWEEP_DIR
 from biped_sim.sweeping.pool import run_many
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 
 
 @pytest.mark.slow

@@ -25,7 +25,7 @@ from biped_sim.sweeping.pool import Failed, run_each
 from biped_sim.sweeping.registry import STUDIES
 from biped_sim.sweeping.results_file import ResultsFile, read_rows
 from biped_sim.sweeping.runner import run_sweep, stability_boundary
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 from biped_sim.sweeping.study_spec import is_study, load_study
 
 # kf -0.2 falls (outside the Routh-Hurwitz window, a slow lean), 0.14 stands; 2.5 s runs with

@@ -75,7 +75,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from biped_sim.sweeping.registry import analysis_of
     from biped_sim.sweeping.results_file import read_rows
     from biped_sim.sweeping.runner import run_sweep
-    from biped_sim.sweeping.spec import load_spec
+    from biped_sim.sweeping.spec_file import load_spec
     from biped_sim.sweeping.study_spec import is_study
 
     found = resolve(args.spec, SWEEP_DIR, "sweep spec")

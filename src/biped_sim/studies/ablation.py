@@ -11,7 +11,7 @@ from biped_sim.paths import SWEEP_DIR
 from biped_sim.sim.run import RunResult
 from biped_sim.sweeping.pool import Job
 from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
-from biped_sim.sweeping.spec import load_spec
+from biped_sim.sweeping.spec_file import load_spec
 
 if TYPE_CHECKING:
     from biped_sim.sweeping.spec import SweepSpec

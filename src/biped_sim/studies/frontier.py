@@ -21,7 +21,8 @@ from biped_sim.paths import SWEEP_DIR
 from biped_sim.sweeping.edge_replicas import in_order, own
 from biped_sim.sweeping.registry import ANALYSES, Analysis, Tabulated
 from biped_sim.sweeping.results_file import read_rows
-from biped_sim.sweeping.spec import VARIANT, load_spec
+from biped_sim.sweeping.spec import VARIANT
+from biped_sim.sweeping.spec_file import load_spec
 from biped_sim.sweeping.study_spec import is_study
 
 if TYPE_CHECKING:

@@ -41,7 +41,8 @@ from biped_sim.run_settings import load_settings
 from biped_sim.scenario import Scenario, Success
 from biped_sim.settings_files import _Settings, is_number, read_layered, validate
 from biped_sim.sweeping.pool import Job
-from biped_sim.sweeping.spec import REPLICA, checked, controller_from, override_key
+from biped_sim.sweeping.spec import REPLICA, controller_from, override_key
+from biped_sim.sweeping.spec_file import checked
 
 KINDS = ("float", "log", "int", "choice")
 """How a key of the search space is drawn: uniform, log-uniform, an integer, one of a list."""
