@@ -195,6 +195,28 @@ class Searched:
     interrupted: bool
 
 
+def ask(
+    study: optuna.Study, spec: TuneSpec, space: dict[str, Any]
+) -> tuple[optuna.Trial, TrialJob]:
+    """The next trial and its job: its cells in the order the finished trials prune best."""
+    trial = study.ask(space)
+    history = study.get_trials(deepcopy=False, states=FINISHED)
+    order, pruned = cell_order(spec, history), prune_set(spec, history)
+    return trial, TrialJob(trial.number, trial.params, order, pruned, spec.score)
+
+
+def told_outcome(
+    study: optuna.Study, spec: TuneSpec, trial: optuna.Trial, future: Future[TrialOutcome]
+) -> None:
+    """Tell the study a finished trial's outcome, or that it failed (its error kept)."""
+    error = future.exception()
+    if error is None:
+        tell(study, spec, trial, future.result())
+    else:
+        trial.set_user_attr("error", f"{type(error).__name__}: {error}")
+        study.tell(trial, state=TrialState.FAIL)
+
+
 def search(
     spec: TuneSpec,
     study: optuna.Study,
@@ -214,26 +236,12 @@ def search(
     try:
         while told < trials:
             while asked < trials and len(flight) < n:
-                trial = study.ask(space)
-                history = study.get_trials(deepcopy=False, states=FINISHED)
-                job = TrialJob(
-                    trial.number,
-                    trial.params,
-                    cell_order(spec, history),
-                    prune_set(spec, history),
-                    spec.score,
-                )
+                trial, job = ask(study, spec, space)
                 flight[pool.submit(evaluate, job)] = trial
                 asked += 1
             done, _ = wait(flight, return_when=FIRST_COMPLETED)
             for future in done:
-                trial = flight.pop(future)
-                error = future.exception()
-                if error is None:
-                    tell(study, spec, trial, future.result())
-                else:
-                    trial.set_user_attr("error", f"{type(error).__name__}: {error}")
-                    study.tell(trial, state=TrialState.FAIL)
+                told_outcome(study, spec, flight.pop(future), future)
                 told += 1
                 bar.update()
                 with contextlib.suppress(ValueError):  # no complete trial yet
