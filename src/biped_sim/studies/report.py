@@ -73,6 +73,18 @@ class ReportPlan:
     rh_s: float = 15.0  # [s] each RH run (kp >= 5: the slowest stable triple settles by then)
 
 
+def _unablated(path: Path, settings: Any, missing: list[str]) -> str | None:
+    """Why the gravity ablation was not run for a controller file without the paper's gravity
+    keys (None where it has them)."""
+    if not missing:
+        return None
+    return (
+        f"The gravity ablation was not run: it sets the paper's gravity keys "
+        f"({', '.join(gravity_keys())}), and `{_shown(path)}`, a `{settings.type}` controller, "
+        f"has no {' and no '.join(missing)}."
+    )
+
+
 def write_report(
     out: Path, plan: ReportPlan = ReportPlan(), workers: int | None = None, controller: str = "walk"
 ) -> dict[str, Any]:
@@ -116,13 +128,7 @@ def write_report(
         "controller": _shown(path),
         "walks": [walk_row(slope, sensing, r) for slope, r in walked.items()],
         "ablation": [ablation_row(label, job, r) for label, job, r in ablation],
-        "unablated": (
-            f"The gravity ablation was not run: it sets the paper's gravity keys "
-            f"({', '.join(gravity_keys())}), and `{_shown(path)}`, a `{settings.type}` controller, "
-            f"has no {' and no '.join(missing)}."
-        )
-        if missing
-        else None,
+        "unablated": _unablated(path, settings, missing),
         "invariance": profiles and {k: v for k, v in profiles.items() if k != "profiles"},
         "posture": posture,
         "rh": rh,
