@@ -43,6 +43,9 @@ CATEGORIES = {
 }
 """A heat map's three kinds of run under each measure, best first: those that count, those
 that neither counted nor fell (`STANDING` outcomes), and the rest."""
+COLOURS = ("#1a9850", "#fdae61", "#d73027")
+"""The three kinds' colours, in order: green, amber, red; a frontier grid's verdicts take them
+too (`verdicts.py`), so a kind of run looks the same in every figure."""
 STANDING = ("ok", "unsettled")
 """The outcomes of a run that ran its whole time without falling or diverging."""
 

@@ -19,7 +19,7 @@ from biped_sim.robots import plant_class
 from biped_sim.robots.biped import DOUBLE
 from biped_sim.robots.biped.judge import BipedSummary
 from biped_sim.robots.biped.metrics import at_reference
-from biped_sim.show.heatmap import CATEGORIES, SuccessGrid
+from biped_sim.show.heatmap import CATEGORIES, COLOURS, SuccessGrid
 from biped_sim.sim.run import RunResult
 
 DEG, MM = math.degrees(1.0), 1000.0
@@ -117,10 +117,6 @@ def _cells(v: np.ndarray, values: list[float]) -> np.ndarray:
 Curve2D = tuple[str, np.ndarray, np.ndarray]
 
 
-CATEGORY_COLOURS = ("#1a9850", "#fdae61", "#d73027")
-"""The heat map's colours of `heatmap.CATEGORIES`, in order: green, amber, red."""
-
-
 def plot_success(
     grid: SuccessGrid, path: str | Path, title: str, curves: tuple[Curve2D, ...] = ()
 ) -> None:
@@ -174,7 +170,7 @@ def _legend(fig: plt.Figure, measure: str) -> None:
     """The three kinds of run under `measure`, with their colours, below the panels."""
     handles = [
         matplotlib.patches.Patch(color=c, label=label)
-        for c, label in zip(CATEGORY_COLOURS, CATEGORIES[measure], strict=True)
+        for c, label in zip(COLOURS, CATEGORIES[measure], strict=True)
     ]
     fig.legend(handles=handles, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
 
@@ -188,7 +184,7 @@ def _success_panel(ax: plt.Axes, grid: SuccessGrid, curves: tuple[Curve2D, ...] 
         if not grid.runs[j, i]:
             continue
         bottom = j - 0.5
-        for count, colour in zip(shares[:, j, i], CATEGORY_COLOURS, strict=True):
+        for count, colour in zip(shares[:, j, i], COLOURS, strict=True):
             height = count / grid.runs[j, i]
             ax.add_patch(
                 matplotlib.patches.Rectangle(

@@ -15,10 +15,9 @@ import matplotlib.patches
 import matplotlib.pyplot as plt
 import numpy as np
 
+from biped_sim.show.heatmap import COLOURS
 from biped_sim.studies.frontier import VERDICTS, VerdictGrid
 
-COLOURS = ("#66bd63", "#fee08b", "#f46d43")
-"""Each verdict's colour, in the order of VERDICTS: green, amber, red."""
 CELLS_PER_ROW = 16  # panels side by side while their columns add up to at most this
 
 
