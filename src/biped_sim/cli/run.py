@@ -82,8 +82,9 @@ class RunOutputs:
         from biped_sim.show.video import VideoSettings, check_video
 
         video = VideoSettings.from_flags(args.fps, args.size)
+        overlay = Overlay.from_flag(args.overlay or "all")  # a bad flag before the GL check
         check_video(args.video, video, scenario)
-        return cls(window, video, Overlay.from_flag(args.overlay or "all"))
+        return cls(window, video, overlay)
 
     def write(self, args: argparse.Namespace, result: Any, scenario: Scenario) -> None:
         """The JSON (with what `--set` changed), the recording, the plot and the video."""

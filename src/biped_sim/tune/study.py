@@ -226,12 +226,13 @@ def search(
     progress: bool,
 ) -> Searched:
     """Ask and run `trials` more trials, `workers` at a time (default: the cores), telling each
-    as it finishes; Ctrl-C fails the trials in flight and stops."""
+    as it finishes; Ctrl-C fails every trial it asked that is still running, and stops."""
     space = {k: distribution(v) for k, v in spec.space.items()}
     n = pool_size(range(trials), workers)
     make = executor or (lambda: ProcessPoolExecutor(max_workers=n, initializer=worker_start))
     pool, flight = make(), dict[Future[TrialOutcome], optuna.Trial]()
     asked = told = 0
+    first = len(study.get_trials(deepcopy=False))  # the number of this search's first trial
     bar = tqdm(total=trials, desc="trials", unit="trial", disable=not progress)
     try:
         while told < trials:
@@ -256,8 +257,9 @@ def search(
                 pool = make()
     except KeyboardInterrupt:
         abandon(pool)
-        for trial in flight.values():
-            study.tell(trial, state=TrialState.FAIL)
+        for running in study.get_trials(deepcopy=False, states=(TrialState.RUNNING,)):
+            if running.number >= first:  # asked by this search: in flight, asked or being told
+                study.tell(running.number, state=TrialState.FAIL)
         bar.close()
         return Searched(told, True)
     pool.shutdown(wait=True)
