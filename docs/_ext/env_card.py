@@ -8,7 +8,7 @@ import inspect
 from typing import Any
 
 from docutils import nodes
-from docutils.statemachine import StringList
+from markdown_nodes import parsed
 from sphinx.util.docutils import SphinxDirective
 
 ENV_ID = "biped_sim/Walk-v0"
@@ -76,9 +76,7 @@ class EnvCard(SphinxDirective):
     """The environment's card."""
 
     def run(self) -> list[nodes.Node]:
-        container = nodes.container()
-        self.state.nested_parse(StringList(card(), source="env-card"), 0, container)
-        return container.children
+        return parsed(self, card(), "env-card")
 
 
 def setup(app: Any) -> dict[str, Any]:

@@ -7,8 +7,8 @@ from pathlib import Path
 from typing import Any
 
 from docutils import nodes
-from docutils.statemachine import StringList
 from figures import figures
+from markdown_nodes import parsed
 from sphinx.util.docutils import SphinxDirective
 
 
@@ -31,9 +31,7 @@ class FigureGallery(SphinxDirective):
                 else f"On [{f.page.stem}]({(rel / f.page).as_posix()}).",
                 "",
             ]
-        container = nodes.container()
-        self.state.nested_parse(StringList(lines, source="figure-gallery"), 0, container)
-        return container.children
+        return parsed(self, lines, "figure-gallery")
 
 
 def setup(app: Any) -> dict[str, Any]:

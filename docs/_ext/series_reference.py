@@ -13,12 +13,8 @@ from __future__ import annotations
 from typing import Any
 
 from docutils import nodes
-from docutils.statemachine import StringList
+from markdown_nodes import cell, parsed
 from sphinx.util.docutils import SphinxDirective
-
-
-def _cell(text: str) -> str:
-    return text.replace("|", "\\|")
 
 
 class SeriesReference(SphinxDirective):
@@ -41,10 +37,8 @@ class SeriesReference(SphinxDirective):
                 f"{'|'.join(shipped_types())} (got {kind} {name})"
             )
         lines = ["| series | meaning |", "|---|---|"]
-        lines += [f"| `{key}` | {_cell(meaning)} |" for key, meaning in rows.items()]
-        container = nodes.container()
-        self.state.nested_parse(StringList(lines, source=f"series-reference {name}"), 0, container)
-        return container.children
+        lines += [f"| `{key}` | {cell(meaning)} |" for key, meaning in rows.items()]
+        return parsed(self, lines, f"series-reference {name}")
 
 
 def setup(app: Any) -> dict[str, Any]:

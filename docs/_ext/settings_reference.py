@@ -12,12 +12,8 @@ from __future__ import annotations
 from typing import Any
 
 from docutils import nodes
-from docutils.statemachine import StringList
+from markdown_nodes import cell, parsed
 from sphinx.util.docutils import SphinxDirective
-
-
-def _cell(text: str) -> str:
-    return text.replace("|", "\\|") or " "
 
 
 class SettingsReference(SphinxDirective):
@@ -31,16 +27,16 @@ class SettingsReference(SphinxDirective):
         from biped_sim.settings_reference import keys
 
         name = self.arguments[0]
-        schemas: dict[str, Any] = {"scenario": Scenario} | {k: e.schema for k, e in REGISTRY.items()}
+        schemas: dict[str, Any] = {"scenario": Scenario} | {
+            k: e.schema for k, e in REGISTRY.items()
+        }
         if name not in schemas:
             raise self.error(f"settings-reference: expected one of {', '.join(schemas)}")
         lines = ["| key | type | default | bounds | meaning |", "|---|---|---|---|---|"]
         for key in keys(schemas[name]):
             cells = [f"`{key.name}`", key.type, key.default, key.bounds, key.meaning]
-            lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
-        container = nodes.container()
-        self.state.nested_parse(StringList(lines, source=f"settings-reference {name}"), 0, container)
-        return container.children
+            lines.append("| " + " | ".join(cell(c) for c in cells) + " |")
+        return parsed(self, lines, f"settings-reference {name}")
 
 
 def setup(app: Any) -> dict[str, Any]:
